@@ -1,0 +1,2 @@
+//! State estimation for the Switchblade robot (arriving with issue 4).
+#![no_std]

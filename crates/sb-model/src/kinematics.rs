@@ -1,0 +1,88 @@
+//! Body positions for drawing and for checks (Fig. 2).
+//!
+//! The inertial frame XY is fixed at the centre of the curved step edge, Y up. With the
+//! tread-assembly angle α measured from vertical, the tread's outward normal and its direction
+//! (from the sprocket end toward the far end) are
+//!
+//! n = (−cos α, sin α),  d = (sin α, cos α).
+//!
+//! The sprocket axis sits r above the tread surface, which touches the edge circle (radius ρ) at
+//! the contact point ρ n, a distance w from the sprocket end:
+//!
+//! p_S = (r + ρ) n − w d,  p_T = p_S + L_T d,  p_C = p_S + L_C (sin θ, cos θ).
+//!
+//! These positions reproduce the paper's V exactly and the velocity components squared in its
+//! T_S, T_T, T_C (up to sign). The printed T_S repeats its second line, and the printed T_C has a
+//! misplaced parenthesis in its second component (`(α̇(r sin α − w cos α + ρ sin α) − ẇ sin α) +
+//! L_C θ̇ cos θ)²`); the energies here are rebuilt from these positions instead.
+
+use crate::{Coords, Params, Real};
+use nalgebra::Vector2;
+
+/// Positions of the points of interest for a configuration q [m, in the XY frame].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose<T: Real> {
+    /// Sprocket axis (the hip joint: tread-assembly and chassis pivot), p_S.
+    pub sprocket: Vector2<T>,
+    /// Centre of mass of the tread assemblies, p_T.
+    pub tread_com: Vector2<T>,
+    /// Centre of mass of the chassis, p_C.
+    pub chassis_com: Vector2<T>,
+    /// Centre of mass of the whole robot.
+    pub com: Vector2<T>,
+    /// Contact point of the tread on the edge circle, ρ n.
+    pub contact: Vector2<T>,
+    /// Tread surface under the sprocket (the w = 0 end of the tread run).
+    pub tread_start: Vector2<T>,
+    /// Far end of the tread run, `tread_length` along d from `tread_start`.
+    pub tread_end: Vector2<T>,
+}
+
+/// Unit normal n and unit tread direction d at tread angle α.
+#[must_use]
+#[inline]
+pub fn tread_frame<T: Real>(alpha: T) -> (Vector2<T>, Vector2<T>) {
+    let (s, c) = alpha.sin_cos();
+    (Vector2::new(-c, s), Vector2::new(s, c))
+}
+
+/// The points of interest at configuration q = (w, φ, α, θ).
+#[must_use]
+pub fn pose<T: Real>(p: &Params<T>, q: &Coords<T>) -> Pose<T> {
+    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (n, d) = tread_frame(alpha);
+    let sprocket = n * p.r_rho() - d * w;
+    let tread_com = sprocket + d * p.l_t();
+    let (st, ct) = theta.sin_cos();
+    let chassis_com = sprocket + Vector2::new(st, ct) * p.l_c();
+    let com = (sprocket * p.m_s() + tread_com * p.m_t() + chassis_com * p.m_c()) / p.m();
+    let tread_start = sprocket - n * p.r();
+    Pose {
+        sprocket,
+        tread_com,
+        chassis_com,
+        com,
+        contact: n * p.rho(),
+        tread_start,
+        tread_end: tread_start + d * p.tread_length(),
+    }
+}
+
+/// Velocities of the three mass centres (sprocket, tread, chassis) [m/s]: the time derivatives
+/// of the positions in [`pose`].
+#[must_use]
+pub fn body_velocities<T: Real>(
+    p: &Params<T>,
+    q: &Coords<T>,
+    qd: &Coords<T>,
+) -> (Vector2<T>, Vector2<T>, Vector2<T>) {
+    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
+    let (n, d) = tread_frame(alpha);
+    // dn/dα = (sin α, cos α) = d and dd/dα = (cos α, −sin α) = −n.
+    let v_s = d * (p.r_rho() * alphad) - d * wd + n * (w * alphad);
+    let v_t = v_s - n * (p.l_t() * alphad);
+    let (st, ct) = theta.sin_cos();
+    let v_c = v_s + Vector2::new(ct, -st) * (p.l_c() * thetad);
+    (v_s, v_t, v_c)
+}

@@ -1,0 +1,2 @@
+pub use sb_model as model;
+pub use sb_estim as estim;
