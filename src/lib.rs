@@ -1,2 +1,3 @@
-pub use sb_model as model;
+pub use sb_control as control;
 pub use sb_estim as estim;
+pub use sb_model as model;

@@ -1,0 +1,174 @@
+//! The runtime controller: what a 100 Hz firmware loop calls (§III-E, Fig. 5).
+//!
+//! Each [`Controller::step`]:
+//! 1. x̃ = x̂ − x*, x̄ = (x̃, ξ);
+//! 2. K from the gain schedule at the reference φ*, with the φ column scaled by
+//!    `phi_gain_scale` (the paper cut it by 40% on the robot, §IV-D; default 1);
+//! 3. ũ = K x̄ (the paper's sign), u_F from eq (20), u = ũ + u* + u_F;
+//! 4. each input saturated to [−1, 1];
+//! 5. ξ ← ξ + h C x̃ (rectangular rule, eq 21), **unless** a command saturated: anti-windup by
+//!    conditional integration (the paper is silent; freezing ξ while the actuator is at its limit
+//!    keeps the integral from winding up during a transient). ξ is also clamped to
+//!    ±`integral_limit`.
+//!
+//! A non-finite estimate or reference gives u = 0 (motors off: the safe command) with a fault
+//! flag, and leaves ξ untouched. No allocation, no panic path: every operation is on fixed-size
+//! nalgebra types, and non-finite intermediate values are caught before they reach u or ξ.
+
+use crate::augment::integral_output;
+use crate::friction_comp::FrictionCompensator;
+use crate::schedule::GainSchedule;
+use crate::trajectory::Reference;
+use nalgebra::{SVector, Vector2};
+use sb_model::{Input, Real, State};
+
+/// Runtime settings. `Default` is the paper's (h = 0.01 s, compensator of §IV-D, full gain).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerSettings<T: Real> {
+    /// Control period h [s].
+    pub h: T,
+    /// Friction compensator (eq 20).
+    pub friction: FrictionCompensator<T>,
+    /// Factor on the φ column of K (paper's hardware: 0.6; default 1).
+    pub phi_gain_scale: T,
+    /// Bound on |ξᵢ| [rad·s] (default 10).
+    pub integral_limit: T,
+}
+
+impl<T: Real> Default for ControllerSettings<T> {
+    fn default() -> Self {
+        Self {
+            h: T::lit(crate::design::SAMPLE_TIME),
+            friction: FrictionCompensator::paper(),
+            phi_gain_scale: T::one(),
+            integral_limit: T::lit(10.0),
+        }
+    }
+}
+
+/// What went wrong in a step, if anything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Faults {
+    /// The estimate had a NaN or infinite entry: u = 0.
+    pub non_finite_estimate: bool,
+    /// The reference had a NaN or infinite entry: u = 0.
+    pub non_finite_reference: bool,
+    /// The feedback computation overflowed (huge estimate): u = 0.
+    pub overflow: bool,
+    /// Which commands were saturated at ±1.
+    pub saturated: [bool; 2],
+}
+
+impl Faults {
+    /// Whether the command was forced to zero.
+    #[must_use]
+    pub fn safe_stop(&self) -> bool {
+        self.non_finite_estimate || self.non_finite_reference || self.overflow
+    }
+}
+
+/// One step's output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command<T: Real> {
+    /// The saturated command u ∈ [−1, 1]² sent to the motors.
+    pub u: Input<T>,
+    /// The feedback part ũ = K x̄ (before saturation).
+    pub u_feedback: Input<T>,
+    /// The friction compensation u_F (eq 20).
+    pub u_friction: Input<T>,
+    /// Fault flags.
+    pub faults: Faults,
+}
+
+/// The gain-scheduled LQI controller with friction compensation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Controller<T: Real, const N: usize> {
+    schedule: GainSchedule<T, N>,
+    settings: ControllerSettings<T>,
+    xi: Vector2<T>,
+}
+
+/// Saturates to [−1, 1]; NaN maps to 0. Returns the value and whether it was clipped.
+#[inline]
+fn saturate<T: Real>(v: T) -> (T, bool) {
+    let one = T::one();
+    if v > one {
+        (one, true)
+    } else if v < -one {
+        (-one, true)
+    } else if v == v {
+        (v, false)
+    } else {
+        (T::zero(), true)
+    }
+}
+
+impl<T: Real, const N: usize> Controller<T, N> {
+    /// A controller with integral state ξ = 0.
+    #[must_use]
+    pub fn new(schedule: GainSchedule<T, N>, settings: ControllerSettings<T>) -> Self {
+        Self { schedule, settings, xi: Vector2::zeros() }
+    }
+
+    /// The integral state ξ [rad·s].
+    #[must_use]
+    pub fn integral(&self) -> Vector2<T> {
+        self.xi
+    }
+
+    /// Resets ξ to zero (e.g. on re-engaging after a fault).
+    pub fn reset(&mut self) {
+        self.xi = Vector2::zeros();
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &ControllerSettings<T> {
+        &self.settings
+    }
+
+    /// The gain table.
+    #[must_use]
+    pub fn schedule(&self) -> &GainSchedule<T, N> {
+        &self.schedule
+    }
+
+    /// One control step (see the module docs). Never allocates, never panics, never returns a
+    /// non-finite or out-of-range command.
+    pub fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
+        let zero = Input::zeros();
+        let mut faults = Faults {
+            non_finite_estimate: !estimate.iter().all(|v| v.finite()),
+            non_finite_reference: !reference.is_finite(),
+            ..Faults::default()
+        };
+        if faults.non_finite_estimate || faults.non_finite_reference {
+            return Command { u: zero, u_feedback: zero, u_friction: zero, faults };
+        }
+        let x_tilde = estimate - reference.x;
+        let mut k = self.schedule.gain_at(reference.x[0]);
+        let scaled = k.column(0) * self.settings.phi_gain_scale;
+        k.set_column(0, &scaled);
+        let mut x_bar = SVector::<T, 8>::zeros();
+        x_bar.fixed_rows_mut::<6>(0).copy_from(&x_tilde);
+        x_bar.fixed_rows_mut::<2>(6).copy_from(&self.xi);
+        let u_feedback = k * x_bar;
+        let u_friction = self.settings.friction.compensate(&u_feedback, estimate[1]);
+        let raw = u_feedback + reference.u + u_friction;
+        if !raw.iter().all(|v| v.finite()) {
+            faults.overflow = true;
+            return Command { u: zero, u_feedback: zero, u_friction: zero, faults };
+        }
+        let (u1, s1) = saturate(raw[0]);
+        let (u2, s2) = saturate(raw[1]);
+        faults.saturated = [s1, s2];
+        if !(s1 || s2) {
+            let next = self.xi + integral_output::<T>() * x_tilde * self.settings.h;
+            let lim = self.settings.integral_limit;
+            if next.iter().all(|v| v.finite()) {
+                self.xi = next.map(|v| v.max(-lim).min(lim));
+            }
+        }
+        Command { u: Vector2::new(u1, u2), u_feedback, u_friction, faults }
+    }
+}

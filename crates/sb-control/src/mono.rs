@@ -1,0 +1,24 @@
+//! Concrete `f32`/`f64` instantiations, compiled only with the `mono-check` feature, so the
+//! thumbv7em build check generates machine code for the firmware step and the design path in
+//! both scalar types.
+
+use crate::{Command, Controller, Design, DesignError, DesignSettings, Reference};
+use sb_model::{Equilibrium, Params, State};
+
+macro_rules! mono {
+    ($t:ty, $step:ident, $design:ident) => {
+        /// The firmware step with the paper's five-point schedule.
+        pub fn $step(c: &mut Controller<$t, 5>, x: &State<$t>, r: &Reference<$t>) -> Command<$t> {
+            c.step(x, r)
+        }
+        /// The design path.
+        ///
+        /// # Errors
+        /// As [`crate::design`].
+        pub fn $design(p: &Params<$t>, e: &Equilibrium<$t>) -> Result<Design<$t>, DesignError> {
+            crate::design(p, e, &DesignSettings::default())
+        }
+    };
+}
+mono!(f32, step_f32, design_f32);
+mono!(f64, step_f64, design_f64);

@@ -1,0 +1,230 @@
+//! Discrete LQR with a cross term by Riccati iteration (§III-E).
+//!
+//! Cost Σ x̄ᵀ Q x̄ + 2 x̄ᵀ N ũ + ũᵀ R ũ for x̄ₖ₊₁ = F x̄ₖ + G ũₖ. The stabilizing solution P of
+//!
+//! P = Fᵀ P F − (Fᵀ P G + N)(R + Gᵀ P G)⁻¹(Gᵀ P F + Nᵀ) + Q            (DARE)
+//!
+//! gives K = (R + Gᵀ P G)⁻¹ (Gᵀ P F + Nᵀ) for **u = −K x** (python-control's and MATLAB's
+//! convention, which [`Lqr::k`] holds). The paper writes ũ = K x̄, so its gain is −K
+//! ([`Lqr::k_paper`]).
+//!
+//! Two solvers, which the tests check against each other and against python-control:
+//!
+//! - [`RiccatiMethod::Recursion`], the plain fixed-point recursion above from P₀ = Q. Simple and
+//!   the reference, but linear: with closed-loop poles at |z| ≈ 0.999 (the integrators) it needs
+//!   ~10⁴ iterations. P is re-symmetrized every step: without that, in f64 the recursion drifts out
+//!   of symmetry and overflows.
+//! - [`RiccatiMethod::Doubling`] (default), the structure-preserving doubling algorithm (Chu, Fan,
+//!   Lin, Wang 2004): with Ā = F − G R⁻¹ Nᵀ, Q̄ = Q − N R⁻¹ Nᵀ (removing the cross term),
+//!   A₀ = Ā, G₀ = G R⁻¹ Gᵀ, H₀ = Q̄ and W = I + Gₖ Hₖ,
+//!   Aₖ₊₁ = Aₖ W⁻¹ Aₖ, Gₖ₊₁ = Gₖ + Aₖ W⁻¹ Gₖ Aₖᵀ, Hₖ₊₁ = Hₖ + Aₖᵀ Hₖ W⁻¹ Aₖ → P.
+//!   Each step squares the closed-loop map, so convergence is quadratic: ~15 iterations.
+//!
+//! Both stop when ‖Pₖ₊₁ − Pₖ‖_F ≤ tol ‖Pₖ₊₁‖_F and return
+//! [`DesignError::RiccatiDidNotConverge`] after `max_iterations` otherwise.
+
+use crate::error::DesignError;
+use nalgebra::{Const, DimMin, Matrix2, SMatrix};
+use sb_model::Real;
+
+/// Riccati solver choice (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RiccatiMethod {
+    /// Structure-preserving doubling: quadratic convergence. Default.
+    #[default]
+    Doubling,
+    /// Plain fixed-point recursion of the DARE: the reference.
+    Recursion,
+}
+
+/// Riccati iteration settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RiccatiSettings {
+    /// Solver.
+    pub method: RiccatiMethod,
+    /// Relative change of P at which to stop (default 1e-12).
+    pub tol: f64,
+    /// Iteration bound (default 200 000; doubling needs ~15, the recursion ~2·10⁴ here).
+    pub max_iterations: usize,
+}
+
+impl Default for RiccatiSettings {
+    fn default() -> Self {
+        Self { method: RiccatiMethod::Doubling, tol: 1e-12, max_iterations: 200_000 }
+    }
+}
+
+/// An LQR solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lqr<T: Real, const N: usize, const M: usize> {
+    /// K for u = −K x (python-control convention).
+    pub k: SMatrix<T, M, N>,
+    /// The stabilizing DARE solution P.
+    pub p: SMatrix<T, N, N>,
+    /// Iterations the solver ran.
+    pub iterations: usize,
+}
+
+impl<T: Real, const N: usize, const M: usize> Lqr<T, N, M> {
+    /// The paper's gain, for ũ = K x̄: the negative of [`Lqr::k`].
+    #[must_use]
+    pub fn k_paper(&self) -> SMatrix<T, M, N> {
+        -self.k
+    }
+}
+
+fn symmetrize<T: Real, const N: usize>(m: &SMatrix<T, N, N>) -> SMatrix<T, N, N> {
+    (m + m.transpose()) * T::lit(0.5)
+}
+
+fn relative_change<T: Real, const N: usize>(new: &SMatrix<T, N, N>, old: &SMatrix<T, N, N>) -> T {
+    let scale = new.norm();
+    if scale > T::zero() { (new - old).norm() / scale } else { (new - old).norm() }
+}
+
+/// K = (R + Gᵀ P G)⁻¹ (Gᵀ P F + Nᵀ) for a given P.
+fn gain<T: Real, const N: usize>(
+    f: &SMatrix<T, N, N>,
+    g: &SMatrix<T, N, 2>,
+    r: &Matrix2<T>,
+    n: &SMatrix<T, N, 2>,
+    p: &SMatrix<T, N, N>,
+) -> Option<SMatrix<T, 2, N>> {
+    spd_inverse2(&(r + g.transpose() * p * g)).map(|s_inv| s_inv * (g.transpose() * p * f + n.transpose()))
+}
+
+/// Inverse of a symmetric positive-definite 2×2 matrix, `None` if it is not positive definite.
+/// (Written out: the trait solver cannot pick nalgebra's 2×2 Cholesky inside functions that carry
+/// a `Const<N>: DimMin` bound.)
+fn spd_inverse2<T: Real>(m: &Matrix2<T>) -> Option<Matrix2<T>> {
+    let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
+    let det = a * d - b * c;
+    if !(a > T::zero() && det > T::zero()) {
+        return None;
+    }
+    Some(Matrix2::new(d, -b, -c, a) / det)
+}
+
+/// Relative DARE residual ‖Fᵀ P F − (Fᵀ P G + N) K − P + Q‖_F / ‖P‖_F of a candidate P.
+#[must_use]
+pub fn dare_residual<T: Real, const N: usize>(
+    f: &SMatrix<T, N, N>,
+    g: &SMatrix<T, N, 2>,
+    q: &SMatrix<T, N, N>,
+    r: &Matrix2<T>,
+    n: &SMatrix<T, N, 2>,
+    p: &SMatrix<T, N, N>,
+) -> T {
+    let Some(k) = gain(f, g, r, n, p) else { return T::max_value().unwrap_or(T::one()) };
+    let res = f.transpose() * p * f - (f.transpose() * p * g + n) * k - p + q;
+    res.norm() / p.norm()
+}
+
+/// Solves the discrete LQR problem with cross term N (two inputs).
+///
+/// # Errors
+/// [`DesignError::RiccatiDidNotConverge`] after `settings.max_iterations`;
+/// [`DesignError::Singular`] if R (or R + GᵀPG) is not positive definite or a value is not finite;
+/// [`DesignError::InvalidSetting`] for a non-positive tolerance.
+pub fn dlqr<T: Real, const N: usize>(
+    f: &SMatrix<T, N, N>,
+    g: &SMatrix<T, N, 2>,
+    q: &SMatrix<T, N, N>,
+    r: &Matrix2<T>,
+    n: &SMatrix<T, N, 2>,
+    settings: &RiccatiSettings,
+) -> Result<Lqr<T, N, 2>, DesignError> where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    if !(settings.tol.is_finite() && settings.tol > 0.0) {
+        return Err(DesignError::InvalidSetting { what: "Riccati tolerance must be positive and finite" });
+    }
+    let finite = f.iter().chain(g.iter()).chain(q.iter()).chain(r.iter()).chain(n.iter()).all(|v| v.finite());
+    if !finite {
+        return Err(DesignError::Singular);
+    }
+    let tol = T::lit(settings.tol);
+    let (p, iterations) = match settings.method {
+        RiccatiMethod::Recursion => recursion(f, g, q, r, n, tol, settings.max_iterations)?,
+        RiccatiMethod::Doubling => doubling(f, g, q, r, n, tol, settings.max_iterations)?,
+    };
+    let k = gain(f, g, r, n, &p).ok_or(DesignError::Singular)?;
+    if !k.iter().all(|v| v.finite()) {
+        return Err(DesignError::Singular);
+    }
+    Ok(Lqr { k, p, iterations })
+}
+
+fn recursion<T: Real, const N: usize>(
+    f: &SMatrix<T, N, N>,
+    g: &SMatrix<T, N, 2>,
+    q: &SMatrix<T, N, N>,
+    r: &Matrix2<T>,
+    n: &SMatrix<T, N, 2>,
+    tol: T,
+    max_iterations: usize,
+) -> Result<(SMatrix<T, N, N>, usize), DesignError> {
+    let mut p = *q;
+    let mut change = T::zero();
+    for it in 1..=max_iterations {
+        let fpg_n = f.transpose() * p * g + n;
+        let s_inv = spd_inverse2(&(r + g.transpose() * p * g)).ok_or(DesignError::Singular)?;
+        let next = symmetrize(&(f.transpose() * p * f - fpg_n * s_inv * fpg_n.transpose() + q));
+        if !next.iter().all(|v| v.finite()) {
+            return Err(DesignError::Singular);
+        }
+        change = relative_change(&next, &p);
+        p = next;
+        if change <= tol {
+            return Ok((p, it));
+        }
+    }
+    Err(DesignError::RiccatiDidNotConverge { iterations: max_iterations, last_change: change.to_f64() })
+}
+
+fn doubling<T: Real, const N: usize>(
+    f: &SMatrix<T, N, N>,
+    g: &SMatrix<T, N, 2>,
+    q: &SMatrix<T, N, N>,
+    r: &Matrix2<T>,
+    n: &SMatrix<T, N, 2>,
+    tol: T,
+    max_iterations: usize,
+) -> Result<(SMatrix<T, N, N>, usize), DesignError> where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let r_inv = spd_inverse2(r).ok_or(DesignError::Singular)?;
+    let r_inv_nt = r_inv * n.transpose(); // R⁻¹ Nᵀ
+    let mut a = f - g * r_inv_nt;
+    let mut gk = symmetrize(&(g * r_inv * g.transpose()));
+    let mut h = symmetrize(&(q - n * r_inv_nt));
+    let id = SMatrix::<T, N, N>::identity();
+    let mut change = T::zero();
+    for it in 1..=max_iterations {
+        let w = (id + gk * h).lu();
+        let x = w.solve(&a).ok_or(DesignError::Singular)?; // W⁻¹ A
+        let y = w.solve(&gk).ok_or(DesignError::Singular)?; // W⁻¹ G
+        let h_next = symmetrize(&(h + a.transpose() * h * x));
+        let g_next = symmetrize(&(gk + a * y * a.transpose()));
+        a *= x;
+        if !h_next.iter().all(|v| v.finite()) {
+            return Err(DesignError::Singular);
+        }
+        change = relative_change(&h_next, &h);
+        h = h_next;
+        gk = g_next;
+        if change <= tol {
+            return Ok((h, it));
+        }
+    }
+    Err(DesignError::RiccatiDidNotConverge { iterations: max_iterations, last_change: change.to_f64() })
+}
+
+/// Spectral radius of an 8×8 matrix (largest |eigenvalue|), via nalgebra's real Schur form.
+/// `None` if the Schur iteration fails.
+#[must_use]
+pub fn spectral_radius<T: Real>(m: &SMatrix<T, 8, 8>) -> Option<T> {
+    let schur = nalgebra::linalg::Schur::try_new(*m, T::default_epsilon(), 10_000)?;
+    let eig = schur.complex_eigenvalues();
+    Some(eig.iter().map(|z| (z.re * z.re + z.im * z.im).sqrt()).fold(T::zero(), T::max))
+}

@@ -1,0 +1,1 @@
+//! Hybrid simulator of the perching robot (arriving with issue 5).
