@@ -86,3 +86,21 @@ pub fn body_velocities<T: Real>(
     let v_c = v_s + Vector2::new(ct, -st) * (p.l_c() * thetad);
     (v_s, v_t, v_c)
 }
+
+/// Acceleration of the chassis centre of mass p_C [m/s²] (where the IMU sits in the simulator's
+/// sensor model), from q, q̇ and q̈:
+///
+/// p̈_S = d (R α̈ − ẅ + w α̇²) + n (2 ẇ α̇ − R α̇² + w α̈),  R = r + ρ,
+/// p̈_C = p̈_S + L_C [θ̈ (cos θ, −sin θ) − θ̇² (sin θ, cos θ)].
+#[must_use]
+pub fn chassis_acceleration<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>, qdd: &Coords<T>) -> Vector2<T> {
+    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
+    let (wdd, alphadd, thetadd) = (qdd[0], qdd[2], qdd[3]);
+    let (n, d) = tread_frame(alpha);
+    let big_r = p.r_rho();
+    let a_s = d * (big_r * alphadd - wdd + w * alphad * alphad)
+        + n * (T::lit(2.0) * wd * alphad - big_r * alphad * alphad + w * alphadd);
+    let (st, ct) = theta.sin_cos();
+    a_s + (Vector2::new(ct, -st) * thetadd - Vector2::new(st, ct) * (thetad * thetad)) * p.l_c()
+}

@@ -121,3 +121,16 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #[test]
+    fn chassis_acceleration_is_the_derivative_of_its_velocity((q, qd, _u) in state(), qdd in prop::array::uniform4(-5.0..5.0f64)) {
+        let p = Params::<f64>::switchblade();
+        let qdd = Vector4::from(qdd);
+        let a = sb_model::kinematics::chassis_acceleration(&p, &q, &qd, &qdd);
+        let dt = 1e-6;
+        let v = |s: f64| sb_model::kinematics::body_velocities(&p, &(q + qd * s + qdd * (0.5 * s * s)), &(qd + qdd * s)).2;
+        let numeric = (v(dt) - v(-dt)) / (2.0 * dt);
+        prop_assert!((numeric - a).amax() < 1e-6 * (1.0 + a.amax()), "{numeric} vs {a}");
+    }
+}

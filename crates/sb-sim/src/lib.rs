@@ -1,1 +1,28 @@
-//! Hybrid simulator of the perching robot (arriving with issue 5).
+//! # sb-sim — hybrid simulator of the Switchblade perching robot (issue 5)
+//!
+//! §III-G of *Stair Climbing via Successive Perching*: the full nonlinear dynamics (eq 12) are
+//! integrated with a variable-step Runge–Kutta method (Dormand & Prince 1980, the paper's
+//! reference [24]), the controller runs in discrete time with a zero-order hold on u, and the
+//! stiction constraint S_β switches at zero crossings of logical functions of the state.
+//!
+//! Module map:
+//! - [`integrator`]: adaptive Dormand–Prince 5(4) with dense output and event location; one
+//!   call integrates one mode segment and stops at the first mode-switching event.
+//! - [`plant`]: the hybrid plant: contact modes, breakaway and sticking (inelastic impacts),
+//!   energy bookkeeping.
+//! - [`sensors`]: encoder-edge and IMU models feeding sb-estim's estimators and fusion.
+//! - [`closed_loop`]: sensors → estimator → controller → ZOH → plant, every 10 ms.
+//! - [`trace`]: what a run records, the end reason, Table II statistics.
+//! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
+//! - [`log`]: MCAP logs (JSON messages with JSON schemas) and reading them back.
+//! - [`plot`]: SVG charts of a run for the CLI.
+#![warn(missing_docs)]
+
+pub mod closed_loop;
+pub mod integrator;
+pub mod log;
+pub mod plant;
+pub mod plot;
+pub mod scenario;
+pub mod sensors;
+pub mod trace;

@@ -1,0 +1,188 @@
+//! `switchblade` — run a scenario of the perching robot and write its MCAP log and plots.
+//!
+//! ```text
+//! switchblade balance|traverse|climb|descend [options]
+//! ```
+//! Run `switchblade --help` for the options. Exit code 0: the run completed; 1: the robot fell
+//! or the reference became infeasible; 2: invalid settings.
+
+use std::io::{IsTerminal as _, Write as _};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use sb_estim::EstimatorKind;
+use sb_sim::scenario::{Kind, Scenario, simulate_with_progress};
+
+const HELP: &str = "\
+usage: switchblade <balance|traverse|climb|descend> [options]
+
+Runs a closed-loop simulation of the Switchblade perching robot (Morozovsky & Bewley) and prints
+a summary table. Exit code 0 when the run completes, 1 when the robot falls, 2 for bad settings.
+
+output:
+  --out FILE.mcap          write the MCAP log (state, sensors, estimate, command, mode, events)
+  --plots DIR              write state.svg and command.svg into DIR
+  --quiet                  no progress bar
+scenario:
+  --duration S             simulated time [s]
+  --move-time S            time to traverse the path [s] (traverse, climb, descend)
+  --alpha-deg DEG          tread angle alpha* [deg]
+  --w-start M, --w-end M   path along the tread [m] (traverse; climb uses --w-start and --rise)
+  --rise M                 step rise [m] (climb, descend); default: the whole tread
+  --pitch RAD              initial chassis pitch from the equilibrium [rad]
+  --start-sliding          start in mode NS instead of TC
+robot (Table I defaults):
+  --param NAME=VALUE       any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...)
+  --rho M                  step-edge radius [m] (same as --param rho=M)
+  --static-normal-force    tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
+controller:
+  --a-s X --b-s X --a-t X --b-t X   friction compensator (eq 20)
+  --no-compensator         a_S = a_T = 0
+  --phi-gain-scale X       factor on the phi gain (paper hardware: 0.6)
+  --constant-gain-norm     scale R_C along the schedule to keep |K|_F constant
+sensors:
+  --ideal-sensors          the controller sees the true state
+  --estimator NAME         like-edge (default), any-edge, counts-per-step, mt, pll
+  --encoder-errors         10% duty-cycle and 10 deg phase error on the encoders
+  --seed N                 IMU noise seed
+integrator:
+  --rtol X --atol X        Dormand-Prince tolerances
+";
+
+fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<PathBuf>, bool), String> {
+    let mut it = args.iter();
+    let kind = match it.next().map(String::as_str) {
+        None => return Err("missing scenario: balance, traverse, climb or descend".into()),
+        Some(k) => Kind::parse(k)?,
+    };
+    let mut s = Scenario::preset(kind);
+    let (mut out, mut plots, mut quiet) = (None, None, false);
+    let num = |flag: &str, v: Option<&String>| -> Result<f64, String> {
+        let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
+        v.parse::<f64>().map_err(|_| format!("{flag}: '{v}' is not a number"))
+    };
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
+            "--plots" => plots = Some(PathBuf::from(it.next().ok_or("--plots needs a directory")?)),
+            "--quiet" => quiet = true,
+            "--duration" => s.duration = num(a, it.next())?,
+            "--move-time" => s.move_time = num(a, it.next())?,
+            "--alpha-deg" => s.alpha = num(a, it.next())?.to_radians(),
+            "--w-start" => s.w_start = num(a, it.next())?,
+            "--w-end" => s.w_end = num(a, it.next())?,
+            "--rise" => s.rise = Some(num(a, it.next())?),
+            "--pitch" => s.pitch0 = num(a, it.next())?,
+            "--start-sliding" => s.start_stuck = false,
+            "--rho" => s.params.rho = num(a, it.next())?,
+            "--static-normal-force" => s.params.normal_force = sb_model::NormalForce::Static,
+            "--param" => {
+                let kv = it.next().ok_or("--param needs NAME=VALUE")?;
+                let (k, v) = kv.split_once('=').ok_or_else(|| format!("--param '{kv}': expected NAME=VALUE"))?;
+                let v: f64 = v.parse().map_err(|_| format!("--param {k}: '{v}' is not a number"))?;
+                s.params.set(k, v).map_err(|_| {
+                    format!("--param: unknown parameter '{k}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", "))
+                })?;
+            }
+            "--a-s" => s.compensator.0 = num(a, it.next())?,
+            "--b-s" => s.compensator.1 = num(a, it.next())?,
+            "--a-t" => s.compensator.2 = num(a, it.next())?,
+            "--b-t" => s.compensator.3 = num(a, it.next())?,
+            "--no-compensator" => {
+                s.compensator.0 = 0.0;
+                s.compensator.2 = 0.0;
+            }
+            "--phi-gain-scale" => s.phi_gain_scale = num(a, it.next())?,
+            "--constant-gain-norm" => s.constant_gain_norm = true,
+            "--ideal-sensors" => s.ideal_sensors = true,
+            "--estimator" => {
+                s.estimator = match it.next().map(String::as_str) {
+                    Some("like-edge") => EstimatorKind::LikeEdge,
+                    Some("any-edge") => EstimatorKind::AnyEdge,
+                    Some("counts-per-step") => EstimatorKind::CountsPerStep,
+                    Some("mt") => EstimatorKind::MtMethod,
+                    Some("pll") => EstimatorKind::Pll,
+                    other => return Err(format!("--estimator: unknown '{}'", other.unwrap_or(""))),
+                }
+            }
+            "--encoder-errors" => s.encoder_errors = true,
+            "--seed" => {
+                let v = it.next().ok_or("--seed needs a value")?;
+                s.seed = v.parse().map_err(|_| format!("--seed: '{v}' is not a non-negative integer"))?;
+            }
+            "--rtol" => s.rtol = num(a, it.next())?,
+            "--atol" => s.atol = num(a, it.next())?,
+            other => return Err(format!("unknown option '{other}' (see --help)")),
+        }
+    }
+    if kind != Kind::Balance && s.duration < s.move_time {
+        s.duration = s.move_time;
+    }
+    Ok((s, out, plots, quiet))
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.is_empty() || args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{HELP}");
+        return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+    }
+    let (scenario, out, plots, quiet) = match parse_args(&args) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("switchblade: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let quiet = quiet || !std::io::stderr().is_terminal();
+    let mut last = -1i64;
+    let mut progress = |f: f64| {
+        if quiet {
+            return;
+        }
+        let pct = (f * 100.0).floor() as i64;
+        if pct / 2 != last / 2 {
+            last = pct;
+            let bar = "#".repeat((pct / 4) as usize);
+            eprint!("\r[{bar:<25}] {pct:3}%");
+            let _ = std::io::stderr().flush();
+        }
+    };
+    let outcome = match simulate_with_progress(&scenario, &mut progress) {
+        Ok(o) => o,
+        Err(e) => {
+            if !quiet {
+                eprintln!();
+            }
+            eprintln!("switchblade: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if !quiet {
+        eprintln!();
+    }
+    print!("{}", outcome.summary());
+    if let Some(path) = out {
+        match sb_sim::log::write_run(&path, &outcome.run, &outcome.run.end.to_string(), &outcome.metadata()) {
+            Ok(n) => println!("log                 {} ({n} messages)", path.display()),
+            Err(e) => {
+                eprintln!("switchblade: cannot write {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if let Some(dir) = plots {
+        match sb_sim::plot::write_plots(&dir, scenario.kind.name(), &outcome.run.trace) {
+            Ok(paths) => {
+                for p in paths {
+                    println!("plot                {}", p.display());
+                }
+            }
+            Err(e) => {
+                eprintln!("switchblade: cannot write plots to {}: {e}", dir.display());
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if outcome.run.end.completed() { ExitCode::SUCCESS } else { ExitCode::from(1) }
+}

@@ -1,0 +1,320 @@
+//! The closed loop (§III-G, Fig. 5): every h = 10 ms the sensors are read, the estimate goes to
+//! the controller, and its command is held (zero-order hold) on the hybrid plant until the next
+//! control instant. The same estimator and controller code runs here as in the firmware.
+
+use nalgebra::Vector2;
+use sb_control::{Command, Controller, Reference};
+use sb_model::kinematics::chassis_acceleration;
+use sb_model::reduced::full_state;
+use sb_model::{Coords, Input, Mode, State};
+
+use crate::integrator::{Crossing, Integrator, IntegrationError, Outcome, Stats, Tolerances};
+use crate::plant::{Contacts, Plant, Segment, Y, join, split};
+use crate::sensors::{SensorChain, SensorError, SensorSettings};
+use crate::trace::{EndReason, EventKind, EventRecord, Trace};
+
+/// How the controller sees the plant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Sensing {
+    /// x̂ = x exactly.
+    Ideal,
+    /// Encoder edges and IMU samples through sb-estim (see [`crate::sensors`]).
+    Models(SensorSettings),
+}
+
+/// When a run is stopped as a fall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FallLimits {
+    /// Largest |θ − θ*| before the robot counts as tipped past recovery [rad] (default 1.0).
+    pub max_theta_error: f64,
+    /// Largest |α − α*| before the robot counts as tipped past recovery [rad] (default 0.8).
+    pub max_alpha_error: f64,
+    /// How far beyond the tread run [0, tread length] the contact point may go before it has left
+    /// the tread [m] (default 0.02, the sprocket's wrap).
+    pub tread_margin: f64,
+}
+
+impl Default for FallLimits {
+    fn default() -> Self {
+        Self { max_theta_error: 1.0, max_alpha_error: 0.8, tread_margin: 0.02 }
+    }
+}
+
+/// Settings of one closed-loop run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopSettings {
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Control period [s] (default 0.01).
+    pub h: f64,
+    /// Integrator tolerances (default rtol 1e-9, atol 1e-12).
+    pub tolerances: Tolerances,
+    /// Ideal or modelled sensors.
+    pub sensing: Sensing,
+    /// Fall detection.
+    pub limits: FallLimits,
+    /// Most mode changes in one control period before the run is stopped as chattering.
+    pub max_events_per_step: usize,
+}
+
+impl Default for LoopSettings {
+    fn default() -> Self {
+        Self {
+            duration: 10.0,
+            h: sb_control::design::SAMPLE_TIME,
+            tolerances: Tolerances::default(),
+            sensing: Sensing::Ideal,
+            limits: FallLimits::default(),
+            max_events_per_step: 200,
+        }
+    }
+}
+
+/// Why a run could not start.
+#[derive(Debug)]
+pub enum LoopError {
+    /// Invalid sensor settings.
+    Sensor(SensorError),
+    /// Invalid integrator tolerances.
+    Tolerance(crate::integrator::ToleranceError),
+    /// A setting is out of range.
+    Setting(&'static str),
+}
+
+impl core::fmt::Display for LoopError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Sensor(e) => write!(f, "{e}"),
+            Self::Tolerance(e) => write!(f, "invalid integrator tolerances: {e}"),
+            Self::Setting(s) => write!(f, "invalid setting: {s}"),
+        }
+    }
+}
+
+impl std::error::Error for LoopError {}
+
+/// A finished run: the trace, why it ended, the integrator's counters.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Everything recorded.
+    pub trace: Trace,
+    /// Why the run ended.
+    pub end: EndReason,
+    /// Integrator counters.
+    pub stats: Stats,
+    /// Edges rejected by the estimators (0 expected).
+    pub edge_errors: u64,
+}
+
+/// Runs the closed loop from rest-or-motion state (q0, q̇0) in contact state `contacts`, with
+/// the controller and a reference function of time (an `Err` from it ends the run as
+/// infeasible).
+///
+/// # Errors
+/// [`LoopError`] for invalid settings; failures during the run end it with an [`EndReason`].
+pub fn run<const N: usize>(
+    plant: &Plant,
+    q0: &Coords<f64>,
+    qd0: &Coords<f64>,
+    contacts: Contacts,
+    controller: &mut Controller<f64, N>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+) -> Result<Run, LoopError> {
+    run_with_progress(plant, q0, qd0, contacts, controller, reference, settings, &mut |_| {})
+}
+
+/// [`run`] with a progress callback, called with the fraction done (0..=1) every control step.
+///
+/// # Errors
+/// As [`run`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_with_progress<const N: usize>(
+    plant: &Plant,
+    q0: &Coords<f64>,
+    qd0: &Coords<f64>,
+    contacts: Contacts,
+    controller: &mut Controller<f64, N>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Run, LoopError> {
+    if !(settings.duration.is_finite() && settings.duration >= 0.0) {
+        return Err(LoopError::Setting("duration must be finite and non-negative"));
+    }
+    if !(settings.h.is_finite() && settings.h > 0.0) {
+        return Err(LoopError::Setting("control period h must be positive"));
+    }
+    let mut integrator = Integrator::new(settings.tolerances).map_err(LoopError::Tolerance)?;
+    let mut sensors = match settings.sensing {
+        Sensing::Ideal => None,
+        Sensing::Models(s) => {
+            if !(s.edge_sample_dt.is_finite() && s.edge_sample_dt > 0.0) {
+                return Err(LoopError::Setting("edge_sample_dt must be positive"));
+            }
+            Some(SensorChain::new(s, 0.0, q0).map_err(LoopError::Sensor)?)
+        }
+    };
+    let steps = (settings.duration / settings.h).round() as usize;
+    let mut trace = Trace::with_capacity(steps + 1);
+    let mut y = join(q0, qd0);
+    let mut c = contacts;
+    let e0 = plant.energy(q0, qd0);
+    trace.energy0 = e0;
+    let mut u_prev = Input::zeros();
+    let mut end = EndReason::Completed;
+    'control: for k in 0..=steps {
+        let t = k as f64 * settings.h;
+        progress(k as f64 / steps.max(1) as f64);
+        let (q, qd) = split(&y);
+        // Sense.
+        let x_true = reduced(&q, &qd);
+        let (x_hat, readings) = match sensors.as_mut() {
+            None => (x_true, None),
+            Some(chain) => {
+                let qdd = plant.evaluate(&c, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
+                let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
+                let (x, _fused, r) = chain.measure(t, &q, &qd, (a.x, a.y));
+                (x, Some(r))
+            }
+        };
+        // Decide.
+        let r = match reference(t) {
+            Ok(r) => r,
+            Err(msg) => {
+                end = EndReason::Infeasible { t, message: msg };
+                break 'control;
+            }
+        };
+        let cmd: Command<f64> = controller.step(&x_hat, &r);
+        trace.push(t, &y, &c, &x_hat, &r, &cmd, plant.energy(&q, &qd), readings.as_ref());
+        if let Some(reason) = fallen(plant, &q, &r, &settings.limits, t) {
+            end = reason;
+            break 'control;
+        }
+        if k == steps {
+            break;
+        }
+        // Act: hold u over [t, t + h] on the hybrid plant.
+        let u = cmd.u;
+        u_prev = u;
+        let t_next = (k + 1) as f64 * settings.h;
+        let changes = plant.settle(&mut c, &mut y, &u);
+        if changes > 0 {
+            trace.events.push(EventRecord { t, kind: EventKind::Breakaway, mode: c.mode });
+        }
+        let sub = match &sensors {
+            Some(chain) => ((settings.h / chain.settings().edge_sample_dt).ceil() as usize).max(1),
+            None => 1,
+        };
+        let mut events_this_step = 0;
+        let mut t_now = t;
+        for j in 1..=sub {
+            let t_stop = if j == sub { t_next } else { t + settings.h * j as f64 / sub as f64 };
+            loop {
+                let mut sys = Segment { plant, contacts: c, u };
+                let mut ev = sys;
+                let mode_before = c.mode;
+                match integrator.integrate_until(&mut sys, t_now, &y, t_stop, &mut ev) {
+                    Ok(Outcome::Reached { t: te, y: ye }) => {
+                        trace.add_mode_time(mode_before, te - t_now);
+                        t_now = te;
+                        y = ye;
+                        break;
+                    }
+                    Ok(Outcome::Event(hit)) if hit.direction == Crossing::Rising => {
+                        // Only falling crossings switch: a stuck contact's margin falling to 0,
+                        // a sliding contact's s·rate falling to 0. A rising one is roundoff at
+                        // the start of a segment (e.g. a rate of −1e-17 just after breakaway).
+                        trace.add_mode_time(mode_before, hit.t - t_now);
+                        t_now = hit.t;
+                        y = hit.y;
+                    }
+                    Ok(Outcome::Event(hit)) => {
+                        trace.add_mode_time(mode_before, hit.t - t_now);
+                        t_now = hit.t;
+                        let (nc, ny) = plant.transition(&c, hit.index, &hit.y, &u);
+                        let kind = if mode_before.tread_stiction() && !nc.mode.tread_stiction()
+                            || mode_before.chassis_stiction() && !nc.mode.chassis_stiction()
+                        {
+                            EventKind::Breakaway
+                        } else if nc.mode != mode_before {
+                            EventKind::Stick
+                        } else {
+                            EventKind::Reversal
+                        };
+                        c = nc;
+                        y = ny;
+                        plant.settle(&mut c, &mut y, &u);
+                        trace.events.push(EventRecord { t: t_now, kind, mode: c.mode });
+                        integrator.forget_step();
+                        events_this_step += 1;
+                        if events_this_step > settings.max_events_per_step {
+                            end = EndReason::Chattering { t: t_now };
+                            break 'control;
+                        }
+                    }
+                    Err(e) => {
+                        end = EndReason::IntegrationFailed { t: t_now, error: e };
+                        break 'control;
+                    }
+                }
+            }
+            if let Some(chain) = sensors.as_mut() {
+                chain.sample(t_now, &split(&y).0);
+            }
+        }
+        trace.impact_loss = c.impact_loss;
+        if let Some(last) = trace.events.last() {
+            if last.mode != c.mode {
+                trace.events.push(EventRecord { t: t_now, kind: EventKind::Stick, mode: c.mode });
+            }
+        }
+    }
+    trace.work = [y[8], y[9], y[10]];
+    trace.impact_loss = c.impact_loss;
+    let (q, qd) = split(&y);
+    trace.energy_end = plant.energy(&q, &qd);
+    Ok(Run { trace, end, stats: integrator.stats(), edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
+}
+
+/// The reduced state x = (φ, α, θ, φ̇, α̇, θ̇) of (q, q̇).
+#[must_use]
+pub fn reduced(q: &Coords<f64>, qd: &Coords<f64>) -> State<f64> {
+    State::new(q[1], q[2], q[3], qd[1], qd[2], qd[3])
+}
+
+/// (q, q̇) of a reduced state, with w, ẇ from the no-slip constraint (eq 7).
+#[must_use]
+pub fn from_reduced(plant: &Plant, x: &State<f64>) -> (Coords<f64>, Coords<f64>) {
+    full_state(&plant.params, x)
+}
+
+fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
+    let w = q[0];
+    let len = plant.params.tread_length();
+    if w < -limits.tread_margin || w > len + limits.tread_margin {
+        return Some(EndReason::LeftTread { t, w });
+    }
+    let theta_err = q[3] - r.x[2];
+    let alpha_err = q[2] - r.x[1];
+    if theta_err.abs() > limits.max_theta_error || alpha_err.abs() > limits.max_alpha_error {
+        return Some(EndReason::Tipped { t, theta_error: theta_err, alpha_error: alpha_err });
+    }
+    None
+}
+
+/// Helper for callers: a constant reference.
+#[must_use]
+pub fn constant_reference(r: Reference<f64>) -> impl FnMut(f64) -> Result<Reference<f64>, String> {
+    move |_t| Ok(r)
+}
+
+#[allow(dead_code)]
+fn _assert_send(r: Run) -> impl Send {
+    let _ = Vector2::new(0.0, 0.0);
+    let _: Mode = Mode::NoSlip;
+    let _: Option<IntegrationError> = None;
+    let _: Y = Y::zeros();
+    r
+}

@@ -1,0 +1,279 @@
+//! The hybrid nonlinear plant (eq 12 with stiction modes, §III-G).
+//!
+//! State y = (q, q̇, W_in, W_fric, W_emf) ∈ R¹¹: the generalized coordinates and rates of
+//! sb-model, plus three work integrals that the energy balance needs (motor input work, friction
+//! loss, back-EMF loss [J]).
+//!
+//! **Contacts.** Two Coulomb contacts, each stuck or sliding: the treads on the tread assemblies
+//! (relative rate φ̇ − α̇, bound μ N r of [`tread_friction_bound`]) and the chassis on the tread
+//! assemblies (α̇ − θ̇, bound c). The mode ([`Mode`]) is their combination; no-slip always holds.
+//! - A stuck contact carries the constraint force λ of eq (8); it **breaks away** when |λ|
+//!   reaches the static bound (μ_s, c_s). It then slides in the direction the constraint was
+//!   holding back: s = −sgn λ.
+//! - A sliding contact feels kinetic friction −bound·s along its constraint direction (eq 3 with
+//!   sgn replaced by the slip direction s, so the force is defined at the instant of release);
+//!   it **sticks** when the relative rate crosses zero. Sticking is an inelastic collision: q̇ is
+//!   projected onto the new mode by conserving Sᵀ M q̇ (sb-model's `impact`), and the kinetic
+//!   energy lost is booked in [`Contacts::impact_loss`]. If the stuck contact could not hold
+//!   (|λ| > static bound), it keeps sliding the other way instead.
+//! - Both transitions are zero crossings of [`Segment`]'s event functions, located by the
+//!   integrator's root finder (not by sampling).
+
+use nalgebra::{SVector, Vector2, Vector4};
+use sb_model::constraints::{Mode, impact, projected_dynamics_from};
+use sb_model::friction::tread_friction_bound;
+use sb_model::input::{input_matrix, motor_torque};
+use sb_model::{Coords, Input, Params, bias_vector, kinetic_energy, mass_matrix, potential_energy};
+
+use crate::integrator::{EventFunctions, Ode};
+
+/// Dimension of the integrated state.
+pub const DIM: usize = 11;
+/// The integrated state (q, q̇, W_in, W_fric, W_emf).
+pub type Y = SVector<f64, DIM>;
+
+/// Split y into (q, q̇).
+#[must_use]
+#[inline]
+pub fn split(y: &Y) -> (Coords<f64>, Coords<f64>) {
+    (y.fixed_rows::<4>(0).into_owned(), y.fixed_rows::<4>(4).into_owned())
+}
+
+/// y from (q, q̇) with zero work integrals.
+#[must_use]
+pub fn join(q: &Coords<f64>, qd: &Coords<f64>) -> Y {
+    let mut y = Y::zeros();
+    y.fixed_rows_mut::<4>(0).copy_from(q);
+    y.fixed_rows_mut::<4>(4).copy_from(qd);
+    y
+}
+
+/// The state of the two Coulomb contacts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contacts {
+    /// Current mode.
+    pub mode: Mode,
+    /// Slip direction of the treads (±1) while they slide.
+    pub tread_slip: f64,
+    /// Slip direction of the chassis joint (±1) while it slides.
+    pub chassis_slip: f64,
+    /// Kinetic energy lost in sticking impacts so far [J].
+    pub impact_loss: f64,
+}
+
+impl Contacts {
+    /// Both contacts stuck (the paper's start, §III-G).
+    #[must_use]
+    pub fn stuck() -> Self {
+        Self { mode: Mode::TreadChassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 }
+    }
+}
+
+/// One evaluation of the hybrid dynamics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// q̈.
+    pub qdd: Coords<f64>,
+    /// λ₂, the tread stiction torque (0 when sliding) [N·m].
+    pub tread_force: f64,
+    /// λ₃, the chassis stiction torque (0 when sliding) [N·m].
+    pub chassis_force: f64,
+    /// Power of the motors' Σu [W].
+    pub input_power: f64,
+    /// Friction dissipation (≥ 0) [W].
+    pub friction_loss: f64,
+    /// Back-EMF dissipation (≥ 0) [W].
+    pub emf_loss: f64,
+}
+
+/// The plant: parameters and the hybrid dynamics in any contact state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plant {
+    /// Robot parameters.
+    pub params: Params<f64>,
+}
+
+impl Plant {
+    /// A plant with these parameters.
+    #[must_use]
+    pub fn new(params: Params<f64>) -> Self {
+        Self { params }
+    }
+
+    /// Kinetic friction bound of the treads at tread angle α [N·m].
+    #[must_use]
+    pub fn tread_kinetic_bound(&self, alpha: f64) -> f64 {
+        tread_friction_bound(&self.params, alpha, self.params.mu_k())
+    }
+
+    /// Static (breakaway) bound of the treads [N·m].
+    #[must_use]
+    pub fn tread_static_bound(&self, alpha: f64) -> f64 {
+        tread_friction_bound(&self.params, alpha, self.params.mu_s())
+    }
+
+    /// q̈, constraint forces and powers in contact state `c` with held command `u` (already
+    /// saturated). `None` only for a non-finite state.
+    #[must_use]
+    pub fn evaluate(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> Option<Evaluation> {
+        let p = &self.params;
+        let b = input_matrix::<f64>();
+        let drive = b * Vector2::new(p.sigma_s() * u[0], p.sigma_t() * u[1]);
+        let emf = b * motor_torque(p, &Input::zeros(), qd); // −B Z(q̇)
+        let mut friction = Vector4::zeros();
+        if !c.mode.tread_stiction() {
+            let f = self.tread_kinetic_bound(q[2]) * c.tread_slip;
+            friction += Vector4::new(0.0, -f, f, 0.0);
+        }
+        if !c.mode.chassis_stiction() {
+            let f = p.c_t() * c.chassis_slip;
+            friction += Vector4::new(0.0, 0.0, -f, f);
+        }
+        let force = drive + emf + friction - bias_vector(p, q, qd);
+        let m = mass_matrix(p, q);
+        let d = projected_dynamics_from(p, c.mode, &m, &force, false)?;
+        Some(Evaluation {
+            qdd: d.qdd,
+            tread_force: d.tread_force,
+            chassis_force: d.chassis_force,
+            input_power: drive.dot(qd),
+            friction_loss: -friction.dot(qd),
+            emf_loss: -emf.dot(qd),
+        })
+    }
+
+    /// Mechanical energy T + V [J].
+    #[must_use]
+    pub fn energy(&self, q: &Coords<f64>, qd: &Coords<f64>) -> f64 {
+        kinetic_energy(&self.params, q, qd) + potential_energy(&self.params, q)
+    }
+
+    /// Event functions of the contacts: [tread, chassis]. Stuck: static bound − |λ| (breakaway at
+    /// 0). Sliding: s · relative rate (sticking at 0).
+    #[must_use]
+    pub fn contact_events(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> [f64; 2] {
+        let stuck_forces = if c.mode == Mode::NoSlip {
+            None
+        } else {
+            self.evaluate(c, q, qd, u).map(|e| (e.tread_force, e.chassis_force))
+        };
+        let (lt, lc) = stuck_forces.unwrap_or((0.0, 0.0));
+        let tread = if c.mode.tread_stiction() {
+            self.tread_static_bound(q[2]) - lt.abs()
+        } else {
+            c.tread_slip * (qd[1] - qd[2])
+        };
+        let chassis = if c.mode.chassis_stiction() {
+            self.params.c_s() - lc.abs()
+        } else {
+            c.chassis_slip * (qd[2] - qd[3])
+        };
+        [tread, chassis]
+    }
+
+    /// Handles the crossing of contact event `index` (0 tread, 1 chassis) at state y: breakaway
+    /// or sticking (with the inelastic impact). Returns the new contacts and y.
+    #[must_use]
+    pub fn transition(&self, c: &Contacts, index: usize, y: &Y, u: &Input<f64>) -> (Contacts, Y) {
+        let (q, qd) = split(y);
+        let tread = index == 0;
+        let stuck_now = if tread { c.mode.tread_stiction() } else { c.mode.chassis_stiction() };
+        let mut next = *c;
+        let mut y_next = *y;
+        if stuck_now {
+            // Breakaway: slide the way the constraint force was holding back.
+            let lambda = self.evaluate(c, &q, &qd, u).map_or(0.0, |e| if tread { e.tread_force } else { e.chassis_force });
+            let slip = if lambda > 0.0 { -1.0 } else { 1.0 };
+            if tread {
+                next.tread_slip = slip;
+                next.mode = Mode::from_stiction(false, c.mode.chassis_stiction());
+            } else {
+                next.chassis_slip = slip;
+                next.mode = Mode::from_stiction(c.mode.tread_stiction(), false);
+            }
+        } else {
+            // Relative rate crossed zero: stick (inelastic), unless the stuck contact cannot hold.
+            let mode = if tread {
+                Mode::from_stiction(true, c.mode.chassis_stiction())
+            } else {
+                Mode::from_stiction(c.mode.tread_stiction(), true)
+            };
+            let Some(qd_after) = impact(&self.params, mode, &q, &qd) else { return (next, y_next) };
+            let candidate = Contacts { mode, ..*c };
+            let holds = self.evaluate(&candidate, &q, &qd_after, u).is_some_and(|e| {
+                if tread {
+                    e.tread_force.abs() <= self.tread_static_bound(q[2])
+                } else {
+                    e.chassis_force.abs() <= self.params.c_s()
+                }
+            });
+            if holds {
+                next.mode = mode;
+                next.impact_loss +=
+                    (kinetic_energy(&self.params, &q, &qd) - kinetic_energy(&self.params, &q, &qd_after)).max(0.0);
+                y_next.fixed_rows_mut::<4>(4).copy_from(&qd_after);
+                if tread {
+                    next.tread_slip = 0.0;
+                } else {
+                    next.chassis_slip = 0.0;
+                }
+            } else if tread {
+                next.tread_slip = -c.tread_slip;
+            } else {
+                next.chassis_slip = -c.chassis_slip;
+            }
+        }
+        (next, y_next)
+    }
+
+    /// Makes the contacts consistent with the state and the (new) command, before integrating:
+    /// a stuck contact whose force already exceeds its bound breaks away now. Loops until stable
+    /// (at most four changes). Returns the number of changes.
+    pub fn settle(&self, c: &mut Contacts, y: &mut Y, u: &Input<f64>) -> usize {
+        let mut changes = 0;
+        while changes < 4 {
+            let (q, qd) = split(y);
+            let g = self.contact_events(c, &q, &qd, u);
+            let stuck = [c.mode.tread_stiction(), c.mode.chassis_stiction()];
+            let Some(i) = (0..2).find(|&i| stuck[i] && g[i] < 0.0) else { break };
+            let (nc, ny) = self.transition(c, i, y, u);
+            *c = nc;
+            *y = ny;
+            changes += 1;
+        }
+        changes
+    }
+}
+
+/// The right-hand side and event functions for one segment: fixed contacts and command.
+#[derive(Clone, Copy, Debug)]
+pub struct Segment<'a> {
+    /// The plant.
+    pub plant: &'a Plant,
+    /// Contacts, fixed during the segment.
+    pub contacts: Contacts,
+    /// Held command (ZOH), saturated.
+    pub u: Input<f64>,
+}
+
+impl Ode<DIM> for Segment<'_> {
+    fn rhs(&mut self, _t: f64, y: &Y) -> Y {
+        let (q, qd) = split(y);
+        let mut out = Y::repeat(f64::NAN);
+        if let Some(e) = self.plant.evaluate(&self.contacts, &q, &qd, &self.u) {
+            out.fixed_rows_mut::<4>(0).copy_from(&qd);
+            out.fixed_rows_mut::<4>(4).copy_from(&e.qdd);
+            out[8] = e.input_power;
+            out[9] = e.friction_loss;
+            out[10] = e.emf_loss;
+        }
+        out
+    }
+}
+
+impl EventFunctions<DIM, 2> for Segment<'_> {
+    fn values(&mut self, _t: f64, y: &Y) -> [f64; 2] {
+        let (q, qd) = split(y);
+        self.plant.contact_events(&self.contacts, &q, &qd, &self.u)
+    }
+}

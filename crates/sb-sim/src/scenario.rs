@@ -1,0 +1,381 @@
+//! Named scenarios (§IV-D, Figs 7–8, §III-F), each a preset whose every setting can be
+//! overridden.
+//!
+//! - `balance`: the horizontal equilibrium α* = θ* = π/2 on a beam (ρ = 0.011 m), 10 s, with the
+//!   friction compensator on (a_S = 0.06) or off (a_S = 0); b_S = b_T = 0.04, a_T = 0. Start: at
+//!   rest, both stictions holding, chassis pitched +0.05 rad from the equilibrium pose.
+//! - `traverse`: α* = 100°, the contact point moved 10 cm along the tread (w* from 0.02 to
+//!   0.12 m: the reachable range at 100° is w* ≤ 0.134 m) in 10 s, then 2 s of holding (Fig 8).
+//! - `climb`: α* = 150°, w* from 0 to rise / |cos α*| (the tread run that must pass the edge to
+//!   gain `rise` in height; default rise = tread length · |cos α*|, the whole tread), in 20 s,
+//!   with the five-point gain schedule; `descend` is the same path reversed.
+//!
+//! Traverse and climb compensate the chassis friction too (a_T = 0.05 ≤ c_T/σ_T = 0.072),
+//! since α* ≠ θ* there; the paper gives no value.
+
+use sb_control::schedule::PAPER_POINTS;
+use sb_control::{
+    Climb, Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, NormRule, Reference,
+    design, schedule,
+};
+use sb_estim::EstimatorKind;
+use sb_estim::sensor_model::EncoderImperfections;
+use sb_model::equilibrium::equilibrium_at_w;
+use sb_model::{Coords, Params, ParamsBuilder, horizontal_equilibrium};
+
+use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
+use crate::plant::{Contacts, Plant};
+use crate::sensors::SensorSettings;
+
+/// Which preset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Balance at the horizontal equilibrium (Fig 7, Table II).
+    Balance,
+    /// 10 cm traverse at α* = 100° (Fig 8).
+    Traverse,
+    /// Drive up a step edge on the equilibrium manifold (§III-F).
+    Climb,
+    /// The climb reversed.
+    Descend,
+}
+
+impl Kind {
+    /// Parses `balance`, `traverse`, `climb`, `descend`.
+    ///
+    /// # Errors
+    /// A message listing the valid names.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "balance" => Ok(Self::Balance),
+            "traverse" => Ok(Self::Traverse),
+            "climb" => Ok(Self::Climb),
+            "descend" => Ok(Self::Descend),
+            _ => Err(format!("unknown scenario '{s}': expected balance, traverse, climb or descend")),
+        }
+    }
+
+    /// The name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Balance => "balance",
+            Self::Traverse => "traverse",
+            Self::Climb => "climb",
+            Self::Descend => "descend",
+        }
+    }
+}
+
+/// Every setting of a scenario. Build with [`Scenario::preset`], then override fields.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scenario {
+    /// Which preset this started from.
+    pub kind: Kind,
+    /// Robot parameters (validated when the run starts).
+    pub params: ParamsBuilder,
+    /// α* [rad] (balance: π/2).
+    pub alpha: f64,
+    /// w* at the start [m] (balance: the horizontal equilibrium's, computed).
+    pub w_start: f64,
+    /// w* at the end [m] (climb: from `rise`).
+    pub w_end: f64,
+    /// Step rise for climb/descend [m]; `None` = the whole tread.
+    pub rise: Option<f64>,
+    /// Time to move from w_start to w_end [s] (0 for balance).
+    pub move_time: f64,
+    /// Total simulated time [s].
+    pub duration: f64,
+    /// Initial chassis pitch from the equilibrium pose [rad].
+    pub pitch0: f64,
+    /// Start with both contacts stuck (TC) rather than sliding (NS).
+    pub start_stuck: bool,
+    /// Friction compensator parameters (a_S, b_S, a_T, b_T) of eq 20.
+    pub compensator: (f64, f64, f64, f64),
+    /// Factor on the φ column of K (paper hardware: 0.6).
+    pub phi_gain_scale: f64,
+    /// Keep ‖K‖_F constant along the schedule.
+    pub constant_gain_norm: bool,
+    /// Ideal sensors (x̂ = x) instead of the sensor models.
+    pub ideal_sensors: bool,
+    /// Encoder velocity estimator with modelled sensors.
+    pub estimator: EstimatorKind,
+    /// Encoder duty-cycle/phase errors on (10 %/10°) or off.
+    pub encoder_errors: bool,
+    /// Noise seed.
+    pub seed: u64,
+    /// Integrator relative tolerance.
+    pub rtol: f64,
+    /// Integrator absolute tolerance.
+    pub atol: f64,
+}
+
+impl Scenario {
+    /// The preset of `kind` with the paper's values.
+    #[must_use]
+    pub fn preset(kind: Kind) -> Self {
+        let base = Self {
+            kind,
+            params: ParamsBuilder::default(),
+            alpha: core::f64::consts::FRAC_PI_2,
+            w_start: f64::NAN,
+            w_end: f64::NAN,
+            rise: None,
+            move_time: 0.0,
+            duration: 10.0,
+            pitch0: 0.05,
+            start_stuck: true,
+            compensator: (0.06, 0.04, 0.0, 0.04),
+            phi_gain_scale: 1.0,
+            constant_gain_norm: false,
+            ideal_sensors: false,
+            estimator: EstimatorKind::LikeEdge,
+            encoder_errors: false,
+            seed: 1,
+            rtol: 1e-9,
+            atol: 1e-12,
+        };
+        match kind {
+            Kind::Balance => base,
+            Kind::Traverse => Self {
+                alpha: 100f64.to_radians(),
+                w_start: 0.02,
+                w_end: 0.12,
+                move_time: 10.0,
+                duration: 12.0,
+                pitch0: 0.0,
+                compensator: (0.06, 0.04, 0.05, 0.04),
+                ..base
+            },
+            Kind::Climb | Kind::Descend => Self {
+                alpha: 150f64.to_radians(),
+                w_start: 0.0,
+                w_end: f64::NAN,
+                move_time: 20.0,
+                duration: 22.0,
+                pitch0: 0.0,
+                compensator: (0.06, 0.04, 0.05, 0.04),
+                ..base
+            },
+        }
+    }
+
+    /// The validated parameters.
+    ///
+    /// # Errors
+    /// The parameter error's message.
+    pub fn build_params(&self) -> Result<Params<f64>, String> {
+        self.params.build().map_err(|e| e.to_string())
+    }
+
+    /// The path (w_start, w_end) of this scenario with defaults resolved.
+    ///
+    /// # Errors
+    /// A message when the rise cannot be climbed with this tread at this α*.
+    pub fn path(&self, p: &Params<f64>) -> Result<(f64, f64), String> {
+        match self.kind {
+            Kind::Balance => {
+                let e = horizontal_equilibrium(p).map_err(|e| e.to_string())?;
+                Ok((e.w, e.w))
+            }
+            Kind::Traverse => Ok((self.w_start, self.w_end)),
+            Kind::Climb | Kind::Descend => {
+                let slope = self.alpha.cos().abs();
+                let run = match self.rise {
+                    None => p.tread_length(),
+                    Some(rise) => {
+                        if !(rise.is_finite() && rise > 0.0) {
+                            return Err(format!("rise must be positive, got {rise}"));
+                        }
+                        if slope < 1e-6 || rise / slope > p.tread_length() + 1e-12 {
+                            return Err(format!(
+                                "a rise of {rise} m needs {:.4} m of tread at alpha* = {:.1} deg; the tread run is {} m",
+                                rise / slope.max(1e-12),
+                                self.alpha.to_degrees(),
+                                p.tread_length()
+                            ));
+                        }
+                        rise / slope
+                    }
+                };
+                let (a, b) = (self.w_start, self.w_start + run);
+                Ok(if self.kind == Kind::Descend { (b, a) } else { (a, b) })
+            }
+        }
+    }
+
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// A message naming the bad setting.
+    pub fn validate(&self) -> Result<(), String> {
+        let p = self.build_params()?;
+        let positive = |v: f64, what: &str| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{what} must be positive and finite, got {v}")) }
+        };
+        let finite = |v: f64, what: &str| if v.is_finite() { Ok(()) } else { Err(format!("{what} must be finite")) };
+        positive(self.duration, "duration")?;
+        finite(self.alpha, "alpha")?;
+        finite(self.pitch0, "pitch0")?;
+        positive(self.phi_gain_scale, "phi gain scale")?;
+        positive(self.rtol, "rtol")?;
+        positive(self.atol, "atol")?;
+        if self.kind != Kind::Balance {
+            positive(self.move_time, "move time")?;
+            if self.move_time > self.duration {
+                return Err(format!("move time {} s exceeds the duration {} s", self.move_time, self.duration));
+            }
+        }
+        let (a_s, b_s, a_t, b_t) = self.compensator;
+        FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
+        let (w0, w1) = self.path(&p)?;
+        for w in [w0, w1] {
+            if !(w.is_finite() && (-1e-12..=p.tread_length() + 1e-12).contains(&w)) {
+                return Err(format!("w* = {w} m is outside the tread run [0, {}] m", p.tread_length()));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The outcome of a scenario: the run and what the summary table reports.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The settings that ran.
+    pub scenario: Scenario,
+    /// The run.
+    pub run: Run,
+    /// Scheduled φ* and the torque margin there, 1 − max |uᵢ*| (climb/traverse; one entry for
+    /// balance).
+    pub margins: Vec<(f64, f64)>,
+    /// The gain table used.
+    pub schedule: GainSchedule<f64, PAPER_POINTS>,
+}
+
+/// Runs a scenario.
+///
+/// # Errors
+/// A message for invalid settings or an infeasible design (the run itself reports falls in its
+/// end reason).
+pub fn simulate(s: &Scenario) -> Result<Outcome, String> {
+    simulate_with_progress(s, &mut |_| {})
+}
+
+/// [`simulate`] with a progress callback (fraction done, 0..=1).
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Outcome, String> {
+    s.validate()?;
+    let p = s.build_params()?;
+    let plant = Plant::new(p);
+    let settings = DesignSettings::<f64>::default();
+    let (w0, w1) = s.path(&p)?;
+    let (a_s, b_s, a_t, b_t) = s.compensator;
+    let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
+    let csettings = ControllerSettings { friction: compensator, phi_gain_scale: s.phi_gain_scale, ..ControllerSettings::default() };
+    let (table, start, margins, mut reference): (_, _, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
+        if s.kind == Kind::Balance {
+            let e = horizontal_equilibrium(&p).map_err(|e| e.to_string())?;
+            let d = design(&p, &e, &settings).map_err(|e| e.to_string())?;
+            let margin = 1.0 - e.u.amax();
+            let r = Reference::from(e);
+            (GainSchedule::constant(d.k_paper()), e, vec![(e.phi, margin)], Box::new(move |_| Ok(r)))
+        } else {
+            let climb = Climb::between(&p, s.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
+            let rule = if s.constant_gain_norm { NormRule::ConstantFrobenius { target: None } } else { NormRule::None };
+            let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &climb, &settings, rule).map_err(|e| e.to_string())?;
+            let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
+            let start = equilibrium_at_w(&p, w0, s.alpha).map_err(|e| e.to_string())?;
+            let move_time = s.move_time;
+            (table, start, margins, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
+        };
+    let mut controller = Controller::new(table, csettings);
+    let mut q0: Coords<f64> = start.coords();
+    q0[3] += s.pitch0;
+    let contacts = if s.start_stuck {
+        Contacts::stuck()
+    } else {
+        Contacts { mode: sb_model::Mode::NoSlip, tread_slip: 1.0, chassis_slip: 1.0, impact_loss: 0.0 }
+    };
+    let sensing = if s.ideal_sensors {
+        Sensing::Ideal
+    } else {
+        Sensing::Models(SensorSettings {
+            estimator: s.estimator,
+            imperfections: if s.encoder_errors {
+                EncoderImperfections::TEN_PERCENT_TEN_DEGREES
+            } else {
+                EncoderImperfections::IDEAL
+            },
+            seed: s.seed,
+            ..SensorSettings::default()
+        })
+    };
+    let mut tolerances = crate::integrator::Tolerances::default();
+    tolerances.rtol = s.rtol;
+    tolerances.atol = s.atol;
+    let loop_settings = LoopSettings { duration: s.duration, tolerances, sensing, ..LoopSettings::default() };
+    let run = run_with_progress(&plant, &q0, &Coords::zeros(), contacts, &mut controller, &mut *reference, &loop_settings, progress)
+        .map_err(|e| e.to_string())?;
+    Ok(Outcome { scenario: *s, run, margins, schedule: table })
+}
+
+impl Outcome {
+    /// The end-of-run summary table (plain text).
+    #[must_use]
+    pub fn summary(&self) -> String {
+        use std::fmt::Write as _;
+        let tr = &self.run.trace;
+        let t2 = tr.table_two();
+        let peak = tr.peak_u();
+        let total: f64 = tr.mode_time.iter().sum::<f64>().max(1e-12);
+        let mut s = String::new();
+        let _ = writeln!(s, "scenario            {}", self.scenario.kind.name());
+        let _ = writeln!(s, "result              {}", self.run.end);
+        let _ = writeln!(s, "simulated           {:.2} s, {} control steps", tr.t.last().copied().unwrap_or(0.0), tr.t.len());
+        let _ = writeln!(s, "RMS (phi-alpha) err {:.4} rad", t2.rms_tread_error);
+        let _ = writeln!(s, "RMS tread rate      {:.4} rad/s", t2.rms_tread_rate);
+        let _ = writeln!(s, "RMS u1              {:.4}", t2.rms_u1);
+        let _ = writeln!(s, "peak |u1|, |u2|     {:.3}, {:.3}", peak[0], peak[1]);
+        let _ = writeln!(
+            s,
+            "mode time NS/T/C/TC {:.1}% / {:.1}% / {:.1}% / {:.1}%",
+            100.0 * tr.mode_time[0] / total,
+            100.0 * tr.mode_time[1] / total,
+            100.0 * tr.mode_time[2] / total,
+            100.0 * tr.mode_time[3] / total
+        );
+        let _ = writeln!(s, "mode switches       {}", tr.switches());
+        let _ = writeln!(s, "energy balance      {:.2e} J (dE - work + losses)", tr.energy_residual());
+        let st = self.run.stats;
+        let _ = writeln!(s, "integrator          {} steps, {} rejected, {} rhs evaluations", st.steps, st.rejected, st.rhs_evals);
+        let _ = writeln!(s, "torque margin 1 - max|u*| at the scheduled points:");
+        for (phi, m) in &self.margins {
+            let _ = writeln!(s, "  phi* = {phi:8.4} rad   margin {m:.3}{}", if *m < 0.0 { "  (feedforward exceeds the motor)" } else { "" });
+        }
+        s
+    }
+
+    /// Key settings as strings, for the log's metadata record.
+    #[must_use]
+    pub fn metadata(&self) -> std::collections::BTreeMap<String, String> {
+        let s = &self.scenario;
+        let mut m = std::collections::BTreeMap::new();
+        m.insert("scenario".into(), s.kind.name().into());
+        m.insert("alpha_star_rad".into(), format!("{:?}", s.alpha));
+        m.insert("duration_s".into(), format!("{:?}", s.duration));
+        m.insert("compensator".into(), format!("{:?}", s.compensator));
+        m.insert("phi_gain_scale".into(), format!("{:?}", s.phi_gain_scale));
+        m.insert("ideal_sensors".into(), s.ideal_sensors.to_string());
+        m.insert("estimator".into(), s.estimator.name().into());
+        m.insert("seed".into(), s.seed.to_string());
+        for name in ParamsBuilder::NAMES {
+            if let Some(v) = s.params.get(name) {
+                m.insert(format!("param.{name}"), format!("{v:?}"));
+            }
+        }
+        m.insert("end".into(), self.run.end.to_string());
+        m
+    }
+}

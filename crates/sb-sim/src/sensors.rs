@@ -1,0 +1,166 @@
+//! The sensor chain of the simulated robot (§IV-C-3): true state → encoder edges and IMU samples
+//! (sb-estim's sensor models) → the same estimators and fusion the firmware runs → x̂.
+//!
+//! Encoders (§IV-A): the tread-shaft encoder reads φ − α directly (5000 CPR); the tread-assembly
+//! motor encoder reads γ_T (α − θ) on the motor shaft (360 CPR; γ_T is sb-estim's assumed 30,
+//! the paper gives none). Both count from zero at power-up; the fusion offsets are set to the
+//! true relative angles at t = 0 (the robot starts from a known pose). Edges are generated from
+//! the true angles sampled every `edge_sample_dt` seconds with linear interpolation between
+//! samples, and stamped on the 40 MHz capture clock.
+//!
+//! IMU: a gyro reading θ̇ and a two-axis accelerometer at the chassis centre of mass reading
+//! the specific force (body acceleration minus gravity) in chassis axes, with white noise
+//! (sb-estim `ImuModelConfig`, datasheet-like defaults), sampled at each control instant.
+
+use sb_estim::sensor_model::{EdgeGenerator, EncoderImperfections, ImuModel, ImuModelConfig};
+use sb_estim::{
+    AnyVelocityEstimator, EncoderConfig, EncoderReading, EstimatorKind, FusedState, FusionConfig, ImuSample,
+    SensorFusion, VelocityEstimator,
+};
+use sb_model::{Coords, State};
+
+/// Settings of the modelled sensors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorSettings {
+    /// Encoder velocity estimator (default like-edge, the paper's).
+    pub estimator: EstimatorKind,
+    /// Duty-cycle and phase errors of both encoders (default ideal).
+    pub imperfections: EncoderImperfections,
+    /// IMU noise (default sb-estim's datasheet-like values).
+    pub imu: ImuModelConfig,
+    /// Seed of the IMU noise.
+    pub seed: u64,
+    /// Sampling interval of the true angles for edge generation [s] (default 0.5 ms).
+    pub edge_sample_dt: f64,
+    /// Fusion settings (gear ratios, filter constants).
+    pub fusion: FusionConfig<f64>,
+}
+
+impl Default for SensorSettings {
+    fn default() -> Self {
+        Self {
+            estimator: EstimatorKind::LikeEdge,
+            imperfections: EncoderImperfections::IDEAL,
+            imu: ImuModelConfig::default(),
+            seed: 1,
+            edge_sample_dt: 5e-4,
+            fusion: FusionConfig::default(),
+        }
+    }
+}
+
+/// What the sensors produced in one control step (for the log).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorReadings {
+    /// The IMU sample.
+    pub imu: ImuSample<f64>,
+    /// Tread-shaft encoder reading (counts, rad, rad/s, edges this step).
+    pub tread_shaft: EncoderReading<f64>,
+    /// Tread-assembly motor encoder reading.
+    pub tread_motor: EncoderReading<f64>,
+}
+
+/// Generators, estimators and fusion for one run.
+#[derive(Clone, Debug)]
+pub struct SensorChain {
+    settings: SensorSettings,
+    tread_gen: EdgeGenerator,
+    motor_gen: EdgeGenerator,
+    tread_est: AnyVelocityEstimator<f64>,
+    motor_est: AnyVelocityEstimator<f64>,
+    imu: ImuModel,
+    fusion: SensorFusion<f64>,
+    /// Relative angles (φ − α, α − θ) at power-up [rad].
+    rel0: [f64; 2],
+    /// Edges the estimators rejected (should stay 0 with the generators).
+    edge_errors: u64,
+}
+
+/// The sensor settings were invalid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorError(pub sb_estim::ConfigError);
+
+impl core::fmt::Display for SensorError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "invalid sensor settings: {:?}", self.0)
+    }
+}
+
+impl std::error::Error for SensorError {}
+
+impl SensorChain {
+    /// Starts the chain at time `t0` and true configuration `q0`.
+    ///
+    /// # Errors
+    /// [`SensorError`] if the encoder, IMU or fusion settings are invalid.
+    pub fn new(settings: SensorSettings, t0: f64, q0: &Coords<f64>) -> Result<Self, SensorError> {
+        let tread_cfg = EncoderConfig::tread_shaft();
+        let motor_cfg = EncoderConfig::motor_shaft();
+        let mut tread_gen =
+            EdgeGenerator::new(tread_cfg.cpr(), tread_cfg.clock_hz(), settings.imperfections).map_err(SensorError)?;
+        let mut motor_gen =
+            EdgeGenerator::new(motor_cfg.cpr(), motor_cfg.clock_hz(), settings.imperfections).map_err(SensorError)?;
+        // Encoders read zero at power-up: their shaft angles are measured from the start pose.
+        let tread_levels = tread_gen.start(t0, 0.0);
+        let motor_levels = motor_gen.start(t0, 0.0);
+        let mut fusion_cfg = settings.fusion;
+        fusion_cfg.phi_minus_alpha_offset = q0[1] - q0[2];
+        fusion_cfg.alpha_minus_theta_offset = q0[2] - q0[3];
+        let fusion = SensorFusion::new(fusion_cfg).map_err(SensorError)?;
+        Ok(Self {
+            settings: SensorSettings { fusion: fusion_cfg, ..settings },
+            tread_gen,
+            motor_gen,
+            tread_est: AnyVelocityEstimator::new(settings.estimator, tread_cfg, tread_levels),
+            motor_est: AnyVelocityEstimator::new(settings.estimator, motor_cfg, motor_levels),
+            imu: ImuModel::new(settings.imu, settings.seed),
+            fusion,
+            rel0: [q0[1] - q0[2], q0[2] - q0[3]],
+            edge_errors: 0,
+        })
+    }
+
+    /// The settings in use.
+    #[must_use]
+    pub fn settings(&self) -> &SensorSettings {
+        &self.settings
+    }
+
+    /// Edges the estimators rejected so far.
+    #[must_use]
+    pub fn edge_errors(&self) -> u64 {
+        self.edge_errors
+    }
+
+    /// Feeds the true configuration at time t to the edge generators (call at every sample of
+    /// the true trajectory, in time order).
+    pub fn sample(&mut self, t: f64, q: &Coords<f64>) {
+        let tread_angle = (q[1] - q[2]) - self.rel0[0];
+        let motor_angle = self.settings.fusion.gamma_t * ((q[2] - q[3]) - self.rel0[1]);
+        let mut errors = 0;
+        let est = &mut self.tread_est;
+        self.tread_gen.advance(t, tread_angle, |e| errors += u64::from(est.push_edge(e).is_err()));
+        let est = &mut self.motor_est;
+        self.motor_gen.advance(t, motor_angle, |e| errors += u64::from(est.push_edge(e).is_err()));
+        self.edge_errors += errors;
+    }
+
+    /// The control-instant measurement at time t: closes the encoder step, samples the IMU at the
+    /// chassis (true θ, θ̇ and chassis acceleration `accel` [m/s²]) and fuses. Returns x̂ (NaN
+    /// entries when the fusion says the estimate is not valid, so the controller goes safe) and
+    /// the raw readings.
+    pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> (State<f64>, FusedState<f64>, SensorReadings) {
+        self.sample(t, q);
+        let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
+        let tread_shaft = self.tread_est.update(now);
+        let tread_motor = self.motor_est.update(now);
+        let imu: ImuSample<f64> = self.imu.sample(q[3], qd[3], accel);
+        let fused = self.fusion.update(imu, &tread_shaft, &tread_motor, None);
+        let x = if fused.faults.contains(sb_estim::FusionFaults::IMU_NOT_INITIALISED) {
+            State::repeat(f64::NAN)
+        } else {
+            fused.x
+        };
+        (x, fused, SensorReadings { imu, tread_shaft, tread_motor })
+    }
+}

@@ -1,0 +1,264 @@
+//! What a run records, and the summary statistics of Table II.
+
+use sb_control::{Command, Reference};
+use sb_model::{Mode, State};
+
+use crate::integrator::IntegrationError;
+use crate::plant::{Contacts, Y};
+use crate::sensors::SensorReadings;
+
+/// Why a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EndReason {
+    /// The whole duration was simulated.
+    Completed,
+    /// |θ − θ*| or |α − α*| passed its limit: tipped past recovery.
+    Tipped {
+        /// When [s].
+        t: f64,
+        /// θ − θ* then [rad].
+        theta_error: f64,
+        /// α − α* then [rad].
+        alpha_error: f64,
+    },
+    /// The contact point left the tread run.
+    LeftTread {
+        /// When [s].
+        t: f64,
+        /// w then [m].
+        w: f64,
+    },
+    /// The reference became infeasible (an unreachable equilibrium).
+    Infeasible {
+        /// When [s].
+        t: f64,
+        /// The reason.
+        message: String,
+    },
+    /// Too many mode changes in one control period.
+    Chattering {
+        /// When [s].
+        t: f64,
+    },
+    /// The integrator failed.
+    IntegrationFailed {
+        /// When [s].
+        t: f64,
+        /// The error.
+        error: IntegrationError,
+    },
+}
+
+impl EndReason {
+    /// Whether the run completed.
+    #[must_use]
+    pub fn completed(&self) -> bool {
+        matches!(self, Self::Completed)
+    }
+}
+
+impl core::fmt::Display for EndReason {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Completed => write!(f, "completed"),
+            Self::Tipped { t, theta_error, alpha_error } => write!(
+                f,
+                "tipped past recovery at t = {t:.3} s (theta error {theta_error:.3} rad, alpha error {alpha_error:.3} rad)"
+            ),
+            Self::LeftTread { t, w } => write!(f, "contact point left the tread at t = {t:.3} s (w = {w:.4} m)"),
+            Self::Infeasible { t, message } => write!(f, "reference infeasible at t = {t:.3} s: {message}"),
+            Self::Chattering { t } => write!(f, "mode chattering at t = {t:.3} s"),
+            Self::IntegrationFailed { t, error } => write!(f, "integration failed at t = {t:.3} s: {error}"),
+        }
+    }
+}
+
+/// A contact-mode change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// A stuck contact broke away.
+    Breakaway,
+    /// A sliding contact stuck (inelastic impact).
+    Stick,
+    /// A sliding contact reversed without sticking.
+    Reversal,
+}
+
+impl EventKind {
+    /// Lower-case name for logs.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Breakaway => "breakaway",
+            Self::Stick => "stick",
+            Self::Reversal => "reversal",
+        }
+    }
+}
+
+/// One mode change.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventRecord {
+    /// When [s].
+    pub t: f64,
+    /// What happened.
+    pub kind: EventKind,
+    /// The mode after it.
+    pub mode: Mode,
+}
+
+/// Time series at the control instants, plus events and energy bookkeeping.
+#[derive(Clone, Debug, Default)]
+pub struct Trace {
+    /// Control instants [s].
+    pub t: Vec<f64>,
+    /// True q = (w, φ, α, θ).
+    pub q: Vec<[f64; 4]>,
+    /// True q̇.
+    pub qd: Vec<[f64; 4]>,
+    /// Contact mode at the instant.
+    pub mode: Vec<Mode>,
+    /// The controller's estimate x̂.
+    pub x_hat: Vec<[f64; 6]>,
+    /// Reference x*.
+    pub x_ref: Vec<[f64; 6]>,
+    /// Feedforward u*.
+    pub u_ref: Vec<[f64; 2]>,
+    /// Command sent (saturated).
+    pub u: Vec<[f64; 2]>,
+    /// Feedback part ũ.
+    pub u_feedback: Vec<[f64; 2]>,
+    /// Friction compensation u_F.
+    pub u_friction: Vec<[f64; 2]>,
+    /// Controller went safe (non-finite input).
+    pub fault: Vec<bool>,
+    /// T + V [J].
+    pub energy: Vec<f64>,
+    /// Sensor readings (modelled sensors only).
+    pub sensors: Vec<SensorReadings>,
+    /// Mode changes.
+    pub events: Vec<EventRecord>,
+    /// Time spent in NS, T, C, TC [s].
+    pub mode_time: [f64; 4],
+    /// T + V at the start [J].
+    pub energy0: f64,
+    /// T + V at the end [J].
+    pub energy_end: f64,
+    /// (motor input work, friction loss, back-EMF loss) over the run [J].
+    pub work: [f64; 3],
+    /// Kinetic energy lost in sticking impacts [J].
+    pub impact_loss: f64,
+}
+
+fn mode_index(m: Mode) -> usize {
+    match m {
+        Mode::NoSlip => 0,
+        Mode::Tread => 1,
+        Mode::Chassis => 2,
+        Mode::TreadChassis => 3,
+    }
+}
+
+impl Trace {
+    /// An empty trace with room for n instants.
+    #[must_use]
+    pub fn with_capacity(n: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(n),
+            q: Vec::with_capacity(n),
+            qd: Vec::with_capacity(n),
+            mode: Vec::with_capacity(n),
+            x_hat: Vec::with_capacity(n),
+            x_ref: Vec::with_capacity(n),
+            u_ref: Vec::with_capacity(n),
+            u: Vec::with_capacity(n),
+            u_feedback: Vec::with_capacity(n),
+            u_friction: Vec::with_capacity(n),
+            fault: Vec::with_capacity(n),
+            energy: Vec::with_capacity(n),
+            ..Self::default()
+        }
+    }
+
+    /// Records one control instant.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(
+        &mut self,
+        t: f64,
+        y: &Y,
+        c: &Contacts,
+        x_hat: &State<f64>,
+        r: &Reference<f64>,
+        cmd: &Command<f64>,
+        energy: f64,
+        sensors: Option<&SensorReadings>,
+    ) {
+        self.t.push(t);
+        self.q.push([y[0], y[1], y[2], y[3]]);
+        self.qd.push([y[4], y[5], y[6], y[7]]);
+        self.mode.push(c.mode);
+        self.x_hat.push((*x_hat).into());
+        self.x_ref.push(r.x.into());
+        self.u_ref.push(r.u.into());
+        self.u.push(cmd.u.into());
+        self.u_feedback.push(cmd.u_feedback.into());
+        self.u_friction.push(cmd.u_friction.into());
+        self.fault.push(cmd.faults.safe_stop());
+        self.energy.push(energy);
+        if let Some(s) = sensors {
+            self.sensors.push(*s);
+        }
+    }
+
+    /// Adds time spent in a mode.
+    pub fn add_mode_time(&mut self, mode: Mode, dt: f64) {
+        self.mode_time[mode_index(mode)] += dt.max(0.0);
+    }
+
+    /// Number of mode changes.
+    #[must_use]
+    pub fn switches(&self) -> usize {
+        self.events.iter().filter(|e| e.kind != EventKind::Reversal).count()
+    }
+
+    /// Energy balance residual: ΔE − (W_in − W_fric − W_emf − W_impact) [J]; zero up to the
+    /// integration error when modes and impacts are right.
+    #[must_use]
+    pub fn energy_residual(&self) -> f64 {
+        (self.energy_end - self.energy0) - (self.work[0] - self.work[1] - self.work[2] - self.impact_loss)
+    }
+
+    /// The Table II statistics of this run.
+    #[must_use]
+    pub fn table_two(&self) -> TableTwo {
+        let n = self.t.len().max(1) as f64;
+        let rms = |f: &dyn Fn(usize) -> f64| ((0..self.t.len()).map(|i| f(i).powi(2)).sum::<f64>() / n).sqrt();
+        TableTwo {
+            rms_tread_error: rms(&|i| (self.q[i][1] - self.q[i][2]) - (self.x_ref[i][0] - self.x_ref[i][1])),
+            rms_tread_rate: rms(&|i| self.qd[i][1] - self.qd[i][2]),
+            rms_u1: rms(&|i| self.u[i][0]),
+        }
+    }
+
+    /// Largest |uᵢ| over the run.
+    #[must_use]
+    pub fn peak_u(&self) -> [f64; 2] {
+        let mut p = [0.0f64; 2];
+        for u in &self.u {
+            p[0] = p[0].max(u[0].abs());
+            p[1] = p[1].max(u[1].abs());
+        }
+        p
+    }
+}
+
+/// The columns of Table II.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableTwo {
+    /// RMS of (φ − α) − (φ* − α*) [rad].
+    pub rms_tread_error: f64,
+    /// RMS of φ̇ − α̇ [rad/s].
+    pub rms_tread_rate: f64,
+    /// RMS of u₁.
+    pub rms_u1: f64,
+}

@@ -1,0 +1,53 @@
+//! The `switchblade` CLI: invalid settings give a clear message and exit code 2; a run writes
+//! its log and plots.
+
+use std::process::Command;
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_switchblade")).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn invalid_settings_are_rejected_with_exit_code_2() {
+    for (args, needle) in [
+        (vec!["hover"], "unknown scenario"),
+        (vec!["balance", "--duration", "-1"], "duration"),
+        (vec!["balance", "--duration", "abc"], "not a number"),
+        (vec!["balance", "--param", "m_C=-3"], "m_C"),
+        (vec!["balance", "--param", "wheels=4"], "unknown parameter"),
+        (vec!["balance", "--b-s", "0"], "b_S"),
+        (vec!["climb", "--rise", "0.5"], "rise"),
+        (vec!["traverse", "--w-end", "0.25"], "infeasible"),
+        (vec!["balance", "--frobnicate"], "unknown option"),
+        (vec!["balance", "--estimator", "magic"], "estimator"),
+    ] {
+        let (code, _, err) = cli(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: message '{err}' lacks '{needle}'");
+    }
+}
+
+#[test]
+fn a_run_writes_log_and_plots_and_reports_the_table() {
+    let dir = std::env::temp_dir().join(format!("sb-cli-{}", std::process::id()));
+    let log = dir.join("b.mcap");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, out, err) = cli(&["balance", "--duration", "1", "--ideal-sensors", "--out", log.to_str().unwrap(), "--plots", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("RMS (phi-alpha) err") && out.contains("completed"), "{out}");
+    assert!(std::fs::metadata(&log).unwrap().len() > 1000);
+    for f in ["state.svg", "command.svg"] {
+        let svg = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("time t [s]"));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    // A fall is reported with exit code 1.
+    let (code, out, _) = cli(&["climb", "--ideal-sensors", "--quiet"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("tipped") || out.contains("left the tread"), "{out}");
+}

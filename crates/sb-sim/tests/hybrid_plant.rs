@@ -1,0 +1,99 @@
+//! The hybrid plant: the energy balance closes over a 10 s run through every mode, a robot at
+//! rest on the equilibrium manifold stays put in TC, and stick events are located precisely.
+
+use nalgebra::SMatrix;
+use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
+use sb_model::{Coords, Mode, Params, horizontal_equilibrium};
+use sb_sim::closed_loop::{LoopSettings, Sensing, run};
+use sb_sim::integrator::{Integrator, Outcome, Tolerances};
+use sb_sim::plant::{Contacts, Plant, Segment, join, split};
+use sb_sim::scenario::{Kind, Scenario, simulate};
+
+#[test]
+fn energy_balance_closes_over_a_hybrid_balance_run() {
+    for ideal in [true, false] {
+        let mut s = Scenario::preset(Kind::Balance);
+        s.ideal_sensors = ideal;
+        let o = simulate(&s).unwrap();
+        let tr = &o.run.trace;
+        assert!(o.run.end.completed(), "{}", o.run.end);
+        // The default start visits all four modes.
+        for (i, t) in tr.mode_time.iter().enumerate() {
+            assert!(*t > 0.05, "mode {i} visited only {t} s (ideal = {ideal})");
+        }
+        assert!(tr.switches() >= 10, "{} switches", tr.switches());
+        let residual = tr.energy_residual();
+        println!(
+            "ideal={ideal}: dE = {:.6} J, W_in = {:.6}, W_fric = {:.6}, W_emf = {:.6}, W_impact = {:.2e}, residual {residual:.2e} J, {} switches",
+            tr.energy_end - tr.energy0,
+            tr.work[0],
+            tr.work[1],
+            tr.work[2],
+            tr.impact_loss,
+            tr.switches()
+        );
+        assert!(residual.abs() < 1e-6, "energy residual {residual:e} J");
+        // The balance is not trivially zero: work and losses are of order 1 J.
+        assert!(tr.work[1] > 0.1 && tr.work[0] > 0.1);
+    }
+}
+
+#[test]
+fn at_rest_on_the_manifold_with_feedforward_the_robot_stays_in_tc() {
+    let p = Params::<f64>::switchblade();
+    let plant = Plant::new(p);
+    for (w, alpha_deg) in [(0.0, 150.0), (0.1213, 90.0), (0.06, 100.0)] {
+        let e = sb_model::equilibrium::equilibrium_at_w(&p, w, f64::to_radians(alpha_deg)).unwrap();
+        // K = 0 and no compensation: u = u* exactly.
+        let settings = ControllerSettings { friction: FrictionCompensator::off(), ..ControllerSettings::default() };
+        let mut c = Controller::new(GainSchedule::<f64, 2>::constant(SMatrix::zeros()), settings);
+        let r = Reference::from(e);
+        let mut reference = move |_t: f64| Ok(r);
+        let ls = LoopSettings { duration: 5.0, sensing: Sensing::Ideal, ..LoopSettings::default() };
+        let q0 = e.coords();
+        let out = run(&plant, &q0, &Coords::zeros(), Contacts::stuck(), &mut c, &mut reference, &ls).unwrap();
+        assert!(out.end.completed());
+        assert!(out.trace.events.is_empty(), "events at rest: {:?}", out.trace.events);
+        assert!(out.trace.mode.iter().all(|m| *m == Mode::TreadChassis));
+        let drift = out.trace.q.iter().map(|q| (Coords::from(*q) - q0).amax()).fold(0.0, f64::max);
+        // Rolling on the edge in TC is open-loop unstable (an inverted pendulum on the edge
+        // circle), so roundoff-level accelerations (~1e-15) grow like e^{λt}; after 5 s that is
+        // still below 1e-6 rad. A wrong u* or a wrong stiction test would drift by O(1) or leave TC.
+        assert!(drift < 1e-6, "drift {drift:e} at w = {w}, alpha = {alpha_deg}");
+    }
+}
+
+#[test]
+fn stick_events_are_located_to_a_nanosecond() {
+    // Treads sliding forward with no drive: friction stops them, then they stick.
+    let p = Params::<f64>::switchblade();
+    let plant = Plant::new(p);
+    let e = horizontal_equilibrium(&p).unwrap();
+    let q = e.coords();
+    let s = sb_model::constraints::basis_columns(&p, Mode::Chassis, false);
+    let qd = s.fixed_columns::<2>(0) * nalgebra::Vector2::new(0.8, 0.0); // spin the sprocket only
+    let contacts = Contacts { mode: Mode::Chassis, tread_slip: 1.0, chassis_slip: 0.0, impact_loss: 0.0 };
+    let u = e.u;
+    let hit_time = |rtol: f64| {
+        let tol = Tolerances { rtol, atol: rtol * 1e-3, ..Tolerances::default() };
+        let mut integ = Integrator::new(tol).unwrap();
+        let mut sys = Segment { plant: &plant, contacts, u };
+        let mut ev = sys;
+        match integ.integrate_until(&mut sys, 0.0, &join(&q, &qd), 2.0, &mut ev).unwrap() {
+            Outcome::Event(hit) => (hit.t, hit.index, hit.y),
+            other => panic!("no stick event: {other:?}"),
+        }
+    };
+    let (t_a, index, y) = hit_time(1e-9);
+    let (t_b, _, _) = hit_time(1e-12);
+    assert_eq!(index, 0, "the tread event");
+    assert!((t_a - t_b).abs() < 1e-9, "{t_a} vs {t_b}: {:e}", (t_a - t_b).abs());
+    let (_, qd_hit) = split(&y);
+    assert!((qd_hit[1] - qd_hit[2]).abs() < 1e-9, "relative rate at the event {:e}", qd_hit[1] - qd_hit[2]);
+    // The transition sticks (the drive cannot break the treads loose) with a tiny impact.
+    let (after, y_after) = plant.transition(&contacts, 0, &y, &u);
+    assert_eq!(after.mode, Mode::TreadChassis);
+    let (_, qd_after) = split(&y_after);
+    assert!((qd_after[1] - qd_after[2]).abs() < 1e-15 && (qd_after[2] - qd_after[3]).abs() < 1e-15);
+    assert!(after.impact_loss < 1e-12, "impact loss {}", after.impact_loss);
+}
