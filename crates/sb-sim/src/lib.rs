@@ -16,11 +16,14 @@
 //! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
 //! - [`log`]: MCAP logs (JSON messages with JSON schemas) and reading them back.
 //! - [`plot`]: SVG charts of a run for the CLI.
+//! - [`cli`]: the scenario commands of the `switchblade` CLI; [`params_file`]: parameter files.
 #![warn(missing_docs)]
 
+pub mod cli;
 pub mod closed_loop;
 pub mod integrator;
 pub mod log;
+pub mod params_file;
 pub mod plant;
 pub mod plot;
 pub mod scenario;

@@ -1,19 +1,21 @@
-//! `switchblade` — run a scenario of the perching robot and write its MCAP log and plots.
+//! The scenario commands of the `switchblade` CLI (the binary lives in the root package, which
+//! adds the identification commands):
 //!
 //! ```text
 //! switchblade balance|traverse|climb|descend [options]
 //! ```
-//! Run `switchblade --help` for the options. Exit code 0: the run completed; 1: the robot fell
-//! or the reference became infeasible; 2: invalid settings.
+//! `switchblade --help` lists the options. Exit code 0: the run completed; 1: the robot fell or
+//! the reference became infeasible; 2: invalid settings.
 
 use std::io::{IsTerminal as _, Write as _};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use sb_estim::EstimatorKind;
-use sb_sim::scenario::{Kind, Scenario, simulate_with_progress};
+use crate::scenario::{Kind, Scenario, simulate_with_progress};
 
-const HELP: &str = "\
+/// Help text of the scenario commands.
+pub const HELP: &str = "\
 usage: switchblade <balance|traverse|climb|descend> [options]
 
 Runs a closed-loop simulation of the Switchblade perching robot (Morozovsky & Bewley) and prints
@@ -32,6 +34,7 @@ scenario:
   --pitch RAD              initial chassis pitch from the equilibrium [rad]
   --start-sliding          start in mode NS instead of TC
 robot (Table I defaults):
+  --params FILE.toml       parameters from a file (as written by `switchblade ident`)
   --param NAME=VALUE       any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...)
   --rho M                  step-edge radius [m] (same as --param rho=M)
   --static-normal-force    tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
@@ -49,7 +52,11 @@ integrator:
   --rtol X --atol X        Dormand-Prince tolerances
 ";
 
-fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<PathBuf>, bool), String> {
+/// Parses the scenario command line (scenario name first).
+///
+/// # Errors
+/// A message for an unknown scenario or option, or a bad value.
+pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<PathBuf>, bool), String> {
     let mut it = args.iter();
     let kind = match it.next().map(String::as_str) {
         None => return Err("missing scenario: balance, traverse, climb or descend".into()),
@@ -75,6 +82,10 @@ fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<Path
             "--pitch" => s.pitch0 = num(a, it.next())?,
             "--start-sliding" => s.start_stuck = false,
             "--rho" => s.params.rho = num(a, it.next())?,
+            "--params" => {
+                let path = it.next().ok_or("--params needs a file")?;
+                s.params = crate::params_file::read(std::path::Path::new(path), s.params)?;
+            }
             "--static-normal-force" => s.params.normal_force = sb_model::NormalForce::Static,
             "--param" => {
                 let kv = it.next().ok_or("--param needs NAME=VALUE")?;
@@ -121,13 +132,14 @@ fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<Path
     Ok((s, out, plots, quiet))
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+/// Runs a scenario command (`args` without the program name) and returns the exit code.
+#[must_use]
+pub fn main(args: &[String]) -> ExitCode {
     if args.is_empty() || args.iter().any(|a| a == "--help" || a == "-h") {
         print!("{HELP}");
         return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };
     }
-    let (scenario, out, plots, quiet) = match parse_args(&args) {
+    let (scenario, out, plots, quiet) = match parse_args(args) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("switchblade: {e}");
@@ -163,7 +175,10 @@ fn main() -> ExitCode {
     }
     print!("{}", outcome.summary());
     if let Some(path) = out {
-        match sb_sim::log::write_run(&path, &outcome.run, &outcome.run.end.to_string(), &outcome.metadata()) {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            let _ = std::fs::create_dir_all(parent);
+        }
+        match crate::log::write_run(&path, &outcome.run, &outcome.run.end.to_string(), &outcome.metadata()) {
             Ok(n) => println!("log                 {} ({n} messages)", path.display()),
             Err(e) => {
                 eprintln!("switchblade: cannot write {}: {e}", path.display());
@@ -172,7 +187,7 @@ fn main() -> ExitCode {
         }
     }
     if let Some(dir) = plots {
-        match sb_sim::plot::write_plots(&dir, scenario.kind.name(), &outcome.run.trace) {
+        match crate::plot::write_plots(&dir, scenario.kind.name(), &outcome.run.trace) {
             Ok(paths) => {
                 for p in paths {
                     println!("plot                {}", p.display());

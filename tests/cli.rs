@@ -45,8 +45,18 @@ fn a_run_writes_log_and_plots_and_reports_the_table() {
         let svg = std::fs::read_to_string(dir.join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("time t [s]"));
     }
+    // A parameter file is read; a bad one is rejected with its line.
+    let params = dir.join("p.toml");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(&params, "[params]\nsigma_S = 8.0\n").unwrap();
+    let (code, out, err) = cli(&["climb", "--ideal-sensors", "--params", params.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    std::fs::write(&params, "[params]\nsigma_S = fast\n").unwrap();
+    let (code, _, err) = cli(&["climb", "--params", params.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("line 2"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
-    // A fall is reported with exit code 1.
+    // A fall is reported with exit code 1 (Table I cannot climb, as the paper says, §IV-D).
     let (code, out, _) = cli(&["climb", "--ideal-sensors", "--quiet"]);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("tipped") || out.contains("left the tread"), "{out}");
