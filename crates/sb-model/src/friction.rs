@@ -57,7 +57,8 @@ pub fn signum0<T: Real>(v: T) -> T {
 #[must_use]
 #[inline]
 pub fn guarded_sin<T: Real>(alpha: T) -> T {
-    alpha.sin().abs().max(T::lit(MIN_SIN_ALPHA))
+    // sin_single: in f32 no f64 emulation on the MCU (this runs in the firmware's compensator).
+    alpha.sin_single().abs().max(T::lit(MIN_SIN_ALPHA))
 }
 
 /// Bound of the tread friction torque, μ N r [N·m], for coefficient `mu` (μ_k sliding, μ_s

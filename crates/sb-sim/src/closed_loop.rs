@@ -2,16 +2,16 @@
 //! the controller, and its command is held (zero-order hold) on the hybrid plant until the next
 //! control instant. The same estimator and controller code runs here as in the firmware.
 
-use nalgebra::Vector2;
 use sb_control::{Command, Controller, Reference};
 use sb_model::kinematics::chassis_acceleration;
 use sb_model::reduced::full_state;
-use sb_model::{Coords, Input, Mode, State};
+use sb_model::{Coords, Input, State};
 
-use crate::integrator::{Crossing, Integrator, IntegrationError, Outcome, Stats, Tolerances};
-use crate::plant::{Contacts, Plant, Segment, Y, join, split};
+use crate::hybrid::{AdvanceError, Hybrid};
+use crate::integrator::{Stats, Tolerances};
+use crate::plant::{Contacts, Plant};
 use crate::sensors::{SensorChain, SensorError, SensorSettings};
-use crate::trace::{EndReason, EventKind, EventRecord, Trace};
+use crate::trace::{EndReason, Trace};
 
 /// How the controller sees the plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,7 +145,7 @@ pub fn run_with_progress<const N: usize>(
     if !(settings.h.is_finite() && settings.h > 0.0) {
         return Err(LoopError::Setting("control period h must be positive"));
     }
-    let mut integrator = Integrator::new(settings.tolerances).map_err(LoopError::Tolerance)?;
+    let mut hybrid = Hybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
     let mut sensors = match settings.sensing {
         Sensing::Ideal => None,
         Sensing::Models(s) => {
@@ -157,22 +157,19 @@ pub fn run_with_progress<const N: usize>(
     };
     let steps = (settings.duration / settings.h).round() as usize;
     let mut trace = Trace::with_capacity(steps + 1);
-    let mut y = join(q0, qd0);
-    let mut c = contacts;
-    let e0 = plant.energy(q0, qd0);
-    trace.energy0 = e0;
+    trace.energy0 = plant.energy(q0, qd0);
     let mut u_prev = Input::zeros();
     let mut end = EndReason::Completed;
     'control: for k in 0..=steps {
         let t = k as f64 * settings.h;
         progress(k as f64 / steps.max(1) as f64);
-        let (q, qd) = split(&y);
+        let (q, qd) = hybrid.state();
         // Sense.
         let x_true = reduced(&q, &qd);
         let (x_hat, readings) = match sensors.as_mut() {
             None => (x_true, None),
             Some(chain) => {
-                let qdd = plant.evaluate(&c, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
+                let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
                 let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
                 let (x, _fused, r) = chain.measure(t, &q, &qd, (a.x, a.y));
                 (x, Some(r))
@@ -181,13 +178,13 @@ pub fn run_with_progress<const N: usize>(
         // Decide.
         let r = match reference(t) {
             Ok(r) => r,
-            Err(msg) => {
-                end = EndReason::Infeasible { t, message: msg };
+            Err(message) => {
+                end = EndReason::Infeasible { t, message };
                 break 'control;
             }
         };
         let cmd: Command<f64> = controller.step(&x_hat, &r);
-        trace.push(t, &y, &c, &x_hat, &r, &cmd, plant.energy(&q, &qd), readings.as_ref());
+        trace.push(t, &hybrid.y, &hybrid.contacts, &x_hat, &r, &cmd, plant.energy(&q, &qd), readings.as_ref());
         if let Some(reason) = fallen(plant, &q, &r, &settings.limits, t) {
             end = reason;
             break 'control;
@@ -195,87 +192,40 @@ pub fn run_with_progress<const N: usize>(
         if k == steps {
             break;
         }
-        // Act: hold u over [t, t + h] on the hybrid plant.
-        let u = cmd.u;
-        u_prev = u;
+        // Act: hold u over [t, t + h] on the hybrid plant, sampling the angles for the encoders.
+        u_prev = cmd.u;
         let t_next = (k + 1) as f64 * settings.h;
-        let changes = plant.settle(&mut c, &mut y, &u);
-        if changes > 0 {
-            trace.events.push(EventRecord { t, kind: EventKind::Breakaway, mode: c.mode });
-        }
         let sub = match &sensors {
             Some(chain) => ((settings.h / chain.settings().edge_sample_dt).ceil() as usize).max(1),
             None => 1,
         };
-        let mut events_this_step = 0;
-        let mut t_now = t;
+        let mut events = 0;
         for j in 1..=sub {
             let t_stop = if j == sub { t_next } else { t + settings.h * j as f64 / sub as f64 };
-            loop {
-                let mut sys = Segment { plant, contacts: c, u };
-                let mut ev = sys;
-                let mode_before = c.mode;
-                match integrator.integrate_until(&mut sys, t_now, &y, t_stop, &mut ev) {
-                    Ok(Outcome::Reached { t: te, y: ye }) => {
-                        trace.add_mode_time(mode_before, te - t_now);
-                        t_now = te;
-                        y = ye;
-                        break;
-                    }
-                    Ok(Outcome::Event(hit)) if hit.direction == Crossing::Rising => {
-                        // Only falling crossings switch: a stuck contact's margin falling to 0,
-                        // a sliding contact's s·rate falling to 0. A rising one is roundoff at
-                        // the start of a segment (e.g. a rate of −1e-17 just after breakaway).
-                        trace.add_mode_time(mode_before, hit.t - t_now);
-                        t_now = hit.t;
-                        y = hit.y;
-                    }
-                    Ok(Outcome::Event(hit)) => {
-                        trace.add_mode_time(mode_before, hit.t - t_now);
-                        t_now = hit.t;
-                        let (nc, ny) = plant.transition(&c, hit.index, &hit.y, &u);
-                        let kind = if mode_before.tread_stiction() && !nc.mode.tread_stiction()
-                            || mode_before.chassis_stiction() && !nc.mode.chassis_stiction()
-                        {
-                            EventKind::Breakaway
-                        } else if nc.mode != mode_before {
-                            EventKind::Stick
-                        } else {
-                            EventKind::Reversal
-                        };
-                        c = nc;
-                        y = ny;
-                        plant.settle(&mut c, &mut y, &u);
-                        trace.events.push(EventRecord { t: t_now, kind, mode: c.mode });
-                        integrator.forget_step();
-                        events_this_step += 1;
-                        if events_this_step > settings.max_events_per_step {
-                            end = EndReason::Chattering { t: t_now };
-                            break 'control;
-                        }
-                    }
-                    Err(e) => {
-                        end = EndReason::IntegrationFailed { t: t_now, error: e };
-                        break 'control;
-                    }
+            match hybrid.advance(&cmd.u, t_stop, settings.max_events_per_step.saturating_sub(events)) {
+                Ok(n) => events += n,
+                Err(AdvanceError::Chattering { t }) => {
+                    end = EndReason::Chattering { t };
+                    break 'control;
+                }
+                Err(AdvanceError::Integration { t, error }) => {
+                    end = EndReason::IntegrationFailed { t, error };
+                    break 'control;
                 }
             }
             if let Some(chain) = sensors.as_mut() {
-                chain.sample(t_now, &split(&y).0);
-            }
-        }
-        trace.impact_loss = c.impact_loss;
-        if let Some(last) = trace.events.last() {
-            if last.mode != c.mode {
-                trace.events.push(EventRecord { t: t_now, kind: EventKind::Stick, mode: c.mode });
+                chain.sample(hybrid.t, &hybrid.state().0);
             }
         }
     }
-    trace.work = [y[8], y[9], y[10]];
-    trace.impact_loss = c.impact_loss;
-    let (q, qd) = split(&y);
+    trace.work = [hybrid.y[8], hybrid.y[9], hybrid.y[10]];
+    trace.impact_loss = hybrid.contacts.impact_loss;
+    let (q, qd) = hybrid.state();
     trace.energy_end = plant.energy(&q, &qd);
-    Ok(Run { trace, end, stats: integrator.stats(), edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
+    trace.mode_time = hybrid.mode_time;
+    let stats = hybrid.stats();
+    trace.events = hybrid.events;
+    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
 }
 
 /// The reduced state x = (φ, α, θ, φ̇, α̇, θ̇) of (q, q̇).
@@ -310,11 +260,3 @@ pub fn constant_reference(r: Reference<f64>) -> impl FnMut(f64) -> Result<Refere
     move |_t| Ok(r)
 }
 
-#[allow(dead_code)]
-fn _assert_send(r: Run) -> impl Send {
-    let _ = Vector2::new(0.0, 0.0);
-    let _: Mode = Mode::NoSlip;
-    let _: Option<IntegrationError> = None;
-    let _: Y = Y::zeros();
-    r
-}

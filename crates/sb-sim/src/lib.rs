@@ -10,6 +10,7 @@
 //!   call integrates one mode segment and stops at the first mode-switching event.
 //! - [`plant`]: the hybrid plant: contact modes, breakaway and sticking (inelastic impacts),
 //!   energy bookkeeping.
+//! - [`hybrid`]: the plant stepped in time with a held command, events handled.
 //! - [`sensors`]: encoder-edge and IMU models feeding sb-estim's estimators and fusion.
 //! - [`closed_loop`]: sensors → estimator → controller → ZOH → plant, every 10 ms.
 //! - [`trace`]: what a run records, the end reason, Table II statistics.
@@ -21,6 +22,7 @@
 
 pub mod cli;
 pub mod closed_loop;
+pub mod hybrid;
 pub mod integrator;
 pub mod log;
 pub mod params_file;

@@ -150,15 +150,6 @@ pub struct Trace {
     pub impact_loss: f64,
 }
 
-fn mode_index(m: Mode) -> usize {
-    match m {
-        Mode::NoSlip => 0,
-        Mode::Tread => 1,
-        Mode::Chassis => 2,
-        Mode::TreadChassis => 3,
-    }
-}
-
 impl Trace {
     /// An empty trace with room for n instants.
     #[must_use]
@@ -208,11 +199,6 @@ impl Trace {
         if let Some(s) = sensors {
             self.sensors.push(*s);
         }
-    }
-
-    /// Adds time spent in a mode.
-    pub fn add_mode_time(&mut self, mode: Mode, dt: f64) {
-        self.mode_time[mode_index(mode)] += dt.max(0.0);
     }
 
     /// Number of mode changes.

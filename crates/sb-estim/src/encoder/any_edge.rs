@@ -49,17 +49,14 @@ impl<T: Real> VelocityEstimator<T> for AnyEdge<T> {
 
     fn update(&mut self, now: u64) -> EncoderReading<T> {
         let step = self.decoder.begin_update(now);
-        let quarter = self.config.count_rad();
+        let quarter: T = self.config.rad_hz(1);
         let mut v = match self.latest.take() {
-            Some(Some((direction, ticks))) => T::lit(
-                direction.sign() as f64 * quarter * self.config.clock_hz() as f64
-                    / ticks.max(1) as f64,
-            ),
+            Some(Some((direction, ticks))) => T::from_counts(direction.sign()) * quarter / T::from_ticks(ticks.max(1)),
             Some(None) => T::zero(),
             None => self.velocity,
         };
         if let Some(last) = self.decoder.last() {
-            v = bounded(v, quarter, step.now.saturating_sub(last.tick), &self.config);
+            v = bounded(v, quarter, step.now.saturating_sub(last.tick));
         }
         self.velocity = v;
         self.decoder.reading(&self.config, v, &step)

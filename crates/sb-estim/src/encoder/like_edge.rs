@@ -86,13 +86,11 @@ impl<T: Real> VelocityEstimator<T> for LikeEdge<T> {
 
     fn update(&mut self, now: u64) -> EncoderReading<T> {
         let step = self.decoder.begin_update(now);
-        let cycle = self.config.cycle_rad();
-        let mut v = self
-            .sums
-            .take_mean(cycle, &self.config)
-            .unwrap_or(self.velocity);
+        // One full cycle (4 counts) times the clock, in T.
+        let cycle_hz: T = self.config.rad_hz(4);
+        let mut v = self.sums.take_mean(cycle_hz).unwrap_or(self.velocity);
         if let Some(oldest) = self.marks.iter().flatten().map(|m| m.tick).min() {
-            v = bounded(v, cycle, step.now.saturating_sub(oldest), &self.config);
+            v = bounded(v, cycle_hz, step.now.saturating_sub(oldest));
         }
         self.velocity = v;
         self.decoder.reading(&self.config, v, &step)

@@ -262,16 +262,24 @@ impl EncoderConfig {
         self.cycle_rad() / 4.0
     }
 
-    /// Shaft angle of `counts` \[rad\] = counts·2π/(4·CPR).
+    /// `counts` counts in radians times the clock frequency [rad·Hz], as `T`: a distance over a
+    /// tick count gives a speed.
+    #[must_use]
+    pub fn rad_hz<T: Real>(&self, counts: u64) -> T {
+        T::lit(core::f64::consts::TAU) * T::from_ticks(counts) * T::from_ticks(self.clock_hz) / T::from_ticks(4 * u64::from(self.cpr))
+    }
+
+    /// Shaft angle of `counts` \[rad\] = counts·2π/(4·CPR), computed in `T`.
     #[must_use]
     pub fn counts_to_rad<T: Real>(&self, counts: i64) -> T {
-        T::lit(counts as f64 * self.count_rad())
+        // In T: 2π/(4·CPR) per count, with no f64 arithmetic for f32 (the MCU emulates f64).
+        T::from_counts(counts) * T::lit(core::f64::consts::TAU) / T::from_ticks(4 * u64::from(self.cpr))
     }
 
     /// `ticks` of the capture clock in seconds (computed in f64, then rounded to `T`).
     #[must_use]
     pub fn ticks_to_seconds<T: Real>(&self, ticks: u64) -> T {
-        T::lit(ticks as f64 / self.clock_hz as f64)
+        T::from_ticks(ticks) / T::from_ticks(self.clock_hz)
     }
 }
 

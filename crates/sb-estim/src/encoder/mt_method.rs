@@ -54,12 +54,7 @@ impl<T: Real> VelocityEstimator<T> for MtMethod<T> {
                 Some(_) => {}
                 None => self.window_start = Some(end),
             }
-            self.velocity = bounded(
-                self.velocity,
-                self.config.count_rad(),
-                step.now.saturating_sub(last.tick),
-                &self.config,
-            );
+            self.velocity = bounded(self.velocity, self.config.rad_hz(1), step.now.saturating_sub(last.tick));
         }
         self.decoder.reading(&self.config, self.velocity, &step)
     }

@@ -1,6 +1,6 @@
 //! Integer accumulators of period measurements within one control step, and the decay bound.
 
-use super::{Direction, EncoderConfig};
+use super::Direction;
 use crate::Real;
 
 /// Sums of the periods measured during one step, split by direction, plus the number of
@@ -30,49 +30,42 @@ impl PeriodSums {
         self.zeros = self.zeros.saturating_add(1);
     }
 
-    /// The mean of this step's measurements [rad/s], each period spanning `period_rad` \[rad\];
-    /// `None` when there was none. Periods of one direction are averaged as periods (the paper's
-    /// "average the two (or more) time periods"), v = period_rad·n/Σticks; the directions and the
-    /// zeros are then averaged weighted by their number of measurements. Clears the sums.
-    pub(crate) fn take_mean<T: Real>(
-        &mut self,
-        period_rad: f64,
-        config: &EncoderConfig,
-    ) -> Option<T> {
+    /// The mean of this step's measurements [rad/s], each period spanning `period_rad_hz` =
+    /// (period angle [rad]) × (clock [Hz]); `None` when there was none. Periods of one direction
+    /// are averaged as periods (the paper's "average the two (or more) time periods"),
+    /// v = period_rad·n/Σticks; the directions and the zeros are then averaged weighted by their
+    /// number of measurements. Clears the sums. Computed in `T` throughout (no f64 emulation on
+    /// an FPU-less-for-f64 MCU).
+    pub(crate) fn take_mean<T: Real>(&mut self, period_rad_hz: T) -> Option<T> {
         let sums = core::mem::take(self);
-        let total = sums.forward_n as f64 + sums.backward_n as f64 + sums.zeros as f64;
-        if total == 0.0 {
+        let total = u64::from(sums.forward_n) + u64::from(sums.backward_n) + u64::from(sums.zeros);
+        if total == 0 {
             return None;
         }
-        let clock = config.clock_hz() as f64;
-        // n·v_group = period_rad·n²·clock/Σticks; Σticks ≥ n ≥ 1 since ticks strictly increase.
+        // n·v_group = period_rad·clock·n²/Σticks; Σticks ≥ n ≥ 1 since ticks strictly increase.
         let group = |n: u32, ticks: u64| {
             if n == 0 {
-                0.0
+                T::zero()
             } else {
-                period_rad * (n as f64) * (n as f64) * clock / (ticks.max(1) as f64)
+                let n = T::from_ticks(u64::from(n));
+                period_rad_hz * n * n / T::from_ticks(ticks.max(1))
             }
         };
-        let v = (group(sums.forward_n, sums.forward_ticks)
-            - group(sums.backward_n, sums.backward_ticks))
-            / total;
-        Some(T::lit(v))
+        let v = (group(sums.forward_n, sums.forward_ticks) - group(sums.backward_n, sums.backward_ticks))
+            / T::from_ticks(total);
+        Some(v)
     }
 }
 
 /// `previous` limited in magnitude to the largest speed [rad/s] that would not yet have moved the
-/// shaft by `distance_rad` \[rad\] in the `elapsed` ticks since the reference edge, sign kept
-/// (§IV-C-2: "the maximum speed that would not have yet produced an encoder edge").
-pub(crate) fn bounded<T: Real>(
-    previous: T,
-    distance_rad: f64,
-    elapsed: u64,
-    config: &EncoderConfig,
-) -> T {
+/// shaft by the distance in `distance_rad_hz` = (distance [rad]) × (clock [Hz]) in the `elapsed`
+/// ticks since the reference edge, sign kept (§IV-C-2: "the maximum speed that would not have yet
+/// produced an encoder edge").
+pub(crate) fn bounded<T: Real>(previous: T, distance_rad_hz: T, elapsed: u64) -> T {
     if elapsed == 0 {
         return previous;
     }
-    let bound = T::lit(distance_rad * config.clock_hz() as f64 / elapsed as f64);
+    let bound = distance_rad_hz / T::from_ticks(elapsed);
     if previous.abs() > bound {
         bound.copysign(previous)
     } else {

@@ -1,0 +1,142 @@
+//! The hybrid plant stepped in time: integrate with a held command, switching contact modes at
+//! located events. Used by the closed loop ([`crate::closed_loop`]) and by anything that drives
+//! the plant itself (the firmware stream generator, identification runs).
+
+use sb_model::{Coords, Input, Mode};
+
+use crate::integrator::{Crossing, IntegrationError, Integrator, Outcome, Tolerances, ToleranceError};
+use crate::plant::{Contacts, Plant, Segment, Y, join, split};
+use crate::trace::{EventKind, EventRecord};
+
+/// Why [`Hybrid::advance`] stopped early.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AdvanceError {
+    /// More than the allowed number of mode changes in one call.
+    Chattering {
+        /// When [s].
+        t: f64,
+    },
+    /// The integrator failed.
+    Integration {
+        /// When [s].
+        t: f64,
+        /// The error.
+        error: IntegrationError,
+    },
+}
+
+/// The plant's continuous state, contact state and integrator, at time `t`.
+#[derive(Clone, Debug)]
+pub struct Hybrid<'a> {
+    plant: &'a Plant,
+    /// Contacts (mode, slip directions, impact losses).
+    pub contacts: Contacts,
+    /// (q, q̇, work integrals).
+    pub y: Y,
+    /// Time [s].
+    pub t: f64,
+    integrator: Integrator,
+    /// Mode changes so far.
+    pub events: Vec<EventRecord>,
+    /// Time spent in NS, T, C, TC [s].
+    pub mode_time: [f64; 4],
+}
+
+fn mode_index(m: Mode) -> usize {
+    match m {
+        Mode::NoSlip => 0,
+        Mode::Tread => 1,
+        Mode::Chassis => 2,
+        Mode::TreadChassis => 3,
+    }
+}
+
+impl<'a> Hybrid<'a> {
+    /// Starts at t = 0 from (q, q̇) in contact state `contacts`.
+    ///
+    /// # Errors
+    /// Invalid tolerances.
+    pub fn new(plant: &'a Plant, q: &Coords<f64>, qd: &Coords<f64>, contacts: Contacts, tol: Tolerances) -> Result<Self, ToleranceError> {
+        Ok(Self {
+            plant,
+            contacts,
+            y: join(q, qd),
+            t: 0.0,
+            integrator: Integrator::new(tol)?,
+            events: Vec::new(),
+            mode_time: [0.0; 4],
+        })
+    }
+
+    /// (q, q̇) now.
+    #[must_use]
+    pub fn state(&self) -> (Coords<f64>, Coords<f64>) {
+        split(&self.y)
+    }
+
+    /// Integrator counters.
+    #[must_use]
+    pub fn stats(&self) -> crate::integrator::Stats {
+        self.integrator.stats()
+    }
+
+    /// Integrates to `t_stop` with the command `u` held (zero-order hold), handling breakaway,
+    /// sticking and reversal events on the way. Returns the number of mode events.
+    ///
+    /// # Errors
+    /// [`AdvanceError`]: more than `max_events` events, or an integrator failure.
+    pub fn advance(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize) -> Result<usize, AdvanceError> {
+        let plant = self.plant;
+        let mut count = 0;
+        if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
+            self.events.push(EventRecord { t: self.t, kind: EventKind::Breakaway, mode: self.contacts.mode });
+            count += 1;
+        }
+        while self.t < t_stop {
+            let mut sys = Segment { plant, contacts: self.contacts, u: *u };
+            let mut ev = sys;
+            let mode = self.contacts.mode;
+            let outcome = self
+                .integrator
+                .integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
+                .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
+            self.mode_time[mode_index(mode)] += (outcome.t() - self.t).max(0.0);
+            match outcome {
+                Outcome::Reached { t, y } => {
+                    self.t = t;
+                    self.y = y;
+                }
+                // Only falling crossings switch: a stuck contact's margin falling to 0, a sliding
+                // contact's s·rate falling to 0. A rising one is roundoff at a segment start (a
+                // rate of −1e-17 just after breakaway).
+                Outcome::Event(hit) if hit.direction == Crossing::Rising => {
+                    self.t = hit.t;
+                    self.y = hit.y;
+                }
+                Outcome::Event(hit) => {
+                    self.t = hit.t;
+                    let (next, y) = plant.transition(&self.contacts, hit.index, &hit.y, u);
+                    let kind = if mode.tread_stiction() && !next.mode.tread_stiction()
+                        || mode.chassis_stiction() && !next.mode.chassis_stiction()
+                    {
+                        EventKind::Breakaway
+                    } else if next.mode != mode {
+                        EventKind::Stick
+                    } else {
+                        EventKind::Reversal
+                    };
+                    self.contacts = next;
+                    self.y = y;
+                    plant.settle(&mut self.contacts, &mut self.y, u);
+                    self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.mode });
+                    self.integrator.forget_step();
+                    count += 1;
+                    if count > max_events {
+                        return Err(AdvanceError::Chattering { t: self.t });
+                    }
+                }
+            }
+        }
+        Ok(count)
+    }
+}
