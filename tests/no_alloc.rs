@@ -3,6 +3,7 @@
 //! over the model's projected dynamics.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[path = "../benches/common.rs"]
@@ -13,10 +14,18 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Counting is on for this thread only: the test harness's other threads (output capture,
+    /// timers) allocate on their own schedule.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 // SAFETY: forwards to the system allocator; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -38,6 +47,7 @@ fn firmware_step_and_model_never_allocate() {
     let q = nalgebra::Vector4::new(0.11, -0.3, 1.5, 1.7);
     let qd = nalgebra::Vector4::new(0.02, 0.4, -0.1, 0.3);
     let u = nalgebra::Vector2::new(0.1, -0.2);
+    COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut sink = 0.0f64;
     for i in 0..1000u64 {
@@ -50,6 +60,7 @@ fn firmware_step_and_model_never_allocate() {
         }
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "{} allocations in the firmware path", after - before);
 }
