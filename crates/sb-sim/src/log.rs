@@ -13,6 +13,9 @@
 //! | `/mode` | `t`, `mode` | at the start and at every mode change |
 //! | `/events` | `t`, `kind` ("breakaway", "stick", "reversal", "end"), `mode`, `detail` | at every event and at the end |
 //!
+//! [`write_messages`] gives any other topic among the messages its own channel (schema
+//! `{"type":"object"}`): sb-ident's excitation logs add `/setup` this way.
+//!
 //! Non-finite numbers are written as `null` (JSON has no NaN).
 
 use std::collections::BTreeMap;
@@ -210,6 +213,14 @@ pub fn write_messages<W: Write + Seek>(w: W, msgs: &[Message], metadata: &BTreeM
         let schema_id = writer.add_schema(&topic[1..], "jsonschema", schema(topic).as_bytes())?;
         let channel = writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
         ids.insert(topic, channel);
+    }
+    // Topics beyond TOPICS (e.g. sb-ident's `/setup`) get a channel with a plain object schema.
+    for m in msgs {
+        if !ids.contains_key(m.topic.as_str()) {
+            let schema_id = writer.add_schema(m.topic.trim_start_matches('/'), "jsonschema", br#"{"type":"object"}"#)?;
+            let channel = writer.add_channel(schema_id, &m.topic, "json", &BTreeMap::new())?;
+            ids.insert(m.topic.as_str(), channel);
+        }
     }
     writer.write_metadata(&mcap::records::Metadata { name: "switchblade".into(), metadata: metadata.clone() })?;
     let mut sequence = 0u32;

@@ -1,0 +1,546 @@
+"""Type stubs of the compiled module switchblade._core (crates/sb-py/src). Hand-written: keep in
+step with the Rust signatures.
+
+Shapes are given in the docstrings; every array is float64 unless stated. Array arguments accept
+anything numpy.asarray converts; a wrong shape raises TypeError."""
+
+import os
+
+from typing import Any, Dict, List, Literal, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FloatArray = npt.NDArray[np.float64]
+ArrayLike = npt.ArrayLike
+Mode = Literal["NS", "T", "C", "TC"]
+Law = Literal["coulomb", "smooth", "off"]
+Variant = Literal["consistent", "paper"]
+Method = Literal["doubling", "recursion"]
+
+# --- exceptions (all ValueError subclasses, carrying the Rust message) -------------------------
+
+class ParamError(ValueError):
+    """A physical parameter failed validation (negative mass, NaN, ...)."""
+
+class EquilibriumError(ValueError):
+    """No static equilibrium at the requested pose (eq 17), or a non-finite input."""
+
+class DesignError(ValueError):
+    """The design failed: invalid setting, singular matrix, Riccati not converged, norm unreachable."""
+
+class ConfigError(ValueError):
+    """An estimator or friction-compensator setting is outside its domain."""
+
+class EdgeError(ValueError):
+    """An encoder edge was rejected; the estimator state is untouched."""
+
+# --- parameters (Table I) -------------------------------------------------------------------
+
+class Params:
+    """Table I of the paper plus g and the tread length, validated. ``Params(**overrides)``
+    replaces values by their paper names (``m_C=4.0``) and ``normal_force="paper"|"static"``.
+    Raises ParamError (a ValueError) for a bad value, TypeError for an unknown name or a
+    non-number. Immutable, comparable, picklable."""
+
+    def __init__(self, **overrides: Union[float, str]) -> None: ...
+    m_C: float
+    """Chassis mass [kg] (3.662)."""
+    m_T: float
+    """Mass of the tread assemblies [kg] (1.828)."""
+    m_S: float
+    """Mass of the sprockets [kg] (0.090)."""
+    L_C: float
+    """Chassis centre of mass to pivot [m] (0.122)."""
+    L_T: float
+    """Tread-assembly centre of mass to pivot [m] (0.126)."""
+    r: float
+    """Sprocket radius [m] (0.066)."""
+    rho: float
+    """Step-edge radius [m] (0.011)."""
+    mu_k: float
+    """Kinetic tread friction coefficient (0.216)."""
+    mu_s: float
+    """Static tread friction coefficient (defaults to mu_k)."""
+    c_T: float
+    """Chassis joint Coulomb friction [N m] (2.261)."""
+    c_s: float
+    """Chassis joint stiction bound [N m] (defaults to c_T)."""
+    sigma_S: float
+    """Sprocket motor stall torque [N m] (4.127)."""
+    zeta_S: float
+    """Sprocket motor back-EMF damping [N m s] (0.187)."""
+    sigma_T: float
+    """Tread-assembly motor stall torque [N m] (31.595)."""
+    zeta_T: float
+    """Tread-assembly motor back-EMF damping [N m s] (13.478)."""
+    J_SM: float
+    """Sprocket motor inertia [kg m^2] (0.002)."""
+    J_TM: float
+    """Tread-assembly motor inertia [kg m^2] (0.645)."""
+    J_C: float
+    """Chassis inertia [kg m^2] (0.065)."""
+    J_T: float
+    """Tread-assembly inertia [kg m^2] (0.022)."""
+    J_S: float
+    """Sprocket inertia [kg m^2] (0.001)."""
+    g: float
+    """Gravity [m/s^2] (9.81)."""
+    tread_length: float
+    """Tread run from the sprocket end [m] (0.252 = 2 L_T)."""
+    @property
+    def normal_force(self) -> Literal["paper", "static"]: ...
+    @property
+    def m(self) -> float:
+        """Total mass m_S + m_T + m_C [kg]."""
+    @property
+    def r_rho(self) -> float:
+        """r + rho [m]."""
+    @staticmethod
+    def from_file(path: Union[str, "os.PathLike[str]"]) -> "Params":
+        """Parameters from a TOML parameter file (as written by ``switchblade ident`` or
+        ``to_file``); missing keys keep Table I. ValueError for an unreadable file or bad line."""
+    def to_file(self, path: Union[str, "os.PathLike[str]"], header: str = "") -> None:
+        """Writes the parameters as a file ``from_file`` and the CLI's ``--params`` read."""
+    @staticmethod
+    def names() -> List[str]:
+        """The scalar parameter names, in the paper's spelling."""
+    def replace(self, **overrides: Union[float, str]) -> "Params":
+        """A validated copy with some values replaced."""
+    def to_dict(self) -> Dict[str, Union[float, str]]:
+        """Every value by name, plus normal_force."""
+
+# --- model (section II) ---------------------------------------------------------------------
+
+class Equilibrium:
+    """A point of the equilibrium manifold (eqs 15-17)."""
+
+    @property
+    def w(self) -> float:
+        """w* [m]."""
+    @property
+    def phi(self) -> float:
+        """phi* [rad]."""
+    @property
+    def alpha(self) -> float:
+        """alpha* [rad]."""
+    @property
+    def theta(self) -> float:
+        """theta* [rad] (eq 17)."""
+    @property
+    def u1(self) -> float:
+        """u1* (eq 15)."""
+    @property
+    def u2(self) -> float:
+        """u2* (eq 16)."""
+    @property
+    def u(self) -> FloatArray:
+        """(u1*, u2*), (2,)."""
+    @property
+    def x(self) -> FloatArray:
+        """x* = (phi*, alpha*, theta*, 0, 0, 0), (6,)."""
+    @property
+    def q(self) -> FloatArray:
+        """q* = (w*, phi*, alpha*, theta*), (4,)."""
+    @property
+    def within_torque_limits(self) -> bool:
+        """|u1*|, |u2*| <= 1."""
+
+def mass_matrix(params: Params, q: ArrayLike) -> FloatArray:
+    """M(q) (4, 4) of eq (1), q = (w, phi, alpha, theta) (4,)."""
+
+def bias_vector(params: Params, q: ArrayLike, qd: ArrayLike) -> FloatArray:
+    """F(q, qd) (4,) of eq (1): Coriolis, centrifugal and gravity terms."""
+
+def input_matrix() -> FloatArray:
+    """B (4, 2) of eq (4)."""
+
+def motor_torque(params: Params, u: ArrayLike, qd: ArrayLike) -> FloatArray:
+    """tau = Sigma u - Z(qd) (2,) [N m] (eq 5)."""
+
+def friction_force(params: Params, q: ArrayLike, qd: ArrayLike, law: Law = "coulomb", width: float = 0.01) -> FloatArray:
+    """Coulomb friction dP/dqd (4,) (eqs 2-3); "smooth" uses tanh(v / width)."""
+
+def applied_force(
+    params: Params, q: ArrayLike, qd: ArrayLike, u: ArrayLike, law: Law = "coulomb", width: float = 0.01
+) -> FloatArray:
+    """Q = B tau + dP/dqd - F (4,) (eq 6)."""
+
+def kinetic_energy(params: Params, q: ArrayLike, qd: ArrayLike) -> float:
+    """T [J]."""
+
+def potential_energy(params: Params, q: ArrayLike) -> float:
+    """V [J]."""
+
+def projected_dynamics(
+    params: Params,
+    mode: Mode,
+    q: ArrayLike,
+    qd: ArrayLike,
+    u: ArrayLike,
+    law: Law = "coulomb",
+    width: float = 0.01,
+    normalised: bool = False,
+) -> Dict[str, Any]:
+    """Projected accelerations (eq 12) and constraint forces (eq 8) in one mode:
+    {"qdd": (4,), "no_slip_force": float, "tread_force": float, "chassis_force": float}."""
+
+def null_space_basis(params: Params, mode: Mode, normalised: bool = False) -> FloatArray:
+    """S_beta (4, dof); normalised=True gives the paper's printed columns (eq 9)."""
+
+def no_slip_residual(params: Params, q: ArrayLike) -> float:
+    """w + r (phi - alpha) + rho (pi/2 - alpha) [m] (eq 7)."""
+
+def impact(params: Params, mode: Mode, q: ArrayLike, qd: ArrayLike) -> FloatArray:
+    """qd after an inelastic re-entry into `mode` (4,) (section III-G)."""
+
+def reduced_dynamics(params: Params, x: ArrayLike, law: Law = "coulomb", width: float = 0.01) -> Dict[str, FloatArray]:
+    """{"f": (6,), "f_l": (6,), "gamma": (6, 2)} of eq (19) at x (6,)."""
+
+def full_state(params: Params, x: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    """(q (4,), qd (4,)) of a reduced state x (6,)."""
+
+def tread_position(params: Params, phi: float, alpha: float) -> float:
+    """w from eq (7) [m]."""
+
+def pose(params: Params, q: ArrayLike) -> Dict[str, FloatArray]:
+    """Positions (2,) [m]: sprocket, tread_com, chassis_com, com, contact, tread_start, tread_end."""
+
+def equilibrium(params: Params, phi: float, alpha: float) -> Equilibrium:
+    """The equilibrium at (phi*, alpha*) (eqs 15-17). Raises EquilibriumError."""
+
+def equilibrium_at_w(params: Params, w: float, alpha: float) -> Equilibrium:
+    """The equilibrium at (w*, alpha*). Raises EquilibriumError."""
+
+def horizontal_equilibrium(params: Params) -> Equilibrium:
+    """alpha* = theta* = pi/2 (section III-D)."""
+
+def sin_theta_star(params: Params, w: float, alpha: float) -> float:
+    """The arcsin argument of eq (17)."""
+
+def com_offset(params: Params, q: ArrayLike) -> float:
+    """x_com - x_contact [m]; 0 on the manifold."""
+
+def feasible_w_range(params: Params, alpha: float, samples: int = 1001) -> Optional[Tuple[float, float]]:
+    """The reachable w* interval within [0, tread_length] at alpha*, or None."""
+
+# --- design (section III) -------------------------------------------------------------------
+
+def linearize(
+    params: Params,
+    phi: Optional[float] = None,
+    alpha: Optional[float] = None,
+    variant: Variant = "consistent",
+    *,
+    equilibrium: Optional[Equilibrium] = None,
+) -> Tuple[FloatArray, FloatArray]:
+    """(A (6, 6), B (6, 2)) at the equilibrium given by (phi, alpha) or equilibrium=."""
+
+def augment(A: ArrayLike, B: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    """(A_aug (8, 8), B_aug (8, 2)) of eq (21)."""
+
+def integral_output() -> FloatArray:
+    """C (2, 6) of eq (21)."""
+
+def c2d(
+    A: ArrayLike, B: ArrayLike, Qc: ArrayLike, Rc: ArrayLike, h: float
+) -> Tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(F, G, Qd, Rd, Nd) of the 8-state, 2-input system (A (8, 8), B (8, 2), Qc (8, 8),
+    Rc (2, 2)) with a zero-order hold over h [s] (Van Loan, section III-E)."""
+
+def dlqr(
+    A: ArrayLike,
+    B: ArrayLike,
+    Q: ArrayLike,
+    R: ArrayLike,
+    N: Optional[ArrayLike] = None,
+    *,
+    method: Method = "doubling",
+    tol: float = 1e-12,
+    max_iterations: int = 200000,
+) -> Tuple[FloatArray, FloatArray, npt.NDArray[np.complex128]]:
+    """(K (2, n), S (n, n), E (n,) complex) as python-control's dlqr: u = -K x, S the DARE
+    solution, E the eigenvalues of A - B K. n = 6 or 8, two inputs (else TypeError)."""
+
+def bryson_weights(
+    state_excursions: Optional[ArrayLike] = None, input_excursions: Optional[ArrayLike] = None
+) -> Tuple[FloatArray, FloatArray]:
+    """(Qc (8, 8), Rc (2, 2)) by Bryson's rule; default excursions of section III-D."""
+
+class Design:
+    """A design at one equilibrium and everything that produced it."""
+
+    @property
+    def K(self) -> FloatArray:
+        """The paper's gain (2, 8): u_tilde = K x_bar."""
+    @property
+    def K_lqr(self) -> FloatArray:
+        """python-control's gain (2, 8): u = -K x (= -self.K)."""
+    @property
+    def equilibrium(self) -> Equilibrium: ...
+    @property
+    def A(self) -> FloatArray:
+        """(6, 6)."""
+    @property
+    def B(self) -> FloatArray:
+        """(6, 2)."""
+    @property
+    def A_aug(self) -> FloatArray:
+        """(8, 8)."""
+    @property
+    def B_aug(self) -> FloatArray:
+        """(8, 2)."""
+    @property
+    def Qc(self) -> FloatArray:
+        """(8, 8)."""
+    @property
+    def Rc(self) -> FloatArray:
+        """(2, 2), after r_scale."""
+    @property
+    def F(self) -> FloatArray:
+        """(8, 8)."""
+    @property
+    def G(self) -> FloatArray:
+        """(8, 2)."""
+    @property
+    def Qd(self) -> FloatArray:
+        """(8, 8)."""
+    @property
+    def Rd(self) -> FloatArray:
+        """(2, 2)."""
+    @property
+    def Nd(self) -> FloatArray:
+        """(8, 2)."""
+    @property
+    def P(self) -> FloatArray:
+        """DARE solution (8, 8)."""
+    @property
+    def h(self) -> float:
+        """Sample time [s]."""
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def spectral_radius(self) -> float:
+        """Of F - G K_lqr (< 1)."""
+    @property
+    def dare_residual(self) -> float: ...
+    @property
+    def closed_loop_eigenvalues(self) -> npt.NDArray[np.complex128]:
+        """Eigenvalues of F - G K_lqr (8,)."""
+
+def design(
+    params: Params,
+    phi: Optional[float] = None,
+    alpha: Optional[float] = None,
+    *,
+    equilibrium: Optional[Equilibrium] = None,
+    h: float = 0.01,
+    variant: Variant = "consistent",
+    state_excursions: Optional[ArrayLike] = None,
+    input_excursions: Optional[ArrayLike] = None,
+    r_scale: float = 1.0,
+    method: Method = "doubling",
+    tol: float = 1e-12,
+    max_iterations: int = 200000,
+) -> Design:
+    """linearize, augment, c2d, dlqr at (phi, alpha) or equilibrium=. Releases the GIL."""
+
+class GainSchedule:
+    """Gains at evenly spaced phi* along a climb (section III-F)."""
+
+    @property
+    def phi(self) -> FloatArray:
+        """Scheduled phi* (n,), ascending."""
+    @property
+    def K(self) -> FloatArray:
+        """Paper-convention gains (n, 2, 8), in the order of phi."""
+    @property
+    def designs(self) -> List[Design]:
+        """The designs in path order."""
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def w_range(self) -> Tuple[float, float]: ...
+    def gain_at(self, phi: float) -> FloatArray:
+        """K (2, 8) interpolated at reference phi*."""
+    def __len__(self) -> int: ...
+
+def schedule(
+    params: Params,
+    alpha: float,
+    *,
+    w_start: float = 0.0,
+    w_end: Optional[float] = None,
+    points: int = 5,
+    norm: Literal["constant", "none"] = "constant",
+    target: Optional[float] = None,
+    checks: int = 101,
+    h: float = 0.01,
+    variant: Variant = "consistent",
+    state_excursions: Optional[ArrayLike] = None,
+    input_excursions: Optional[ArrayLike] = None,
+    r_scale: float = 1.0,
+    method: Method = "doubling",
+    tol: float = 1e-12,
+    max_iterations: int = 200000,
+) -> GainSchedule:
+    """The gain schedule of a climb at alpha* (2 to 12 points). Releases the GIL."""
+
+def climb_reference(
+    params: Params, alpha: float, t: ArrayLike, duration: float, *, w_start: float = 0.0, w_end: Optional[float] = None
+) -> Tuple[FloatArray, FloatArray]:
+    """(x* (n, 6), u* (n, 2)) of a traverse lasting `duration` [s] at times t (n,)."""
+
+def climb_phi_range(
+    params: Params, alpha: float, *, w_start: float = 0.0, w_end: Optional[float] = None
+) -> Tuple[float, float]:
+    """(phi_S, phi_F) of a climb [rad]."""
+
+# --- friction compensator (eq 20) ----------------------------------------------------------------
+
+class FrictionCompensator:
+    """u_F = (sat(u1 a_S / b_S, a_S) / sin(alpha), sat(u2 a_T / b_T, a_T)). Raises ConfigError
+    for a < 0, b <= 0 or a non-finite value."""
+
+    def __init__(self, a_S: float = 0.06, b_S: float = 0.04, a_T: float = 0.0, b_T: float = 0.04) -> None: ...
+    @staticmethod
+    def paper() -> "FrictionCompensator": ...
+    @staticmethod
+    def off() -> "FrictionCompensator": ...
+    @staticmethod
+    def paper_bounds(params: Params) -> Tuple[float, float]:
+        """(mu_k m g r / sigma_S, c_T / sigma_T), the upper bounds on (a_S, a_T)."""
+    @property
+    def a_S(self) -> float: ...
+    @property
+    def b_S(self) -> float: ...
+    @property
+    def a_T(self) -> float: ...
+    @property
+    def b_T(self) -> float: ...
+    def parameters(self) -> Dict[str, float]: ...
+    def within_paper_bounds(self, params: Params) -> bool: ...
+    def compensate(self, u_tilde: ArrayLike, alpha: Union[float, ArrayLike]) -> FloatArray:
+        """u_tilde (2,) with scalar alpha -> (2,); (n, 2) with alpha scalar or (n,) -> (n, 2)."""
+
+# --- estimators (section IV-C) -----------------------------------------------------------
+
+class EncoderEstimator:
+    """A quadrature encoder velocity estimator: feed edges, read once per control step."""
+
+    def __init__(
+        self,
+        kind: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = "like-edge",
+        *,
+        cpr: int = 360,
+        clock_hz: int = 40000000,
+        levels: Optional[Tuple[bool, bool]] = None,
+        pll_bandwidth: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def cpr(self) -> int: ...
+    @property
+    def clock_hz(self) -> int: ...
+    def push_edge(self, channel: Literal["A", "B"], rising: bool, tick: int) -> None:
+        """Raises EdgeError if the edge is rejected."""
+    def push_edges(self, channel: ArrayLike, rising: ArrayLike, tick: ArrayLike) -> int:
+        """channel 0 = A, 1 = B; returns the number rejected."""
+    def update(self, now: int) -> Dict[str, Any]:
+        """{"counts", "angle" [rad], "velocity" [rad/s], "edges", "faults", "fault_names"}."""
+    def run(self, channel: ArrayLike, rising: ArrayLike, tick: ArrayLike, update_ticks: ArrayLike) -> Dict[str, np.ndarray]:
+        """Arrays counts, angle, velocity, edges, faults, one per update tick. Releases the GIL."""
+
+def generate_edges(
+    t: ArrayLike,
+    angle: ArrayLike,
+    *,
+    cpr: int = 360,
+    clock_hz: int = 40000000,
+    duty_a: float = 0.5,
+    duty_b: float = 0.5,
+    phase_b_deg: float = 90.0,
+) -> Dict[str, Any]:
+    """Edges of an encoder following (t [s], angle [rad]): {"channel" (uint8), "rising" (bool),
+    "tick" (uint64), "levels" (A, B) at t[0]}."""
+
+def encoder_fault_names() -> List[str]: ...
+
+class ComplementaryFilter:
+    def __init__(self, crossover: float = 0.5, h: float = 0.01, bias_gain: float = 0.0) -> None: ...
+    @property
+    def mu_ghp(self) -> float: ...
+    @property
+    def mu_alp(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def bias(self) -> float: ...
+    def update(self, gyro: float, accel_angle: float) -> float: ...
+    def run(self, gyro: ArrayLike, accel_angle: ArrayLike) -> FloatArray: ...
+
+class LowPass:
+    def __init__(self, cutoff: float, h: float) -> None: ...
+    @property
+    def mu(self) -> float: ...
+    @property
+    def output(self) -> float: ...
+    def update(self, x: float) -> float: ...
+    def run(self, x: ArrayLike) -> FloatArray: ...
+
+class InertialEstimator:
+    def __init__(
+        self,
+        *,
+        h: Optional[float] = None,
+        gyro_cutoff: Optional[float] = None,
+        crossover: Optional[float] = None,
+        bias_gain: Optional[float] = None,
+        gyro_range: Optional[float] = None,
+        accel_range: Optional[float] = None,
+        accel_min_norm: Optional[float] = None,
+    ) -> None: ...
+    def update(self, gyro: float, accel_x: float, accel_y: float) -> Tuple[float, float, int]: ...
+    def run(self, gyro: ArrayLike, accel_x: ArrayLike, accel_y: ArrayLike) -> Dict[str, np.ndarray]: ...
+    @staticmethod
+    def fault_names() -> List[str]: ...
+
+MODE_NAMES: List[str]
+"""Contact-mode names in code order: ``simulate(...)["mode"] == 3`` means "TC"."""
+
+def simulate(
+    scenario: Literal["balance", "traverse", "climb", "descend"],
+    *,
+    params: Optional[Params] = None,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    duration: float = ...,
+    move_time: float = ...,
+    alpha: float = ...,
+    alpha_deg: float = ...,
+    w_start: float = ...,
+    w_end: float = ...,
+    rise: Optional[float] = ...,
+    pitch0: float = ...,
+    start_stuck: bool = ...,
+    a_S: float = ...,
+    b_S: float = ...,
+    a_T: float = ...,
+    b_T: float = ...,
+    compensator: bool = ...,
+    phi_gain_scale: float = ...,
+    constant_gain_norm: bool = ...,
+    ideal_sensors: bool = ...,
+    estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
+    encoder_errors: bool = ...,
+    seed: int = ...,
+    rtol: float = ...,
+    atol: float = ...,
+) -> Dict[str, Any]:
+    """Runs a scenario of sb-sim (the GIL released) and returns its recording: arrays "t", "q",
+    "qd", "mode", "x_hat", "x_ref", "u", "u_feedback", "u_friction", "u_ref", "fault", "energy",
+    and "events", "end", "completed", "table2", "peak_u", "mode_time", "switches",
+    "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log".
+    ValueError for bad settings, TypeError for unknown settings or wrong types."""

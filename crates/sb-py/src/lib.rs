@@ -1,0 +1,42 @@
+//! # sb-py — the `switchblade._core` extension module
+//!
+//! Thin pyo3 bindings over sb-model, sb-control, sb-estim and sb-sim. The
+//! pure-Python package `switchblade` (`python/switchblade/`) re-exports everything here and adds
+//! the figures; the stubs `python/switchblade/_core.pyi` document the Python signatures.
+//!
+//! One concern a file: [`params`] (Table I), [`model`] (M, F, modes, equilibrium, poses),
+//! [`design`] (linearize, c2d, dlqr, design, schedule), [`trajectory`] (climb references),
+//! [`compensator`] (eq 20), [`estim`] (encoders, filters), [`sim`] (the scenarios of sb-sim), [`errors`] (exceptions) and
+//! [`arrays`] (numpy ⇄ nalgebra with shape checks).
+//!
+//! Conventions: float64 numpy arrays in and out; shapes are checked (`TypeError`); every Rust
+//! error becomes a `ValueError` subclass with the Rust message; long computations release the
+//! GIL (`Python::detach`).
+
+mod arrays;
+mod compensator;
+mod design;
+mod errors;
+mod estim;
+mod model;
+mod params;
+mod sim;
+mod trajectory;
+
+use pyo3::prelude::*;
+
+/// The extension module. Registration is per file so that a new file (e.g. `sim.rs`) adds one
+/// line here.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    params::register(m)?;
+    model::register(m)?;
+    design::register(m)?;
+    trajectory::register(m)?;
+    compensator::register(m)?;
+    estim::register(m)?;
+    sim::register(m)?;
+    Ok(())
+}

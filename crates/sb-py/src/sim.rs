@@ -1,0 +1,206 @@
+//! The scenarios of sb-sim: `simulate(scenario, **settings)` runs a whole closed-loop
+//! simulation in Rust (the GIL released) and returns a dict of numpy arrays.
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArray2, ToPyArray};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use sb_estim::EstimatorKind;
+use sb_model::Mode;
+use sb_sim::scenario::{Kind, Scenario, simulate as run_scenario};
+
+use crate::errors::{type_error, value};
+use crate::params::PyParams;
+
+/// The mode names in code order: `result["mode"] == 3` means "TC".
+const MODE_NAMES: [&str; 4] = ["NS", "T", "C", "TC"];
+
+fn mode_code(m: Mode) -> u8 {
+    match m {
+        Mode::NoSlip => 0,
+        Mode::Tread => 1,
+        Mode::Chassis => 2,
+        Mode::TreadChassis => 3,
+    }
+}
+
+fn rows<'py, const N: usize>(py: Python<'py>, v: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = v.iter().flatten().copied().collect();
+    numpy::ndarray::Array2::from_shape_vec((v.len(), N), flat)
+        .map(|a| a.to_pyarray(py))
+        .unwrap_or_else(|_| numpy::ndarray::Array2::<f64>::zeros((0, N)).to_pyarray(py))
+}
+
+fn float(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(type_error(format!("setting {key} must be a number, got bool")));
+    }
+    v.extract::<f64>().map_err(|_| type_error(format!("setting {key} must be a number, got {}", type_name(v))))
+}
+
+fn flag(key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    v.extract::<bool>().map_err(|_| type_error(format!("setting {key} must be a bool, got {}", type_name(v))))
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
+}
+
+fn estimator(name: &str) -> PyResult<EstimatorKind> {
+    Ok(match name {
+        "like-edge" | "like_edge" => EstimatorKind::LikeEdge,
+        "any-edge" | "any_edge" => EstimatorKind::AnyEdge,
+        "counts-per-step" | "counts_per_step" => EstimatorKind::CountsPerStep,
+        "mt" | "m/t" => EstimatorKind::MtMethod,
+        "pll" => EstimatorKind::Pll,
+        other => {
+            return Err(value(format!(
+                "unknown estimator '{other}': expected like-edge, any-edge, counts-per-step, mt or pll"
+            )));
+        }
+    })
+}
+
+/// Applies keyword settings to a scenario (names as in the docstring of `simulate`).
+fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+    let Some(d) = settings else { return Ok(()) };
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        match key.as_str() {
+            "duration" => s.duration = float(&key, &v)?,
+            "move_time" => s.move_time = float(&key, &v)?,
+            "alpha" => s.alpha = float(&key, &v)?,
+            "alpha_deg" => s.alpha = float(&key, &v)?.to_radians(),
+            "w_start" => s.w_start = float(&key, &v)?,
+            "w_end" => s.w_end = float(&key, &v)?,
+            "rise" => s.rise = if v.is_none() { None } else { Some(float(&key, &v)?) },
+            "pitch0" => s.pitch0 = float(&key, &v)?,
+            "start_stuck" => s.start_stuck = flag(&key, &v)?,
+            "a_S" => s.compensator.0 = float(&key, &v)?,
+            "b_S" => s.compensator.1 = float(&key, &v)?,
+            "a_T" => s.compensator.2 = float(&key, &v)?,
+            "b_T" => s.compensator.3 = float(&key, &v)?,
+            "compensator" => {
+                if !flag(&key, &v)? {
+                    s.compensator.0 = 0.0;
+                    s.compensator.2 = 0.0;
+                }
+            }
+            "phi_gain_scale" => s.phi_gain_scale = float(&key, &v)?,
+            "constant_gain_norm" => s.constant_gain_norm = flag(&key, &v)?,
+            "ideal_sensors" => s.ideal_sensors = flag(&key, &v)?,
+            "estimator" => {
+                let name: String = v.extract().map_err(|_| type_error("setting estimator must be a str"))?;
+                s.estimator = estimator(&name)?;
+            }
+            "encoder_errors" => s.encoder_errors = flag(&key, &v)?,
+            "seed" => s.seed = v.extract().map_err(|_| type_error("setting seed must be a non-negative int"))?,
+            "rtol" => s.rtol = float(&key, &v)?,
+            "atol" => s.atol = float(&key, &v)?,
+            other => {
+                return Err(type_error(format!(
+                    "simulate() got an unexpected setting '{other}' (see help(switchblade.simulate))"
+                )));
+            }
+        }
+    }
+    if s.kind != Kind::Balance && s.duration < s.move_time && !d.contains("duration")? {
+        s.duration = s.move_time;
+    }
+    Ok(())
+}
+
+/// Runs a scenario of sb-sim and returns its recording.
+///
+/// `scenario` is "balance", "traverse", "climb" or "descend" (the presets of sb-sim; the
+/// paper's values). Keyword settings override the preset: duration, move_time [s], alpha [rad]
+/// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, a_S, b_S, a_T, b_T,
+/// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
+/// estimator ("like-edge", "any-edge", "counts-per-step", "mt", "pll"), encoder_errors, seed,
+/// rtol, atol; `params` a Params; `out` a path to write the MCAP log to.
+///
+/// Returns a dict: arrays "t" (n,), "q", "qd" (n, 4), "mode" (n,) codes into "mode_names",
+/// "x_hat", "x_ref" (n, 6), "u", "u_feedback", "u_friction", "u_ref" (n, 2), "fault" (n,),
+/// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "table2"
+/// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
+/// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".
+#[pyfunction]
+#[pyo3(signature = (scenario, *, params = None, out = None, **settings))]
+fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    params: Option<&Bound<'py, PyParams>>,
+    out: Option<PathBuf>,
+    settings: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kind = Kind::parse(scenario).map_err(value)?;
+    let mut s = Scenario::preset(kind);
+    if let Some(p) = params {
+        s.params = p.get().inner.to_builder();
+    }
+    apply(&mut s, settings)?;
+    let outcome = py.detach(move || run_scenario(&s)).map_err(value)?;
+    let mut log = None;
+    if let Some(path) = out {
+        let end = outcome.run.end.to_string();
+        let meta = outcome.metadata();
+        let run = &outcome.run;
+        py.detach(|| sb_sim::log::write_run(&path, run, &end, &meta))
+            .map_err(|e| value(format!("cannot write {}: {e}", path.display())))?;
+        log = Some(path);
+    }
+    let tr = &outcome.run.trace;
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_slice(py, &tr.t))?;
+    d.set_item("q", rows(py, &tr.q))?;
+    d.set_item("qd", rows(py, &tr.qd))?;
+    let modes: Vec<u8> = tr.mode.iter().map(|m| mode_code(*m)).collect();
+    d.set_item("mode", PyArray1::from_vec(py, modes))?;
+    d.set_item("mode_names", MODE_NAMES.to_vec())?;
+    d.set_item("x_hat", rows(py, &tr.x_hat))?;
+    d.set_item("x_ref", rows(py, &tr.x_ref))?;
+    d.set_item("u", rows(py, &tr.u))?;
+    d.set_item("u_feedback", rows(py, &tr.u_feedback))?;
+    d.set_item("u_friction", rows(py, &tr.u_friction))?;
+    d.set_item("u_ref", rows(py, &tr.u_ref))?;
+    d.set_item("fault", PyArray1::from_vec(py, tr.fault.clone()))?;
+    d.set_item("energy", PyArray1::from_slice(py, &tr.energy))?;
+    let events = PyList::empty(py);
+    for e in &tr.events {
+        let ev = PyDict::new(py);
+        ev.set_item("t", e.t)?;
+        ev.set_item("kind", e.kind.name())?;
+        ev.set_item("mode", e.mode.name())?;
+        events.append(ev)?;
+    }
+    d.set_item("events", events)?;
+    d.set_item("end", outcome.run.end.to_string())?;
+    d.set_item("completed", outcome.run.end.completed())?;
+    let t2 = tr.table_two();
+    let table = PyDict::new(py);
+    table.set_item("rms_tread_error", t2.rms_tread_error)?;
+    table.set_item("rms_tread_rate", t2.rms_tread_rate)?;
+    table.set_item("rms_u1", t2.rms_u1)?;
+    d.set_item("table2", table)?;
+    d.set_item("peak_u", PyArray1::from_slice(py, &tr.peak_u()))?;
+    d.set_item("mode_time", PyArray1::from_slice(py, &tr.mode_time))?;
+    d.set_item("switches", tr.switches())?;
+    d.set_item("energy_residual", tr.energy_residual())?;
+    d.set_item("work", PyArray1::from_slice(py, &tr.work))?;
+    d.set_item("impact_loss", tr.impact_loss)?;
+    let margins: Vec<[f64; 2]> = outcome.margins.iter().map(|(phi, m)| [*phi, *m]).collect();
+    d.set_item("margins", rows(py, &margins))?;
+    d.set_item("steps", outcome.run.stats.steps)?;
+    d.set_item("rhs_evals", outcome.run.stats.rhs_evals)?;
+    d.set_item("summary", outcome.summary())?;
+    d.set_item("log", log.map(|p| p.display().to_string()))?;
+    Ok(d)
+}
+
+/// Adds the simulation functions to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add("MODE_NAMES", MODE_NAMES.to_vec())?;
+    Ok(())
+}

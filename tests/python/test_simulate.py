@@ -1,0 +1,108 @@
+"""The simulator from Python: simulate() returns the run as arrays, its MCAP log reads back
+(read_log) to the same numbers, bad settings raise the right exceptions, the GIL is released
+for thread-pool sweeps, and parameter files round-trip."""
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import switchblade as sb
+
+
+def test_balance_run_arrays_and_physics():
+    r = sb.simulate("balance", duration=2.0, ideal_sensors=True)
+    n = len(r["t"])
+    assert n == 201 and np.allclose(np.diff(r["t"]), 0.01)
+    assert r["q"].shape == (n, 4) and r["x_hat"].shape == (n, 6) and r["u"].shape == (n, 2)
+    assert r["completed"] and r["end"] == "completed"
+    assert np.all(np.abs(r["u"]) <= 1.0)
+    # Ideal sensors: the estimate is the true reduced state.
+    assert np.array_equal(r["x_hat"][:, :3], r["q"][:, 1:])
+    # Starts at rest in TC, pitched +0.05 rad from the horizontal equilibrium.
+    assert r["mode_names"][r["mode"][0]] == "TC"
+    assert r["q"][0, 3] == pytest.approx(np.pi / 2 + 0.05)
+    assert abs(r["energy_residual"]) < 1e-6
+    assert r["switches"] == len([e for e in r["events"] if e["kind"] != "reversal"])
+    assert r["mode_time"].sum() == pytest.approx(2.0, abs=1e-9)
+
+
+def test_log_reads_back_to_the_same_numbers(tmp_path):
+    path = tmp_path / "run.mcap"
+    r = sb.simulate("balance", duration=1.0, out=path)
+    assert r["log"] == str(path)
+    log = sb.read_log(path)
+    # JSON carries the shortest round-trip repr: exact equality.
+    assert np.array_equal(log["/state"]["q"], r["q"])
+    assert np.array_equal(log["/command"]["u"], r["u"])
+    assert np.array_equal(log["/estimate"]["x"], r["x_hat"])
+    assert list(log["/state"]["mode"]) == [r["mode_names"][m] for m in r["mode"]]
+    assert log["/events"]["kind"][-1] == "end"
+    assert log["metadata"]["switchblade"]["scenario"] == "balance"
+    assert np.all(np.diff(log["/state"]["log_time"].astype(np.int64)) == 10_000_000)
+    with pytest.raises(ValueError):
+        bad = tmp_path / "bad.mcap"
+        bad.write_bytes(b"not an mcap file at all")
+        sb.read_log(bad)
+
+
+def test_friction_compensator_trend_from_python():
+    off = sb.simulate("balance", compensator=False, ideal_sensors=True)["table2"]
+    on = sb.simulate("balance", ideal_sensors=True)["table2"]
+    assert on["rms_tread_error"] < 0.8 * off["rms_tread_error"]
+    assert on["rms_tread_rate"] < 0.8 * off["rms_tread_rate"]
+    assert abs(on["rms_u1"] / off["rms_u1"] - 1) < 0.2
+
+
+def test_bad_settings_raise_the_right_exception():
+    with pytest.raises(ValueError, match="unknown scenario"):
+        sb.simulate("hover")
+    with pytest.raises(ValueError, match="duration"):
+        sb.simulate("balance", duration=-1.0)
+    with pytest.raises(TypeError, match="unexpected setting 'wheels'"):
+        sb.simulate("balance", wheels=4)
+    with pytest.raises(TypeError, match="duration must be a number"):
+        sb.simulate("balance", duration="long")
+    with pytest.raises(TypeError, match="must be a bool"):
+        sb.simulate("balance", ideal_sensors="yes")
+    with pytest.raises(ValueError, match="estimator"):
+        sb.simulate("balance", estimator="magic")
+    with pytest.raises(ValueError, match="rise"):
+        sb.simulate("climb", rise=0.5)
+    with pytest.raises(ValueError, match="b_S"):
+        sb.simulate("balance", b_S=0.0)
+
+
+def test_climb_reports_the_fall_and_a_stronger_robot_climbs():
+    weak = sb.simulate("climb", ideal_sensors=True)
+    assert not weak["completed"] and "tipped" in weak["end"]
+    strong = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True)
+    assert strong["completed"], strong["end"]
+    assert strong["q"][-1, 0] > 0.24  # the contact point reached the far end of the tread
+    assert strong["margins"].shape == (5, 2) and np.all(strong["margins"][:, 1] > 0.5)
+
+
+def test_gil_is_released_and_parallel_runs_equal_serial_ones():
+    seeds = [1, 2, 3, 4]
+    serial = [sb.simulate("balance", duration=1.0, seed=s)["q"] for s in seeds]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        parallel = list(pool.map(lambda s: sb.simulate("balance", duration=1.0, seed=s)["q"], seeds))
+    for a, b in zip(serial, parallel):
+        assert np.array_equal(a, b)
+    assert not np.array_equal(serial[0], serial[1])  # the seed reaches the IMU noise
+
+
+def test_params_file_round_trip(tmp_path):
+    p = sb.Params(m_C=4.1, sigma_S=5.0, normal_force="static")
+    path = tmp_path / "params.toml"
+    p.to_file(path, header="test robot")
+    assert path.read_text().startswith("# test robot")
+    assert sb.Params.from_file(path) == p
+    path.write_text("[params]\nm_C = heavy\n")
+    with pytest.raises(ValueError, match="line 2"):
+        sb.Params.from_file(path)
+    with pytest.raises(ValueError, match="cannot read"):
+        sb.Params.from_file(tmp_path / "missing.toml")
+    path.write_text("[params]\nm_C = -1\n")
+    with pytest.raises(ValueError, match="m_C"):
+        sb.Params.from_file(path)
