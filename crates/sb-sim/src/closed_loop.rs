@@ -192,29 +192,27 @@ pub fn run_with_progress<const N: usize>(
         if k == steps {
             break;
         }
-        // Act: hold u over [t, t + h] on the hybrid plant, sampling the angles for the encoders.
+        // Act: hold u over [t, t + h] on the hybrid plant; the encoder model samples the true
+        // angles on its grid from the integrator's dense output.
         u_prev = cmd.u;
         let t_next = (k + 1) as f64 * settings.h;
-        let sub = match &sensors {
-            Some(chain) => ((settings.h / chain.settings().edge_sample_dt).ceil() as usize).max(1),
-            None => 1,
-        };
-        let mut events = 0;
-        for j in 1..=sub {
-            let t_stop = if j == sub { t_next } else { t + settings.h * j as f64 / sub as f64 };
-            match hybrid.advance(&cmd.u, t_stop, settings.max_events_per_step.saturating_sub(events)) {
-                Ok(n) => events += n,
-                Err(AdvanceError::Chattering { t }) => {
-                    end = EndReason::Chattering { t };
-                    break 'control;
-                }
-                Err(AdvanceError::Integration { t, error }) => {
-                    end = EndReason::IntegrationFailed { t, error };
-                    break 'control;
-                }
+        let advanced = match sensors.as_mut() {
+            Some(chain) => {
+                let dt = chain.settings().edge_sample_dt;
+                let mut sample = |ts: f64, q: &Coords<f64>| chain.sample(ts, q);
+                hybrid.advance_sampled(&cmd.u, t_next, settings.max_events_per_step, Some((dt, &mut sample)))
             }
-            if let Some(chain) = sensors.as_mut() {
-                chain.sample(hybrid.t, &hybrid.state().0);
+            None => hybrid.advance(&cmd.u, t_next, settings.max_events_per_step),
+        };
+        match advanced {
+            Ok(_) => {}
+            Err(AdvanceError::Chattering { t }) => {
+                end = EndReason::Chattering { t };
+                break 'control;
+            }
+            Err(AdvanceError::Integration { t, error }) => {
+                end = EndReason::IntegrationFailed { t, error };
+                break 'control;
             }
         }
     }

@@ -4,8 +4,10 @@
 
 use sb_model::{Coords, Input, Mode};
 
-use crate::integrator::{Crossing, IntegrationError, Integrator, Outcome, Tolerances, ToleranceError};
-use crate::plant::{Contacts, Plant, Segment, Y, join, split};
+use crate::integrator::{
+    Crossing, DenseOutput, EventFunctions, IntegrationError, Integrator, Outcome, ToleranceError, Tolerances,
+};
+use crate::plant::{Contacts, DIM, Plant, Segment, Y, join, split};
 use crate::trace::{EventKind, EventRecord};
 
 /// Why [`Hybrid::advance`] stopped early.
@@ -86,6 +88,21 @@ impl<'a> Hybrid<'a> {
     /// # Errors
     /// [`AdvanceError`]: more than `max_events` events, or an integrator failure.
     pub fn advance(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize) -> Result<usize, AdvanceError> {
+        self.advance_sampled(u, t_stop, max_events, None)
+    }
+
+    /// [`Hybrid::advance`], also calling `sampler.1(t, q)` at every multiple of `sampler.0`
+    /// seconds in (t, t_stop], evaluated on the integrator's dense output (no restarts).
+    ///
+    /// # Errors
+    /// As [`Hybrid::advance`].
+    pub fn advance_sampled(
+        &mut self,
+        u: &Input<f64>,
+        t_stop: f64,
+        max_events: usize,
+        mut sampler: Option<(f64, &mut dyn FnMut(f64, &Coords<f64>))>,
+    ) -> Result<usize, AdvanceError> {
         let plant = self.plant;
         let mut count = 0;
         if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
@@ -94,12 +111,18 @@ impl<'a> Hybrid<'a> {
         }
         while self.t < t_stop {
             let mut sys = Segment { plant, contacts: self.contacts, u: *u };
-            let mut ev = sys;
             let mode = self.contacts.mode;
-            let outcome = self
-                .integrator
-                .integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
-                .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
+            let outcome = match sampler.as_mut() {
+                None => {
+                    let mut ev = sys;
+                    self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
+                }
+                Some((dt, f)) => {
+                    let mut ev = Sampled { segment: sys, dt: *dt, sampler: &mut **f };
+                    self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
+                }
+            }
+            .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
             self.mode_time[mode_index(mode)] += (outcome.t() - self.t).max(0.0);
             match outcome {
                 Outcome::Reached { t, y } => {
@@ -138,5 +161,32 @@ impl<'a> Hybrid<'a> {
             }
         }
         Ok(count)
+    }
+}
+
+/// A segment's event functions plus a sampler of the trajectory on a fixed time grid.
+struct Sampled<'s, 'p> {
+    segment: Segment<'p>,
+    dt: f64,
+    sampler: &'s mut dyn FnMut(f64, &Coords<f64>),
+}
+
+impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
+    fn values(&mut self, t: f64, y: &Y) -> [f64; 2] {
+        self.segment.values(t, y)
+    }
+
+    fn on_step(&mut self, dense: &DenseOutput<DIM>, t_from: f64, t_to: f64) {
+        // Grid points k·dt in (t_from, t_to].
+        let mut k = (t_from / self.dt).floor() + 1.0;
+        loop {
+            let t = k * self.dt;
+            if t > t_to {
+                break;
+            }
+            let y = dense.eval(t);
+            (self.sampler)(t, &y.fixed_rows::<4>(0).into_owned());
+            k += 1.0;
+        }
     }
 }

@@ -47,6 +47,13 @@ pub trait EventFunctions<const N: usize, const E: usize> {
     /// The E event-function values at (t, y). They must be finite
     /// ([`IntegrationError::EventNonFinite`] otherwise).
     fn values(&mut self, t: f64, y: &SVector<f64, N>) -> [f64; E];
+
+    /// Called once per accepted step with its dense output and the part [t_from, t_to] of it
+    /// that the integration keeps (up to the event when one cuts the step short), in time order.
+    /// Lets a caller sample the trajectory between steps (the simulator's encoder model) without
+    /// restarting the integrator. Default: nothing.
+    #[inline]
+    fn on_step(&mut self, _dense: &DenseOutput<N>, _t_from: f64, _t_to: f64) {}
 }
 
 impl<F, const N: usize, const E: usize> EventFunctions<N, E> for F
@@ -187,6 +194,7 @@ where
         let t_old = stepper.t();
         stepper.step(sys)?;
         if E == 0 {
+            probe.events.on_step(stepper.dense(), t_old, stepper.t());
             continue;
         }
         let (t_new, dense) = (stepper.t(), stepper.dense());
@@ -250,6 +258,7 @@ where
             }
         }
 
+        probe.events.on_step(dense, t_old, first.map_or(t_new, |(t, _, _)| t));
         if let Some((t, index, direction)) = first {
             let y = if t == t_new {
                 *stepper.y()
