@@ -96,7 +96,7 @@ fn saturate<T: Real>(v: T) -> (T, bool) {
         (one, true)
     } else if v < -one {
         (-one, true)
-    } else if v == v {
+    } else if v.partial_cmp(&v).is_some() {
         (v, false)
     } else {
         (T::zero(), true)

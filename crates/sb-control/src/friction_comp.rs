@@ -93,7 +93,7 @@ impl<T: Real> FrictionCompensator<T> {
                 a
             } else if v < -a {
                 -a
-            } else if v == v {
+            } else if v.partial_cmp(&v).is_some() {
                 v
             } else {
                 T::zero()
