@@ -1,16 +1,8 @@
 //! The `switchblade` CLI: invalid settings give a clear message and exit code 2; a run writes
 //! its log and plots.
 
-use std::process::Command;
-
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_switchblade")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli;
 
 #[test]
 fn invalid_settings_are_rejected_with_exit_code_2() {

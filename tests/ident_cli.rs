@@ -1,16 +1,8 @@
 //! `switchblade excite ... && switchblade ident ...` end to end: a short excitation run, the
 //! identified table, a parameter file that `--params` reads back, and the errors.
 
-use std::process::Command;
-
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_switchblade")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli;
 
 #[test]
 fn excite_then_ident_writes_a_parameter_file_every_command_reads() {

@@ -144,9 +144,10 @@ pub fn dlqr<T: Real, const N: usize>(
         return Err(DesignError::Singular);
     }
     let tol = T::lit(settings.tol);
+    let problem = Problem { f, g, q, r, n };
     let (p, iterations) = match settings.method {
-        RiccatiMethod::Recursion => recursion(f, g, q, r, n, tol, settings.max_iterations)?,
-        RiccatiMethod::Doubling => doubling(f, g, q, r, n, tol, settings.max_iterations)?,
+        RiccatiMethod::Recursion => recursion(&problem, tol, settings.max_iterations)?,
+        RiccatiMethod::Doubling => doubling(&problem, tol, settings.max_iterations)?,
     };
     let k = gain(f, g, r, n, &p).ok_or(DesignError::Singular)?;
     if !k.iter().all(|v| v.finite()) {
@@ -155,15 +156,21 @@ pub fn dlqr<T: Real, const N: usize>(
     Ok(Lqr { k, p, iterations })
 }
 
+/// The data of one DARE (see the module docs).
+struct Problem<'a, T: Real, const N: usize> {
+    f: &'a SMatrix<T, N, N>,
+    g: &'a SMatrix<T, N, 2>,
+    q: &'a SMatrix<T, N, N>,
+    r: &'a Matrix2<T>,
+    n: &'a SMatrix<T, N, 2>,
+}
+
 fn recursion<T: Real, const N: usize>(
-    f: &SMatrix<T, N, N>,
-    g: &SMatrix<T, N, 2>,
-    q: &SMatrix<T, N, N>,
-    r: &Matrix2<T>,
-    n: &SMatrix<T, N, 2>,
+    pr: &Problem<'_, T, N>,
     tol: T,
     max_iterations: usize,
 ) -> Result<(SMatrix<T, N, N>, usize), DesignError> {
+    let Problem { f, g, q, r, n } = *pr;
     let mut p = *q;
     let mut change = T::zero();
     for it in 1..=max_iterations {
@@ -183,16 +190,14 @@ fn recursion<T: Real, const N: usize>(
 }
 
 fn doubling<T: Real, const N: usize>(
-    f: &SMatrix<T, N, N>,
-    g: &SMatrix<T, N, 2>,
-    q: &SMatrix<T, N, N>,
-    r: &Matrix2<T>,
-    n: &SMatrix<T, N, 2>,
+    pr: &Problem<'_, T, N>,
     tol: T,
     max_iterations: usize,
-) -> Result<(SMatrix<T, N, N>, usize), DesignError> where
+) -> Result<(SMatrix<T, N, N>, usize), DesignError>
+where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
+    let Problem { f, g, q, r, n } = *pr;
     let r_inv = spd_inverse2(r).ok_or(DesignError::Singular)?;
     let r_inv_nt = r_inv * n.transpose(); // R⁻¹ Nᵀ
     let mut a = f - g * r_inv_nt;
