@@ -250,6 +250,21 @@ pub fn projected_dynamics<T: Real>(
     projected_dynamics_from(p, mode, &m, &force, false)
 }
 
+/// The projected accelerations q̈ of eq (12) alone (no constraint forces: cheaper, for
+/// integrators), from a mass matrix and applied force already evaluated, with the default
+/// (`normalised = false`) or the paper's normalised basis. `None` if SᵀMS is not positive
+/// definite (non-finite input).
+#[must_use]
+pub fn projected_acceleration_from<T: Real>(
+    p: &Params<T>,
+    mode: Mode,
+    m: &Matrix4<T>,
+    force: &Coords<T>,
+    normalised: bool,
+) -> Option<Coords<T>> {
+    with_basis!(p, mode, normalised, |s| project_with_basis(m, force, &s))
+}
+
 /// [`projected_dynamics`] from a mass matrix and applied force already evaluated, with the
 /// default (`normalised = false`) or the paper's normalised basis.
 #[must_use]
@@ -260,7 +275,7 @@ pub fn projected_dynamics_from<T: Real>(
     force: &Coords<T>,
     normalised: bool,
 ) -> Option<ProjectedDynamics<T>> {
-    let qdd = with_basis!(p, mode, normalised, |s| project_with_basis(m, force, &s))?;
+    let qdd = projected_acceleration_from(p, mode, m, force, normalised)?;
     let residual = m * qdd - force;
     let (a1, a2, a3) = (no_slip_row(p), tread_row::<T>(), chassis_row::<T>());
     let z = T::zero();

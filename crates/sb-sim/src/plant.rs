@@ -20,7 +20,7 @@
 //!   integrator's root finder (not by sampling).
 
 use nalgebra::{SVector, Vector2, Vector4};
-use sb_model::constraints::{Mode, impact, projected_dynamics_from};
+use sb_model::constraints::{Mode, impact, projected_acceleration_from, projected_dynamics_from};
 use sb_model::friction::tread_friction_bound;
 use sb_model::input::{input_matrix, motor_torque};
 use sb_model::{Coords, Input, Params, bias_vector, kinetic_energy, mass_matrix, potential_energy};
@@ -116,6 +116,20 @@ impl Plant {
     /// saturated). `None` only for a non-finite state.
     #[must_use]
     pub fn evaluate(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> Option<Evaluation> {
+        self.evaluate_with(c, q, qd, u, true)
+    }
+
+    /// [`Plant::evaluate`]; with `forces = false` the constraint forces are left at zero (the
+    /// integrator's right-hand side does not need them, and they cost a quarter of a call).
+    #[must_use]
+    pub fn evaluate_with(
+        &self,
+        c: &Contacts,
+        q: &Coords<f64>,
+        qd: &Coords<f64>,
+        u: &Input<f64>,
+        forces: bool,
+    ) -> Option<Evaluation> {
         let p = &self.params;
         let b = input_matrix::<f64>();
         let drive = b * Vector2::new(p.sigma_s() * u[0], p.sigma_t() * u[1]);
@@ -131,11 +145,16 @@ impl Plant {
         }
         let force = drive + emf + friction - bias_vector(p, q, qd);
         let m = mass_matrix(p, q);
-        let d = projected_dynamics_from(p, c.mode, &m, &force, false)?;
+        let (qdd, tread_force, chassis_force) = if forces {
+            let d = projected_dynamics_from(p, c.mode, &m, &force, false)?;
+            (d.qdd, d.tread_force, d.chassis_force)
+        } else {
+            (projected_acceleration_from(p, c.mode, &m, &force, false)?, 0.0, 0.0)
+        };
         Some(Evaluation {
-            qdd: d.qdd,
-            tread_force: d.tread_force,
-            chassis_force: d.chassis_force,
+            qdd,
+            tread_force,
+            chassis_force,
             input_power: drive.dot(qd),
             friction_loss: -friction.dot(qd),
             emf_loss: -emf.dot(qd),
@@ -260,7 +279,7 @@ impl Ode<DIM> for Segment<'_> {
     fn rhs(&mut self, _t: f64, y: &Y) -> Y {
         let (q, qd) = split(y);
         let mut out = Y::repeat(f64::NAN);
-        if let Some(e) = self.plant.evaluate(&self.contacts, &q, &qd, &self.u) {
+        if let Some(e) = self.plant.evaluate_with(&self.contacts, &q, &qd, &self.u, false) {
             out.fixed_rows_mut::<4>(0).copy_from(&qd);
             out.fixed_rows_mut::<4>(4).copy_from(&e.qdd);
             out[8] = e.input_power;
