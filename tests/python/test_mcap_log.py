@@ -12,13 +12,15 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def cargo(*args):
+    """Runs cargo in the repository. The callers pass `--profile test`, so the binaries that
+    `cargo test --workspace` just built are reused instead of a second build."""
     return subprocess.run(["cargo", *args], cwd=ROOT, check=True, capture_output=True, text=True).stdout
 
 
 def test_python_reads_every_message_the_rust_reader_reads(tmp_path):
     log = tmp_path / "balance.mcap"
-    cargo("run", "-q", "--bin", "switchblade", "--", "balance", "--duration", "1.5", "--quiet", "--out", str(log))
-    rust = [line.split("\t", 2) for line in cargo("run", "-q", "--example", "mcap_dump", "--", str(log)).splitlines()]
+    cargo("run", "-q", "--profile", "test", "--bin", "switchblade", "--", "balance", "--duration", "1.5", "--quiet", "--out", str(log))
+    rust = [line.split("\t", 2) for line in cargo("run", "-q", "--profile", "test", "--example", "mcap_dump", "--", str(log)).splitlines()]
     with open(log, "rb") as f:
         reader = make_reader(f)
         python = [(ch.topic, str(msg.log_time), msg.data.decode()) for _, ch, msg in reader.iter_messages(log_time_order=False)]
