@@ -3,6 +3,7 @@ message, in order, with the same payload the Rust reader sees, and with JSON tha
 channel's JSON schema's required fields."""
 
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -11,16 +12,23 @@ from mcap.reader import make_reader
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def cargo(*args):
-    """Runs cargo in the repository. The callers pass `--profile test`, so the binaries that
-    `cargo test --workspace` just built are reused instead of a second build."""
-    return subprocess.run(["cargo", *args], cwd=ROOT, check=True, capture_output=True, text=True).stdout
+def run_built(kind, name, *args):
+    """Runs the binary or example that `cargo test --workspace` built (scripts/test runs it just
+    before this suite), found in CARGO_TARGET_DIR or target/. A plain `cargo run` would rebuild
+    the workspace: it selects one package, so shared dependencies get other features."""
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    built = target / "debug" / ("examples" if kind == "example" else "") / name
+    if built.is_file():
+        command = [str(built), *args]
+    else:
+        command = ["cargo", "run", "-q", f"--{kind}", name, "--", *args]
+    return subprocess.run(command, cwd=ROOT, check=True, capture_output=True, text=True).stdout
 
 
 def test_python_reads_every_message_the_rust_reader_reads(tmp_path):
     log = tmp_path / "balance.mcap"
-    cargo("run", "-q", "--profile", "test", "--bin", "switchblade", "--", "balance", "--duration", "1.5", "--quiet", "--out", str(log))
-    rust = [line.split("\t", 2) for line in cargo("run", "-q", "--profile", "test", "--example", "mcap_dump", "--", str(log)).splitlines()]
+    run_built("bin", "switchblade", "balance", "--duration", "1.5", "--quiet", "--out", str(log))
+    rust = [line.split("\t", 2) for line in run_built("example", "mcap_dump", str(log)).splitlines()]
     with open(log, "rb") as f:
         reader = make_reader(f)
         python = [(ch.topic, str(msg.log_time), msg.data.decode()) for _, ch, msg in reader.iter_messages(log_time_order=False)]
