@@ -28,7 +28,8 @@ use sb_model::{
     Coords, Input, Params, ParamsBuilder, State, horizontal_equilibrium, kinetic_energy,
     potential_energy,
 };
-use sb_sim::closed_loop::{LoopSettings, Run, Sensing, reduced, run};
+use sb_model::reduced::reduced_state as reduced;
+use sb_sim::closed_loop::{LoopSettings, Run, Sensing, run};
 use sb_sim::integrator::{Integrator, Stats, Tolerances};
 use sb_sim::log::Message;
 use sb_sim::plant::{Contacts, Plant, join};

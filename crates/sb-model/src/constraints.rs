@@ -69,12 +69,24 @@ impl Mode {
 
     /// The paper's short name: "NS", "T", "C" or "TC".
     #[must_use]
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Self::NoSlip => "NS",
             Self::Tread => "T",
             Self::Chassis => "C",
             Self::TreadChassis => "TC",
+        }
+    }
+
+    /// Position in [`Mode::ALL`] (NS 0, T 1, C 2, TC 3): the index of per-mode tables and the
+    /// mode code of logs and arrays.
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            Self::NoSlip => 0,
+            Self::Tread => 1,
+            Self::Chassis => 2,
+            Self::TreadChassis => 3,
         }
     }
 

@@ -43,6 +43,13 @@ pub fn full_state<T: Real>(p: &Params<T>, x: &State<T>) -> (Coords<T>, Coords<T>
     (Coords::new(w, x[0], x[1], x[2]), Coords::new(wd, x[3], x[4], x[5]))
 }
 
+/// The reduced state x = (φ, α, θ, φ̇, α̇, θ̇) of (q, q̇): the inverse of [`full_state`] on
+/// states that satisfy eq (7).
+#[must_use]
+pub fn reduced_state<T: Real>(q: &Coords<T>, qd: &Coords<T>) -> State<T> {
+    State::new(q[1], q[2], q[3], qd[1], qd[2], qd[3])
+}
+
 /// f(x), f_l(x) and Γ(x) in mode NS. `None` for a non-finite state.
 #[must_use]
 pub fn reduced_dynamics<T: Real>(p: &Params<T>, x: &State<T>, law: FrictionLaw<T>) -> Option<ReducedDynamics<T>> {

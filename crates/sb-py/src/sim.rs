@@ -14,15 +14,11 @@ use crate::errors::{type_error, value};
 use crate::params::PyParams;
 
 /// The mode names in code order: `result["mode"] == 3` means "TC".
-const MODE_NAMES: [&str; 4] = ["NS", "T", "C", "TC"];
+const MODE_NAMES: [&str; 4] = [Mode::ALL[0].name(), Mode::ALL[1].name(), Mode::ALL[2].name(), Mode::ALL[3].name()];
 
+/// The mode code of the arrays (`Mode::index`, NS 0 … TC 3).
 fn mode_code(m: Mode) -> u8 {
-    match m {
-        Mode::NoSlip => 0,
-        Mode::Tread => 1,
-        Mode::Chassis => 2,
-        Mode::TreadChassis => 3,
-    }
+    m.index() as u8
 }
 
 fn rows<'py, const N: usize>(py: Python<'py>, v: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {

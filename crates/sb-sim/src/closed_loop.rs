@@ -4,8 +4,8 @@
 
 use sb_control::{Command, Controller, Reference};
 use sb_model::kinematics::chassis_acceleration;
-use sb_model::reduced::full_state;
-use sb_model::{Coords, Input, State};
+use sb_model::reduced::reduced_state;
+use sb_model::{Coords, Input};
 
 use crate::hybrid::{AdvanceError, Hybrid};
 use crate::integrator::{Stats, Tolerances};
@@ -165,7 +165,7 @@ pub fn run_with_progress<const N: usize>(
         progress(k as f64 / steps.max(1) as f64);
         let (q, qd) = hybrid.state();
         // Sense.
-        let x_true = reduced(&q, &qd);
+        let x_true = reduced_state(&q, &qd);
         let (x_hat, readings) = match sensors.as_mut() {
             None => (x_true, None),
             Some(chain) => {
@@ -226,18 +226,6 @@ pub fn run_with_progress<const N: usize>(
     Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
 }
 
-/// The reduced state x = (φ, α, θ, φ̇, α̇, θ̇) of (q, q̇).
-#[must_use]
-pub fn reduced(q: &Coords<f64>, qd: &Coords<f64>) -> State<f64> {
-    State::new(q[1], q[2], q[3], qd[1], qd[2], qd[3])
-}
-
-/// (q, q̇) of a reduced state, with w, ẇ from the no-slip constraint (eq 7).
-#[must_use]
-pub fn from_reduced(plant: &Plant, x: &State<f64>) -> (Coords<f64>, Coords<f64>) {
-    full_state(&plant.params, x)
-}
-
 fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
     let w = q[0];
     let len = plant.params.tread_length();
@@ -250,11 +238,5 @@ fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimit
         return Some(EndReason::Tipped { t, theta_error: theta_err, alpha_error: alpha_err });
     }
     None
-}
-
-/// Helper for callers: a constant reference.
-#[must_use]
-pub fn constant_reference(r: Reference<f64>) -> impl FnMut(f64) -> Result<Reference<f64>, String> {
-    move |_t| Ok(r)
 }
 

@@ -2,7 +2,7 @@
 //! located events. Used by the closed loop ([`crate::closed_loop`]) and by anything that drives
 //! the plant itself (the firmware stream generator, identification runs).
 
-use sb_model::{Coords, Input, Mode};
+use sb_model::{Coords, Input};
 
 use crate::integrator::{
     Crossing, DenseOutput, EventFunctions, IntegrationError, Integrator, Outcome, ToleranceError, Tolerances,
@@ -42,15 +42,6 @@ pub struct Hybrid<'a> {
     pub events: Vec<EventRecord>,
     /// Time spent in NS, T, C, TC [s].
     pub mode_time: [f64; 4],
-}
-
-fn mode_index(m: Mode) -> usize {
-    match m {
-        Mode::NoSlip => 0,
-        Mode::Tread => 1,
-        Mode::Chassis => 2,
-        Mode::TreadChassis => 3,
-    }
 }
 
 impl<'a> Hybrid<'a> {
@@ -123,7 +114,7 @@ impl<'a> Hybrid<'a> {
                 }
             }
             .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
-            self.mode_time[mode_index(mode)] += (outcome.t() - self.t).max(0.0);
+            self.mode_time[mode.index()] += (outcome.t() - self.t).max(0.0);
             match outcome {
                 Outcome::Reached { t, y } => {
                     self.t = t;

@@ -123,12 +123,7 @@ pub fn write_plots(dir: &Path, title: &str, tr: &Trace) -> std::io::Result<Vec<s
             Panel { label: "w [m]", series: vec![("w", col(&|i| tr.q[i][0]))] },
         ],
     );
-    let mode_code = |i: usize| match tr.mode[i] {
-        sb_model::Mode::NoSlip => 0.0,
-        sb_model::Mode::Tread => 1.0,
-        sb_model::Mode::Chassis => 2.0,
-        sb_model::Mode::TreadChassis => 3.0,
-    };
+    let mode_code = |i: usize| tr.mode[i].index() as f64;
     let command = chart(
         &format!("{title}: commands"),
         &tr.t,

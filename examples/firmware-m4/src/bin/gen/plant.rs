@@ -52,7 +52,7 @@ impl SimPlant {
 impl Plant for SimPlant {
     fn state(&self) -> State<f64> {
         let (q, qd) = self.hybrid.state();
-        State::new(q[1], q[2], q[3], qd[1], qd[2], qd[3])
+        sb_model::reduced::reduced_state(&q, &qd)
     }
 
     fn imu_acceleration(&self) -> (f64, f64) {
