@@ -48,8 +48,9 @@ fn a_run_writes_log_and_plots_and_reports_the_table() {
     assert_eq!(code, 2);
     assert!(err.contains("line 2"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
-    // A fall is reported with exit code 1 (Table I cannot climb, as the paper says, §IV-D).
+    // A fall is reported with exit code 1 (Table I cannot climb, as the paper says, §IV-D): the
+    // tread angle reaches 180°, where the model no longer holds (issue 12's fall rule).
     let (code, out, _) = cli(&["climb", "--ideal-sensors", "--quiet"]);
     assert_eq!(code, 1, "{out}");
-    assert!(out.contains("tipped") || out.contains("left the tread"), "{out}");
+    assert!(out.contains("left the model's domain"), "{out}");
 }

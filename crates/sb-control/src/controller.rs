@@ -57,13 +57,15 @@ pub struct Faults {
     pub overflow: bool,
     /// Which commands were saturated at ±1.
     pub saturated: [bool; 2],
+    /// The estimator (or a sensor watchdog) said its estimate must not be used: u = 0.
+    pub estimator: bool,
 }
 
 impl Faults {
     /// Whether the command was forced to zero.
     #[must_use]
     pub fn safe_stop(&self) -> bool {
-        self.non_finite_estimate || self.non_finite_reference || self.overflow
+        self.non_finite_estimate || self.non_finite_reference || self.overflow || self.estimator
     }
 }
 
@@ -78,6 +80,16 @@ pub struct Command<T: Real> {
     pub u_friction: Input<T>,
     /// Fault flags.
     pub faults: Faults,
+}
+
+impl<T: Real> Command<T> {
+    /// The safe command (u = 0, motors off) for an estimate that must not be used; ξ is not
+    /// touched because [`Controller::step`] is not called.
+    #[must_use]
+    pub fn safe() -> Self {
+        let zero = Input::zeros();
+        Command { u: zero, u_feedback: zero, u_friction: zero, faults: Faults { estimator: true, ..Faults::default() } }
+    }
 }
 
 /// The gain-scheduled LQI controller with friction compensation.

@@ -2,11 +2,18 @@
 //! thumbv7em build check generates machine code for the firmware step and the design path in
 //! both scalar types.
 
-use crate::{Command, Controller, Design, DesignError, DesignSettings, Reference};
+use crate::{Command, Controller, Design, DesignError, DesignSettings, Estimate, Measurement, Observer, Reference};
+use sb_model::Input;
 use sb_model::{Equilibrium, Params, State};
 
 macro_rules! mono {
-    ($t:ty, $step:ident, $design:ident) => {
+    ($t:ty, $step:ident, $design:ident, $observe:ident) => {
+        /// The observer's two calls around the step, with a 17-point schedule.
+        pub fn $observe(o: &mut Observer<$t, 17>, y: &Measurement<$t>, r: &Reference<$t>, u: &Input<$t>) -> Estimate<$t> {
+            let e = o.correct(y, r);
+            o.predict(u);
+            e
+        }
         /// The firmware step with the paper's five-point schedule.
         pub fn $step(c: &mut Controller<$t, 5>, x: &State<$t>, r: &Reference<$t>) -> Command<$t> {
             c.step(x, r)
@@ -20,5 +27,5 @@ macro_rules! mono {
         }
     };
 }
-mono!(f32, step_f32, design_f32);
-mono!(f64, step_f64, design_f64);
+mono!(f32, step_f32, design_f32, observe_f32);
+mono!(f64, step_f64, design_f64, observe_f64);

@@ -24,7 +24,7 @@
 //! [`DesignError::RiccatiDidNotConverge`] after `max_iterations` otherwise.
 
 use crate::error::DesignError;
-use nalgebra::{Const, DimMin, Matrix2, SMatrix};
+use nalgebra::{Complex, Const, DimMin, SMatrix};
 use sb_model::Real;
 
 /// Riccati solver choice (see the module docs).
@@ -83,36 +83,64 @@ fn relative_change<T: Real, const N: usize>(new: &SMatrix<T, N, N>, old: &SMatri
 }
 
 /// K = (R + Gᵀ P G)⁻¹ (Gᵀ P F + Nᵀ) for a given P.
-fn gain<T: Real, const N: usize>(
+fn gain<T: Real, const N: usize, const M: usize>(
     f: &SMatrix<T, N, N>,
-    g: &SMatrix<T, N, 2>,
-    r: &Matrix2<T>,
-    n: &SMatrix<T, N, 2>,
+    g: &SMatrix<T, N, M>,
+    r: &SMatrix<T, M, M>,
+    n: &SMatrix<T, N, M>,
     p: &SMatrix<T, N, N>,
-) -> Option<SMatrix<T, 2, N>> {
-    spd_inverse2(&(r + g.transpose() * p * g)).map(|s_inv| s_inv * (g.transpose() * p * f + n.transpose()))
+) -> Option<SMatrix<T, M, N>> {
+    spd_inverse(&(r + g.transpose() * p * g)).map(|s_inv| s_inv * (g.transpose() * p * f + n.transpose()))
 }
 
-/// Inverse of a symmetric positive-definite 2×2 matrix, `None` if it is not positive definite.
-/// (Written out: the trait solver cannot pick nalgebra's 2×2 Cholesky inside functions that carry
-/// a `Const<N>: DimMin` bound.)
-fn spd_inverse2<T: Real>(m: &Matrix2<T>) -> Option<Matrix2<T>> {
-    let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
-    let det = a * d - b * c;
-    if !(a > T::zero() && det > T::zero()) {
-        return None;
+/// Inverse of a symmetric positive-definite M×M matrix by a written-out Cholesky factorization,
+/// `None` if it is not positive definite (or not finite). (Written out: the trait solver cannot
+/// pick nalgebra's Cholesky for a second const dimension inside functions that carry a
+/// `Const<N>: DimMin` bound.)
+pub(crate) fn spd_inverse<T: Real, const M: usize>(m: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
+    // m = L Lᵀ, column by column.
+    let mut l = SMatrix::<T, M, M>::zeros();
+    for j in 0..M {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d > T::zero()) {
+            return None;
+        }
+        let djj = d.sqrt();
+        l[(j, j)] = djj;
+        for i in j + 1..M {
+            let mut s = m[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / djj;
+        }
     }
-    Some(Matrix2::new(d, -b, -c, a) / det)
+    // L⁻¹ by forward substitution, then m⁻¹ = L⁻ᵀ L⁻¹.
+    let mut li = SMatrix::<T, M, M>::zeros();
+    for c in 0..M {
+        for i in c..M {
+            let mut s = if i == c { T::one() } else { T::zero() };
+            for k in c..i {
+                s -= l[(i, k)] * li[(k, c)];
+            }
+            li[(i, c)] = s / l[(i, i)];
+        }
+    }
+    let inv = li.transpose() * li;
+    inv.iter().all(|v| v.finite()).then_some(inv)
 }
 
 /// Relative DARE residual ‖Fᵀ P F − (Fᵀ P G + N) K − P + Q‖_F / ‖P‖_F of a candidate P.
 #[must_use]
-pub fn dare_residual<T: Real, const N: usize>(
+pub fn dare_residual<T: Real, const N: usize, const M: usize>(
     f: &SMatrix<T, N, N>,
-    g: &SMatrix<T, N, 2>,
+    g: &SMatrix<T, N, M>,
     q: &SMatrix<T, N, N>,
-    r: &Matrix2<T>,
-    n: &SMatrix<T, N, 2>,
+    r: &SMatrix<T, M, M>,
+    n: &SMatrix<T, N, M>,
     p: &SMatrix<T, N, N>,
 ) -> T {
     let Some(k) = gain(f, g, r, n, p) else { return T::max_value().unwrap_or(T::one()) };
@@ -120,20 +148,20 @@ pub fn dare_residual<T: Real, const N: usize>(
     res.norm() / p.norm()
 }
 
-/// Solves the discrete LQR problem with cross term N (two inputs).
+/// Solves the discrete LQR problem with cross term N (N states, M inputs).
 ///
 /// # Errors
 /// [`DesignError::RiccatiDidNotConverge`] after `settings.max_iterations`;
 /// [`DesignError::Singular`] if R (or R + GᵀPG) is not positive definite or a value is not finite;
 /// [`DesignError::InvalidSetting`] for a non-positive tolerance.
-pub fn dlqr<T: Real, const N: usize>(
+pub fn dlqr<T: Real, const N: usize, const M: usize>(
     f: &SMatrix<T, N, N>,
-    g: &SMatrix<T, N, 2>,
+    g: &SMatrix<T, N, M>,
     q: &SMatrix<T, N, N>,
-    r: &Matrix2<T>,
-    n: &SMatrix<T, N, 2>,
+    r: &SMatrix<T, M, M>,
+    n: &SMatrix<T, N, M>,
     settings: &RiccatiSettings,
-) -> Result<Lqr<T, N, 2>, DesignError> where
+) -> Result<Lqr<T, N, M>, DesignError> where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
     if !(settings.tol.is_finite() && settings.tol > 0.0) {
@@ -157,16 +185,16 @@ pub fn dlqr<T: Real, const N: usize>(
 }
 
 /// The data of one DARE (see the module docs).
-struct Problem<'a, T: Real, const N: usize> {
+struct Problem<'a, T: Real, const N: usize, const M: usize> {
     f: &'a SMatrix<T, N, N>,
-    g: &'a SMatrix<T, N, 2>,
+    g: &'a SMatrix<T, N, M>,
     q: &'a SMatrix<T, N, N>,
-    r: &'a Matrix2<T>,
-    n: &'a SMatrix<T, N, 2>,
+    r: &'a SMatrix<T, M, M>,
+    n: &'a SMatrix<T, N, M>,
 }
 
-fn recursion<T: Real, const N: usize>(
-    pr: &Problem<'_, T, N>,
+fn recursion<T: Real, const N: usize, const M: usize>(
+    pr: &Problem<'_, T, N, M>,
     tol: T,
     max_iterations: usize,
 ) -> Result<(SMatrix<T, N, N>, usize), DesignError> {
@@ -175,7 +203,7 @@ fn recursion<T: Real, const N: usize>(
     let mut change = T::zero();
     for it in 1..=max_iterations {
         let fpg_n = f.transpose() * p * g + n;
-        let s_inv = spd_inverse2(&(r + g.transpose() * p * g)).ok_or(DesignError::Singular)?;
+        let s_inv = spd_inverse(&(r + g.transpose() * p * g)).ok_or(DesignError::Singular)?;
         let next = symmetrize(&(f.transpose() * p * f - fpg_n * s_inv * fpg_n.transpose() + q));
         if !next.iter().all(|v| v.finite()) {
             return Err(DesignError::Singular);
@@ -189,8 +217,8 @@ fn recursion<T: Real, const N: usize>(
     Err(DesignError::RiccatiDidNotConverge { iterations: max_iterations, last_change: change.to_f64() })
 }
 
-fn doubling<T: Real, const N: usize>(
-    pr: &Problem<'_, T, N>,
+fn doubling<T: Real, const N: usize, const M: usize>(
+    pr: &Problem<'_, T, N, M>,
     tol: T,
     max_iterations: usize,
 ) -> Result<(SMatrix<T, N, N>, usize), DesignError>
@@ -198,7 +226,7 @@ where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
     let Problem { f, g, q, r, n } = *pr;
-    let r_inv = spd_inverse2(r).ok_or(DesignError::Singular)?;
+    let r_inv = spd_inverse(r).ok_or(DesignError::Singular)?;
     let r_inv_nt = r_inv * n.transpose(); // R⁻¹ Nᵀ
     let mut a = f - g * r_inv_nt;
     let mut gk = symmetrize(&(g * r_inv * g.transpose()));
@@ -225,11 +253,35 @@ where
     Err(DesignError::RiccatiDidNotConverge { iterations: max_iterations, last_change: change.to_f64() })
 }
 
-/// Spectral radius of an 8×8 matrix (largest |eigenvalue|), via nalgebra's real Schur form.
+/// Eigenvalues of a fixed-size square matrix (complex, in the order of nalgebra's real Schur
+/// form), `None` if the Schur iteration fails. Implemented for N = 1..=16. (A trait with one impl
+/// per size, because a generic `DefaultAllocator` bound confuses the trait solver in the generic
+/// Riccati functions.)
+pub trait Eigenvalues<T: Real, const N: usize> {
+    /// The N eigenvalues.
+    fn eigenvalues(&self) -> Option<[Complex<T>; N]>;
+}
+
+macro_rules! impl_eigenvalues {
+    ($($n:literal)*) => {$(
+        impl<T: Real> Eigenvalues<T, $n> for SMatrix<T, $n, $n> {
+            fn eigenvalues(&self) -> Option<[Complex<T>; $n]> {
+                let schur = nalgebra::linalg::Schur::try_new(*self, T::default_epsilon(), 10_000)?;
+                let eig = schur.complex_eigenvalues();
+                Some(core::array::from_fn(|i| eig[i]))
+            }
+        }
+    )*};
+}
+impl_eigenvalues!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+
+/// Spectral radius of a square matrix (largest |eigenvalue|), via nalgebra's real Schur form.
 /// `None` if the Schur iteration fails.
 #[must_use]
-pub fn spectral_radius<T: Real>(m: &SMatrix<T, 8, 8>) -> Option<T> {
-    let schur = nalgebra::linalg::Schur::try_new(*m, T::default_epsilon(), 10_000)?;
-    let eig = schur.complex_eigenvalues();
+pub fn spectral_radius<T: Real, const N: usize>(m: &SMatrix<T, N, N>) -> Option<T>
+where
+    SMatrix<T, N, N>: Eigenvalues<T, N>,
+{
+    let eig = m.eigenvalues()?;
     Some(eig.iter().map(|z| (z.re * z.re + z.im * z.im).sqrt()).fold(T::zero(), T::max))
 }

@@ -51,24 +51,11 @@ impl<T: Real, const N: usize> GainSchedule<T, N> {
     /// beyond the ends. A NaN φ* gives the first entry. Never panics, never allocates.
     #[must_use]
     pub fn gain_at(&self, phi: T) -> SMatrix<T, 2, 8> {
-        let (Some(first), Some(last)) = (self.k.first(), self.k.last()) else {
+        if N == 0 {
             return SMatrix::zeros();
-        };
-        let (p0, pn) = (self.phi[0], self.phi[N - 1]);
-        if !(phi > p0) {
-            return *first;
         }
-        if phi >= pn {
-            return *last;
-        }
-        for i in 1..N {
-            if phi <= self.phi[i] {
-                let span = self.phi[i] - self.phi[i - 1];
-                let s = if span > T::zero() { (phi - self.phi[i - 1]) / span } else { T::zero() };
-                return self.k[i - 1] * (T::one() - s) + self.k[i] * s;
-            }
-        }
-        *last
+        let (i, j, s) = bracket(&self.phi, phi);
+        lerp(&self.k[i], &self.k[j], s)
     }
 
     /// The table in another scalar type (f64 design → f32 firmware).
@@ -79,6 +66,37 @@ impl<T: Real, const N: usize> GainSchedule<T, N> {
             k: self.k.map(|m| m.map(|v| U::lit(v.to_f64()))),
         }
     }
+}
+
+/// Where φ lies in the ascending table `phi`: the neighbouring indices (i, j) and the fraction
+/// s ∈ [0, 1] from entry i to entry j. Beyond the ends (and for a NaN φ) both indices are the end
+/// entry. The one interpolation rule of every scheduled table (K, the observer's matrices).
+#[must_use]
+pub fn bracket<T: Real, const N: usize>(phi_table: &[T; N], phi: T) -> (usize, usize, T) {
+    if N == 0 {
+        return (0, 0, T::zero());
+    }
+    if !(phi > phi_table[0]) {
+        return (0, 0, T::zero());
+    }
+    if phi >= phi_table[N - 1] {
+        return (N - 1, N - 1, T::zero());
+    }
+    for i in 1..N {
+        if phi <= phi_table[i] {
+            let span = phi_table[i] - phi_table[i - 1];
+            let s = if span > T::zero() { (phi - phi_table[i - 1]) / span } else { T::zero() };
+            return (i - 1, i, s);
+        }
+    }
+    (N - 1, N - 1, T::zero())
+}
+
+/// a (1 − s) + b s, entry by entry.
+#[must_use]
+#[inline]
+pub fn lerp<T: Real, const R: usize, const C: usize>(a: &SMatrix<T, R, C>, b: &SMatrix<T, R, C>, s: T) -> SMatrix<T, R, C> {
+    if s == T::zero() { *a } else { a * (T::one() - s) + b * s }
 }
 
 /// Designs the schedule for `climb` at N evenly spaced φ* (N ≥ 2), returning the table and the

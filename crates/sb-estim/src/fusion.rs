@@ -150,6 +150,17 @@ impl<T: Real> SensorFusion<T> {
         &self.config
     }
 
+    /// The relative angles (φ − α, α − θ) [rad] the tread-shaft and tread-assembly motor
+    /// encoders measure, with the configured signs, gear ratio and offsets.
+    #[must_use]
+    pub fn relative_angles(&self, tread_shaft: &EncoderReading<T>, tread_motor: &EncoderReading<T>) -> (T, T) {
+        let c = &self.config;
+        (
+            c.tread_shaft_sign * tread_shaft.angle + c.phi_minus_alpha_offset,
+            c.tread_motor_sign * tread_motor.angle / c.gamma_t + c.alpha_minus_theta_offset,
+        )
+    }
+
     /// One control step: this step's IMU sample and encoder readings (the sprocket motor is
     /// optional unless it is the φ source).
     pub fn update(
@@ -183,13 +194,14 @@ impl<T: Real> SensorFusion<T> {
         }
 
         let (theta, thetad) = (inertial.theta, inertial.thetad);
-        let alpha_rel =
-            c.tread_motor_sign * tread_motor.angle / c.gamma_t + c.alpha_minus_theta_offset;
+        let (_, alpha_rel) = self.relative_angles(tread_shaft, tread_motor);
         let alphad_rel = c.tread_motor_sign * tread_motor.velocity / c.gamma_t;
         let alpha = theta + alpha_rel;
         let alphad = thetad + alphad_rel;
         let from_tread = || {
             (
+                // Summed left to right (not alpha + (φ − α)): the paper chain's numbers, and the
+                // firmware stream recorded from them, stay bit for bit what they were.
                 alpha + c.tread_shaft_sign * tread_shaft.angle + c.phi_minus_alpha_offset,
                 alphad + c.tread_shaft_sign * tread_shaft.velocity,
             )

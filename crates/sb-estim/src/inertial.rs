@@ -107,6 +107,29 @@ pub struct InertialEstimator<T> {
     initialised: bool,
 }
 
+impl<T: Real> InertialConfig<T> {
+    /// Checks one sample against NaN and the configured ranges.
+    #[must_use]
+    pub fn check(&self, sample: &ImuSample<T>) -> ImuFaults {
+        let c = self;
+        let mut faults = ImuFaults::EMPTY;
+        if !sample.gyro.finite() {
+            faults |= ImuFaults::GYRO_NOT_FINITE;
+        } else if sample.gyro.abs() > c.gyro_range {
+            faults |= ImuFaults::GYRO_RANGE;
+        }
+        if !sample.accel_x.finite() || !sample.accel_y.finite() {
+            faults |= ImuFaults::ACCEL_NOT_FINITE;
+        } else if sample.accel_x.abs() > c.accel_range || sample.accel_y.abs() > c.accel_range {
+            faults |= ImuFaults::ACCEL_RANGE;
+        } else if sample.accel_x.hypot(sample.accel_y) < c.accel_min_norm {
+            faults |= ImuFaults::ACCEL_LOW_NORM;
+        }
+        faults
+    }
+
+}
+
 impl<T: Real> InertialEstimator<T> {
     /// A new estimator.
     ///
@@ -140,24 +163,10 @@ impl<T: Real> InertialEstimator<T> {
         &self.complementary
     }
 
-    /// Checks one sample against NaN and the configured ranges.
+    /// Checks one sample against NaN and the configured ranges ([`InertialConfig::check`]).
     #[must_use]
     pub fn check(&self, sample: &ImuSample<T>) -> ImuFaults {
-        let c = &self.config;
-        let mut faults = ImuFaults::EMPTY;
-        if !sample.gyro.finite() {
-            faults |= ImuFaults::GYRO_NOT_FINITE;
-        } else if sample.gyro.abs() > c.gyro_range {
-            faults |= ImuFaults::GYRO_RANGE;
-        }
-        if !sample.accel_x.finite() || !sample.accel_y.finite() {
-            faults |= ImuFaults::ACCEL_NOT_FINITE;
-        } else if sample.accel_x.abs() > c.accel_range || sample.accel_y.abs() > c.accel_range {
-            faults |= ImuFaults::ACCEL_RANGE;
-        } else if sample.accel_x.hypot(sample.accel_y) < c.accel_min_norm {
-            faults |= ImuFaults::ACCEL_LOW_NORM;
-        }
-        faults
+        self.config.check(sample)
     }
 
     /// One control step with one IMU sample; see the module doc for the rejection rule.

@@ -18,6 +18,8 @@
 //! - [`fusion`]: [`SensorFusion`], x from the encoders' relative angles and {θ, θ̇} (§IV-C-3).
 //! - [`sensor_model`]: edge generator with duty-cycle and phase errors, MEMS IMU with white noise,
 //!   seeded PRNG — for simulation.
+//! - [`StictionDetector`], [`EncoderWatchdog`] (`stiction.rs`): stiction from encoder silence, and
+//!   a latched fault for an encoder that stays silent while its motor is driven (issue 12).
 //! - [`comparison`]: the estimator comparison below (used by the example and the tests).
 //!
 //! # Example
@@ -136,6 +138,7 @@ mod inertial;
 mod lowpass;
 mod real;
 pub mod sensor_model;
+mod stiction;
 
 pub use complementary::{ComplementaryFilter, wrap_pi};
 pub use encoder::{
@@ -148,6 +151,7 @@ pub use fusion::{FusedState, FusionConfig, FusionFaults, PhiSource, SensorFusion
 pub use inertial::{ImuFaults, ImuSample, InertialConfig, InertialEstimate, InertialEstimator};
 pub use lowpass::LowPass;
 pub use real::Real;
+pub use stiction::{DEFAULT_QUIET_STEPS, DEFAULT_SILENT_STEPS, EncoderWatchdog, StictionDetector};
 
 #[cfg(feature = "mono-check")]
 pub mod mono;

@@ -70,3 +70,23 @@ pub fn reduced_dynamics<T: Real>(p: &Params<T>, x: &State<T>, law: FrictionLaw<T
     gamma.fixed_rows_mut::<3>(3).copy_from(&gamma_low);
     Some(ReducedDynamics { f: stack(accel(smooth + friction)), f_l: stack(accel(smooth)), gamma })
 }
+
+/// The reduced accelerations (rows 3..6 of ẋ) per unit generalized friction torque in mode NS:
+/// column 0 for a torque d_T between treads and tread assembly, applied along eq (3)'s tread
+/// direction (0, −1, 1, 0) (so d_T = μ_k m g r / sin α · sgn(φ̇ − α̇) is the Coulomb term),
+/// column 1 for a torque d_C between chassis and tread assembly along (0, 0, −1, 1)
+/// (d_C = c_T sgn(α̇ − θ̇)). Rows 0..3 are zero [rad/s² per N·m]. The observer of sb-control
+/// estimates the friction as these two unknown torques. `None` for a non-finite state.
+#[must_use]
+pub fn friction_input<T: Real>(p: &Params<T>, x: &State<T>) -> Option<Matrix6x2<T>> {
+    let (q, _) = full_state(p, x);
+    let s = basis_columns(p, Mode::NoSlip, false);
+    let s_prime: Matrix3<T> = s.fixed_rows::<3>(1).into_owned();
+    let chol = (s.transpose() * mass_matrix(p, &q) * s).cholesky()?;
+    let (o, z) = (T::one(), T::zero());
+    let directions = nalgebra::Matrix4x2::new(z, z, -o, z, o, -o, z, o);
+    let low = s_prime * chol.solve(&(s.transpose() * directions));
+    let mut e = Matrix6x2::zeros();
+    e.fixed_rows_mut::<3>(3).copy_from(&low);
+    e.iter().all(|v| v.finite()).then_some(e)
+}

@@ -7,6 +7,7 @@
 //! `switchblade --help` lists the options. Exit code 0: the run completed; 1: the robot fell or
 //! the reference became infeasible; 2: invalid settings.
 
+use crate::sensors::StateEstimator;
 use std::io::{IsTerminal as _, Write as _};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +37,8 @@ scenario:
 robot (Table I defaults):
   --params FILE.toml       parameters from a file (as written by `switchblade ident`)
   --param NAME=VALUE       any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...)
+  --plant-param NAME=VALUE the simulated robot differs from the designed one (repeatable;
+                           applied on top of --param/--params): robustness runs
   --rho M                  step-edge radius [m] (same as --param rho=M)
   --static-normal-force    tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
 controller:
@@ -45,7 +48,11 @@ controller:
   --constant-gain-norm     scale R_C along the schedule to keep |K|_F constant
 sensors:
   --ideal-sensors          the controller sees the true state
-  --estimator NAME         like-edge (default), any-edge, counts-per-step, mt, pll
+  --estimator NAME         kalman (default: the gain-scheduled Kalman filter with friction states and
+                           stiction detection) or paper (the paper's chain, SS IV-C); the velocity
+                           estimator names below also select the paper's chain with that estimator
+  --velocity-estimator NAME  the paper chain's encoder velocity: like-edge (default), any-edge,
+                           counts-per-step, mt, pll
   --encoder-errors         10% duty-cycle and 10 deg phase error on the encoders
   --seed N                 IMU noise seed
 integrator:
@@ -64,6 +71,26 @@ pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<
     };
     let mut s = Scenario::preset(kind);
     let (mut out, mut plots, mut quiet) = (None, None, false);
+    let mut plant_overrides: Vec<(String, f64)> = Vec::new();
+    let velocity = |name: Option<&str>| -> Option<EstimatorKind> {
+        match name {
+            Some("like-edge") => Some(EstimatorKind::LikeEdge),
+            Some("any-edge") => Some(EstimatorKind::AnyEdge),
+            Some("counts-per-step") => Some(EstimatorKind::CountsPerStep),
+            Some("mt") => Some(EstimatorKind::MtMethod),
+            Some("pll") => Some(EstimatorKind::Pll),
+            _ => None,
+        }
+    };
+    let key_value = |flag: &str, kv: Option<&String>| -> Result<(String, f64), String> {
+        let kv = kv.ok_or_else(|| format!("{flag} needs NAME=VALUE"))?;
+        let (k, v) = kv.split_once('=').ok_or_else(|| format!("{flag} '{kv}': expected NAME=VALUE"))?;
+        let v: f64 = v.parse().map_err(|_| format!("{flag} {k}: '{v}' is not a number"))?;
+        if !sb_model::ParamsBuilder::NAMES.contains(&k) {
+            return Err(format!("{flag}: unknown parameter '{k}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", ")));
+        }
+        Ok((k.to_string(), v))
+    };
     let num = |flag: &str, v: Option<&String>| -> Result<f64, String> {
         let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
         v.parse::<f64>().map_err(|_| format!("{flag}: '{v}' is not a number"))
@@ -88,13 +115,10 @@ pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<
             }
             "--static-normal-force" => s.params.normal_force = sb_model::NormalForce::Static,
             "--param" => {
-                let kv = it.next().ok_or("--param needs NAME=VALUE")?;
-                let (k, v) = kv.split_once('=').ok_or_else(|| format!("--param '{kv}': expected NAME=VALUE"))?;
-                let v: f64 = v.parse().map_err(|_| format!("--param {k}: '{v}' is not a number"))?;
-                s.params.set(k, v).map_err(|_| {
-                    format!("--param: unknown parameter '{k}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", "))
-                })?;
+                let (k, v) = key_value(a, it.next())?;
+                s.params.set(&k, v).map_err(|e| format!("--param {k}: {e}"))?;
             }
+            "--plant-param" => plant_overrides.push(key_value(a, it.next())?),
             "--a-s" => s.compensator.0 = num(a, it.next())?,
             "--b-s" => s.compensator.1 = num(a, it.next())?,
             "--a-t" => s.compensator.2 = num(a, it.next())?,
@@ -107,14 +131,18 @@ pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<
             "--constant-gain-norm" => s.constant_gain_norm = true,
             "--ideal-sensors" => s.ideal_sensors = true,
             "--estimator" => {
-                s.estimator = match it.next().map(String::as_str) {
-                    Some("like-edge") => EstimatorKind::LikeEdge,
-                    Some("any-edge") => EstimatorKind::AnyEdge,
-                    Some("counts-per-step") => EstimatorKind::CountsPerStep,
-                    Some("mt") => EstimatorKind::MtMethod,
-                    Some("pll") => EstimatorKind::Pll,
-                    other => return Err(format!("--estimator: unknown '{}'", other.unwrap_or(""))),
+                let name = it.next().map(String::as_str);
+                if let Some(v) = velocity(name) {
+                    s.state_estimator = StateEstimator::Paper;
+                    s.estimator = v;
+                } else {
+                    s.state_estimator = StateEstimator::parse(name.unwrap_or(""))
+                        .map_err(|_| format!("--estimator: unknown '{}' (kalman, paper, or a velocity estimator)", name.unwrap_or("")))?;
                 }
+            }
+            "--velocity-estimator" => {
+                let name = it.next().map(String::as_str);
+                s.estimator = velocity(name).ok_or_else(|| format!("--velocity-estimator: unknown '{}'", name.unwrap_or("")))?;
             }
             "--encoder-errors" => s.encoder_errors = true,
             "--seed" => {
@@ -125,6 +153,13 @@ pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<
             "--atol" => s.atol = num(a, it.next())?,
             other => return Err(format!("unknown option '{other}' (see --help)")),
         }
+    }
+    if !plant_overrides.is_empty() {
+        let mut plant = s.params;
+        for (k, v) in &plant_overrides {
+            plant.set(k, *v).map_err(|e| format!("--plant-param {k}: {e}"))?;
+        }
+        s.plant_params = Some(plant);
     }
     if kind != Kind::Balance && s.duration < s.move_time {
         s.duration = s.move_time;

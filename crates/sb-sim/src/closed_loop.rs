@@ -2,7 +2,8 @@
 //! the controller, and its command is held (zero-order hold) on the hybrid plant until the next
 //! control instant. The same estimator and controller code runs here as in the firmware.
 
-use sb_control::{Command, Controller, Reference};
+use sb_control::{Command, Controller, Observer, Reference};
+use sb_estim::EncoderWatchdog;
 use sb_model::kinematics::chassis_acceleration;
 use sb_model::reduced::reduced_state;
 use sb_model::{Coords, Input};
@@ -10,7 +11,7 @@ use sb_model::{Coords, Input};
 use crate::hybrid::{AdvanceError, Hybrid};
 use crate::integrator::{Stats, Tolerances};
 use crate::plant::{Contacts, Plant};
-use crate::sensors::{SensorChain, SensorError, SensorSettings};
+use crate::sensors::{SensorChain, SensorError, SensorSettings, StateEstimator};
 use crate::trace::{EndReason, Trace};
 
 /// How the controller sees the plant.
@@ -55,6 +56,8 @@ pub struct LoopSettings {
     pub limits: FallLimits,
     /// Most mode changes in one control period before the run is stopped as chattering.
     pub max_events_per_step: usize,
+    /// |u − u*| [-] above which a motor counts as driven for the encoder watchdogs (default 0.3).
+    pub driven_threshold: f64,
 }
 
 impl Default for LoopSettings {
@@ -66,6 +69,7 @@ impl Default for LoopSettings {
             sensing: Sensing::Ideal,
             limits: FallLimits::default(),
             max_events_per_step: 200,
+            driven_threshold: 0.3,
         }
     }
 }
@@ -121,20 +125,28 @@ pub fn run<const N: usize>(
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
 ) -> Result<Run, LoopError> {
-    run_with_progress(plant, q0, qd0, contacts, controller, reference, settings, &mut |_| {})
+    run_with_progress::<N, 1>(plant, q0, qd0, contacts, controller, None, reference, settings, &mut |_| {})
 }
 
-/// [`run`] with a progress callback, called with the fraction done (0..=1) every control step.
+/// [`run`] with the observer (used when the sensing is modelled and its state estimator is
+/// [`StateEstimator::Kalman`]; without one the paper's chain is used) and a progress callback,
+/// called with the fraction done (0..=1) every control step.
+///
+/// Each step with modelled sensors: sense at t_k; the observer corrects with that measurement
+/// (or the paper's chain fuses it); the controller computes u_k, or the safe command u = 0 when
+/// the observer flags its estimate or an encoder watchdog has tripped (no edge for 0.5 s while
+/// |u − u*| ≥ `driven_threshold`); u_k is held over [t_k, t_k + h); the observer predicts t_{k+1}.
 ///
 /// # Errors
 /// As [`run`].
 #[allow(clippy::too_many_arguments)]
-pub fn run_with_progress<const N: usize>(
+pub fn run_with_progress<const N: usize, const M: usize>(
     plant: &Plant,
     q0: &Coords<f64>,
     qd0: &Coords<f64>,
     contacts: Contacts,
     controller: &mut Controller<f64, N>,
+    mut observer: Option<&mut Observer<f64, M>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
     progress: &mut dyn FnMut(f64),
@@ -155,27 +167,21 @@ pub fn run_with_progress<const N: usize>(
             Some(SensorChain::new(s, 0.0, q0).map_err(LoopError::Sensor)?)
         }
     };
+    let use_observer = matches!(settings.sensing, Sensing::Models(s) if s.state_estimator == StateEstimator::Kalman);
+    if !use_observer {
+        observer = None;
+    }
     let steps = (settings.duration / settings.h).round() as usize;
     let mut trace = Trace::with_capacity(steps + 1);
     trace.energy0 = plant.energy(q0, qd0);
-    let mut u_prev = Input::zeros();
+    let mut u_prev: Input<f64> = Input::zeros();
+    let mut u_star_prev: Input<f64> = Input::zeros();
+    let mut watchdogs = [EncoderWatchdog::default(); 2];
     let mut end = EndReason::Completed;
     'control: for k in 0..=steps {
         let t = k as f64 * settings.h;
         progress(k as f64 / steps.max(1) as f64);
         let (q, qd) = hybrid.state();
-        // Sense.
-        let x_true = reduced_state(&q, &qd);
-        let (x_hat, readings) = match sensors.as_mut() {
-            None => (x_true, None),
-            Some(chain) => {
-                let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
-                let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
-                let (x, _fused, r) = chain.measure(t, &q, &qd, (a.x, a.y));
-                (x, Some(r))
-            }
-        };
-        // Decide.
         let r = match reference(t) {
             Ok(r) => r,
             Err(message) => {
@@ -183,8 +189,41 @@ pub fn run_with_progress<const N: usize>(
                 break 'control;
             }
         };
-        let cmd: Command<f64> = controller.step(&x_hat, &r);
+        // Sense and estimate.
+        let x_true = reduced_state(&q, &qd);
+        let (x_hat, readings, safe, extra) = match sensors.as_mut() {
+            None => (x_true, None, false, None),
+            Some(chain) => {
+                let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
+                let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
+                let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
+                let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold;
+                let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))
+                    | watchdogs[1].update(sensed.readings.tread_motor.edges, driven(1));
+                let m = &sensed.measurement;
+                let (x, friction, estimator_safe) = match observer.as_deref_mut() {
+                    Some(obs) => {
+                        let e = obs.correct(m, &r);
+                        (e.x, [e.friction[0], e.friction[1]], e.faults.safe_stop())
+                    }
+                    None => (sensed.x, [f64::NAN; 2], false),
+                };
+                let extra = StepExtra { stuck: [m.tread_stuck, m.chassis_stuck], friction, watchdog: silent };
+                (x, Some(sensed.readings), estimator_safe || silent, Some(extra))
+            }
+        };
+        // Decide.
+        let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
+        if let Some(obs) = observer.as_deref_mut() {
+            obs.predict(&cmd.u);
+        }
         trace.push(t, &hybrid.y, &hybrid.contacts, &x_hat, &r, &cmd, plant.energy(&q, &qd), readings.as_ref());
+        if let Some(e) = extra {
+            trace.stuck.push(e.stuck);
+            trace.friction_hat.push(e.friction);
+            trace.watchdog.push(e.watchdog);
+        }
+        u_star_prev = r.u;
         if let Some(reason) = fallen(plant, &q, &r, &settings.limits, t) {
             end = reason;
             break 'control;
@@ -226,7 +265,20 @@ pub fn run_with_progress<const N: usize>(
     Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
 }
 
+/// What a modelled-sensor step records besides the trace's common columns.
+struct StepExtra {
+    stuck: [bool; 2],
+    friction: [f64; 2],
+    watchdog: bool,
+}
+
+/// A fall: the model's domain left (α ∉ (0, π), where eq (2)'s normal force m g / sin α is
+/// undefined), the contact point off the tread, or |θ − θ*|, |α − α*| past their limits.
 fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
+    let alpha = q[2];
+    if !(alpha > 0.0 && alpha < core::f64::consts::PI) {
+        return Some(EndReason::OutOfDomain { t, alpha });
+    }
     let w = q[0];
     let len = plant.params.tread_length();
     if w < -limits.tread_margin || w > len + limits.tread_margin {

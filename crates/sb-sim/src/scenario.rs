@@ -15,8 +15,8 @@
 
 use sb_control::schedule::PAPER_POINTS;
 use sb_control::{
-    Climb, Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, NormRule, Reference,
-    design, schedule,
+    Climb, Controller, ControllerSettings, Design, DesignSettings, FrictionCompensator, GainSchedule, NormRule, Observer,
+    ObserverSchedule, ObserverSettings, Reference, design, observer_design, output_feedback_radius, schedule,
 };
 use sb_estim::EstimatorKind;
 use sb_estim::sensor_model::EncoderImperfections;
@@ -25,7 +25,11 @@ use sb_model::{Coords, Params, ParamsBuilder, horizontal_equilibrium};
 
 use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
 use crate::plant::{Contacts, Plant};
-use crate::sensors::SensorSettings;
+use crate::sensors::{SensorSettings, StateEstimator};
+
+/// Points of the observer's schedule along a path (K has [`PAPER_POINTS`]); K's points are
+/// among them.
+pub const OBSERVER_POINTS: usize = 17;
 
 /// Which preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,8 +76,12 @@ impl Kind {
 pub struct Scenario {
     /// Which preset this started from.
     pub kind: Kind,
-    /// Robot parameters (validated when the run starts).
+    /// Robot parameters the controller and the observer are designed with (validated when the
+    /// run starts).
     pub params: ParamsBuilder,
+    /// Parameters of the simulated plant when they differ from the design's (robustness runs);
+    /// `None`: the plant is the designed robot.
+    pub plant_params: Option<ParamsBuilder>,
     /// α* [rad] (balance: π/2).
     pub alpha: f64,
     /// w* at the start [m] (balance: the horizontal equilibrium's, computed).
@@ -98,8 +106,12 @@ pub struct Scenario {
     pub constant_gain_norm: bool,
     /// Ideal sensors (x̂ = x) instead of the sensor models.
     pub ideal_sensors: bool,
-    /// Encoder velocity estimator with modelled sensors.
+    /// State estimator with modelled sensors (default the Kalman filter).
+    pub state_estimator: StateEstimator,
+    /// Encoder velocity estimator of the paper's chain.
     pub estimator: EstimatorKind,
+    /// Noise model of the Kalman filter (its design; default the modelled robot's sensors).
+    pub observer: ObserverSettings,
     /// Encoder duty-cycle/phase errors on (10 %/10°) or off.
     pub encoder_errors: bool,
     /// Noise seed.
@@ -117,6 +129,7 @@ impl Scenario {
         let base = Self {
             kind,
             params: ParamsBuilder::default(),
+            plant_params: None,
             alpha: core::f64::consts::FRAC_PI_2,
             w_start: f64::NAN,
             w_end: f64::NAN,
@@ -129,7 +142,9 @@ impl Scenario {
             phi_gain_scale: 1.0,
             constant_gain_norm: false,
             ideal_sensors: false,
+            state_estimator: StateEstimator::Kalman,
             estimator: EstimatorKind::LikeEdge,
+            observer: ObserverSettings::default(),
             encoder_errors: false,
             seed: 1,
             rtol: 1e-9,
@@ -166,6 +181,17 @@ impl Scenario {
     /// The parameter error's message.
     pub fn build_params(&self) -> Result<Params<f64>, String> {
         self.params.build().map_err(|e| e.to_string())
+    }
+
+    /// The validated parameters of the simulated plant (the design's unless `plant_params`).
+    ///
+    /// # Errors
+    /// The parameter error's message.
+    pub fn build_plant_params(&self) -> Result<Params<f64>, String> {
+        match &self.plant_params {
+            None => self.build_params(),
+            Some(b) => b.build().map_err(|e| format!("plant parameters: {e}")),
+        }
     }
 
     /// The path (w_start, w_end) of this scenario with defaults resolved.
@@ -210,6 +236,7 @@ impl Scenario {
     /// A message naming the bad setting.
     pub fn validate(&self) -> Result<(), String> {
         let p = self.build_params()?;
+        self.build_plant_params()?;
         let positive = |v: f64, what: &str| {
             if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{what} must be positive and finite, got {v}")) }
         };
@@ -250,6 +277,9 @@ pub struct Outcome {
     pub margins: Vec<(f64, f64)>,
     /// The gain table used.
     pub schedule: GainSchedule<f64, PAPER_POINTS>,
+    /// At each scheduled φ*: the spectral radius of the estimator error dynamics (mode NS) and of
+    /// the linear output-feedback loop plant + observer + controller (both must be < 1).
+    pub observer_radius: Vec<(f64, f64, f64)>,
 }
 
 /// Runs a scenario.
@@ -268,28 +298,60 @@ pub fn simulate(s: &Scenario) -> Result<Outcome, String> {
 pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Outcome, String> {
     s.validate()?;
     let p = s.build_params()?;
-    let plant = Plant::new(p);
+    let plant = Plant::new(s.build_plant_params()?);
     let settings = DesignSettings::<f64>::default();
     let (w0, w1) = s.path(&p)?;
     let (a_s, b_s, a_t, b_t) = s.compensator;
     let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
     let csettings = ControllerSettings { friction: compensator, phi_gain_scale: s.phi_gain_scale, ..ControllerSettings::default() };
-    let (table, start, margins, mut reference): (_, _, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
+    #[allow(clippy::type_complexity)]
+    let (table, designs, climb, start, mut reference): (_, Vec<Design<f64>>, Option<Climb<f64>>, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
         if s.kind == Kind::Balance {
             let e = horizontal_equilibrium(&p).map_err(|e| e.to_string())?;
             let d = design(&p, &e, &settings).map_err(|e| e.to_string())?;
-            let margin = 1.0 - e.u.amax();
             let r = Reference::from(e);
-            (GainSchedule::constant(d.k_paper()), e, vec![(e.phi, margin)], Box::new(move |_| Ok(r)))
+            (GainSchedule::constant(d.k_paper()), vec![d], None, e, Box::new(move |_| Ok(r)))
         } else {
             let climb = Climb::between(&p, s.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
             let rule = if s.constant_gain_norm { NormRule::ConstantFrobenius { target: None } } else { NormRule::None };
             let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &climb, &settings, rule).map_err(|e| e.to_string())?;
-            let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
             let start = equilibrium_at_w(&p, w0, s.alpha).map_err(|e| e.to_string())?;
             let move_time = s.move_time;
-            (table, start, margins, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
+            (table, designs.to_vec(), Some(climb), start, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
         };
+    let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
+    let osettings = s.observer;
+    let observer_at = |e: &sb_model::Equilibrium<f64>| observer_design(&p, e, settings.h, &osettings);
+    // The observer's tables are denser than K's (its accelerometer rows turn with θ*, and
+    // friction torques of ~2 N·m multiply them): OBSERVER_POINTS along the same path, every
+    // (OBSERVER_POINTS − 1)/(PAPER_POINTS − 1)-th of them at one of K's points.
+    let observers = match &climb {
+        None => vec![observer_at(&designs[0].equilibrium).map_err(|e| format!("observer design: {e}"))?],
+        Some(c) => (0..OBSERVER_POINTS)
+            .map(|i| {
+                let e = c.at(&p, i as f64 / (OBSERVER_POINTS - 1) as f64).map_err(|e| e.to_string())?;
+                observer_at(&e).map_err(|e| format!("observer design: {e}"))
+            })
+            .collect::<Result<Vec<_>, String>>()?,
+    };
+    let stride = (OBSERVER_POINTS - 1) / (PAPER_POINTS - 1);
+    let observer_radius = designs
+        .iter()
+        .enumerate()
+        .map(|(j, d)| {
+            let o = &observers[if observers.len() == 1 { 0 } else { j * stride }];
+            Ok((d.equilibrium.phi, o.spectral_radius[0], output_feedback_radius(o, &d.k_paper(), settings.h)?))
+        })
+        .collect::<Result<Vec<_>, sb_control::DesignError>>()
+        .map_err(|e| format!("output-feedback check: {e}"))?;
+    let otable: ObserverSchedule<f64, OBSERVER_POINTS> = match observers.as_slice() {
+        [one] => ObserverSchedule::constant(one, p.g()),
+        many => ObserverSchedule::from_designs(
+            &<[_; OBSERVER_POINTS]>::try_from(many).map_err(|_| "observer schedule size".to_string())?,
+            p.g(),
+        ),
+    };
+    let mut observer = Observer::new(otable);
     let mut controller = Controller::new(table, csettings);
     let mut q0: Coords<f64> = start.coords();
     q0[3] += s.pitch0;
@@ -309,6 +371,7 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
                 EncoderImperfections::IDEAL
             },
             seed: s.seed,
+            state_estimator: s.state_estimator,
             ..SensorSettings::default()
         })
     };
@@ -316,9 +379,19 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
     tolerances.rtol = s.rtol;
     tolerances.atol = s.atol;
     let loop_settings = LoopSettings { duration: s.duration, tolerances, sensing, ..LoopSettings::default() };
-    let run = run_with_progress(&plant, &q0, &Coords::zeros(), contacts, &mut controller, &mut *reference, &loop_settings, progress)
-        .map_err(|e| e.to_string())?;
-    Ok(Outcome { scenario: *s, run, margins, schedule: table })
+    let run = run_with_progress(
+        &plant,
+        &q0,
+        &Coords::zeros(),
+        contacts,
+        &mut controller,
+        Some(&mut observer),
+        &mut *reference,
+        &loop_settings,
+        progress,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(Outcome { scenario: *s, run, margins, schedule: table, observer_radius })
 }
 
 impl Outcome {
@@ -354,6 +427,12 @@ impl Outcome {
         for (phi, m) in &self.margins {
             let _ = writeln!(s, "  phi* = {phi:8.4} rad   margin {m:.3}{}", if *m < 0.0 { "  (feedforward exceeds the motor)" } else { "" });
         }
+        if !self.scenario.ideal_sensors && self.scenario.state_estimator == StateEstimator::Kalman {
+            let _ = writeln!(s, "observer: spectral radius of the estimator error | of plant + observer + controller:");
+            for (phi, re, rc) in &self.observer_radius {
+                let _ = writeln!(s, "  phi* = {phi:8.4} rad   {re:.4} | {rc:.4}{}", if *rc >= 1.0 { "  (unstable)" } else { "" });
+            }
+        }
         s
     }
 
@@ -368,11 +447,15 @@ impl Outcome {
         m.insert("compensator".into(), format!("{:?}", s.compensator));
         m.insert("phi_gain_scale".into(), format!("{:?}", s.phi_gain_scale));
         m.insert("ideal_sensors".into(), s.ideal_sensors.to_string());
+        m.insert("state_estimator".into(), s.state_estimator.name().into());
         m.insert("estimator".into(), s.estimator.name().into());
         m.insert("seed".into(), s.seed.to_string());
         for name in ParamsBuilder::NAMES {
             if let Some(v) = s.params.get(name) {
                 m.insert(format!("param.{name}"), format!("{v:?}"));
+            }
+            if let Some(v) = s.plant_params.as_ref().and_then(|b| b.get(name)) {
+                m.insert(format!("plant_param.{name}"), format!("{v:?}"));
             }
         }
         m.insert("end".into(), self.run.end.to_string());

@@ -12,10 +12,11 @@
 //! the specific force (body acceleration minus gravity) in chassis axes, with white noise
 //! (sb-estim `ImuModelConfig`, datasheet-like defaults), sampled at each control instant.
 
+use sb_control::Measurement;
 use sb_estim::sensor_model::{EdgeGenerator, EncoderImperfections, ImuModel, ImuModelConfig};
 use sb_estim::{
     AnyVelocityEstimator, EncoderConfig, EncoderReading, EstimatorKind, FusedState, FusionConfig, ImuSample,
-    SensorFusion, VelocityEstimator,
+    SensorFusion, StictionDetector, VelocityEstimator,
 };
 use sb_model::{Coords, State};
 
@@ -34,6 +35,8 @@ pub struct SensorSettings {
     pub edge_sample_dt: f64,
     /// Fusion settings (gear ratios, filter constants).
     pub fusion: FusionConfig<f64>,
+    /// Which state estimate the controller gets.
+    pub state_estimator: StateEstimator,
 }
 
 impl Default for SensorSettings {
@@ -45,6 +48,42 @@ impl Default for SensorSettings {
             seed: 1,
             edge_sample_dt: 5e-4,
             fusion: FusionConfig::default(),
+            state_estimator: StateEstimator::default(),
+        }
+    }
+}
+
+/// Which state estimate the controller gets from the modelled sensors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum StateEstimator {
+    /// The gain-scheduled Kalman filter with friction states and stiction detection
+    /// (sb-control `Observer`, issue 12). Default.
+    #[default]
+    Kalman,
+    /// The paper's chain (§IV-C): complementary filter, gyro low-pass, encoder pulse timing,
+    /// sums (sb-estim `SensorFusion`).
+    Paper,
+}
+
+impl StateEstimator {
+    /// Parses `kalman` or `paper`.
+    ///
+    /// # Errors
+    /// A message listing the valid names.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "kalman" => Ok(Self::Kalman),
+            "paper" => Ok(Self::Paper),
+            _ => Err(format!("unknown state estimator '{s}': expected kalman or paper")),
+        }
+    }
+
+    /// The name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Kalman => "kalman",
+            Self::Paper => "paper",
         }
     }
 }
@@ -74,6 +113,23 @@ pub struct SensorChain {
     rel0: [f64; 2],
     /// Edges the estimators rejected (should stay 0 with the generators).
     edge_errors: u64,
+    /// Stiction from tread-shaft encoder silence.
+    tread_stiction: StictionDetector,
+    /// Stiction from tread-assembly motor encoder silence.
+    chassis_stiction: StictionDetector,
+}
+
+/// One control instant's output of the chain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensed {
+    /// The paper chain's x̂ (NaN entries until the IMU is initialised).
+    pub x: State<f64>,
+    /// The paper chain's fused state and flags.
+    pub fused: FusedState<f64>,
+    /// The observer's measurement (relative angles, raw gyro, accelerometer angle, stiction).
+    pub measurement: Measurement<f64>,
+    /// The raw readings.
+    pub readings: SensorReadings,
 }
 
 /// The sensor settings were invalid.
@@ -117,6 +173,8 @@ impl SensorChain {
             fusion,
             rel0: [q0[1] - q0[2], q0[2] - q0[3]],
             edge_errors: 0,
+            tread_stiction: StictionDetector::default(),
+            chassis_stiction: StictionDetector::default(),
         })
     }
 
@@ -146,10 +204,9 @@ impl SensorChain {
     }
 
     /// The control-instant measurement at time t: closes the encoder step, samples the IMU at the
-    /// chassis (true θ, θ̇ and chassis acceleration `accel` [m/s²]) and fuses. Returns x̂ (NaN
-    /// entries when the fusion says the estimate is not valid, so the controller goes safe) and
-    /// the raw readings.
-    pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> (State<f64>, FusedState<f64>, SensorReadings) {
+    /// chassis (true θ, θ̇ and chassis acceleration `accel` [m/s²]), fuses (the paper's chain) and
+    /// forms the observer's measurement.
+    pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> Sensed {
         self.sample(t, q);
         let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
         let tread_shaft = self.tread_est.update(now);
@@ -161,6 +218,14 @@ impl SensorChain {
         } else {
             fused.x
         };
-        (x, fused, SensorReadings { imu, tread_shaft, tread_motor })
+        let measurement = Measurement::from_sensors(
+            &self.fusion,
+            &imu,
+            &tread_shaft,
+            &tread_motor,
+            &mut self.tread_stiction,
+            &mut self.chassis_stiction,
+        );
+        Sensed { x, fused, measurement, readings: SensorReadings { imu, tread_shaft, tread_motor } }
     }
 }

@@ -35,6 +35,13 @@ pub enum EndReason {
         /// The reason.
         message: String,
     },
+    /// α reached 0 or π: the model (eq 2's normal force m g / sin α) no longer holds.
+    OutOfDomain {
+        /// When [s].
+        t: f64,
+        /// α then [rad].
+        alpha: f64,
+    },
     /// Too many mode changes in one control period.
     Chattering {
         /// When [s].
@@ -67,6 +74,11 @@ impl core::fmt::Display for EndReason {
             ),
             Self::LeftTread { t, w } => write!(f, "contact point left the tread at t = {t:.3} s (w = {w:.4} m)"),
             Self::Infeasible { t, message } => write!(f, "reference infeasible at t = {t:.3} s: {message}"),
+            Self::OutOfDomain { t, alpha } => write!(
+                f,
+                "left the model's domain at t = {t:.3} s (alpha = {:.1} deg; the model needs 0 < alpha < 180 deg)",
+                alpha.to_degrees()
+            ),
             Self::Chattering { t } => write!(f, "mode chattering at t = {t:.3} s"),
             Self::IntegrationFailed { t, error } => write!(f, "integration failed at t = {t:.3} s: {error}"),
         }
@@ -136,6 +148,13 @@ pub struct Trace {
     pub energy: Vec<f64>,
     /// Sensor readings (modelled sensors only).
     pub sensors: Vec<SensorReadings>,
+    /// Stiction detected from encoder silence (tread, chassis) (modelled sensors only).
+    pub stuck: Vec<[bool; 2]>,
+    /// The observer's friction torques (d_T, d_C) [N·m] (NaN with the paper's chain; modelled
+    /// sensors only).
+    pub friction_hat: Vec<[f64; 2]>,
+    /// An encoder watchdog had tripped (modelled sensors only).
+    pub watchdog: Vec<bool>,
     /// Mode changes.
     pub events: Vec<EventRecord>,
     /// Time spent in NS, T, C, TC [s].
