@@ -73,7 +73,11 @@ pub struct EncoderWatchdog {
     tripped: bool,
 }
 
-/// Default watchdog window: 50 periods (0.5 s at 100 Hz).
+/// Default watchdog window: 50 periods (0.5 s at 100 Hz). None of the 680 runs of the estimator
+/// table trips it; at 20 periods the end of the descent does (the treads hold still against a
+/// saturated sprocket motor). A balancing robot whose tread encoder dies tips within ~0.65 s
+/// (`crates/sb-sim/tests/estimator.rs`), so the watchdog stops the motors, it does not save the
+/// robot.
 pub const DEFAULT_SILENT_STEPS: u32 = 50;
 
 impl Default for EncoderWatchdog {
@@ -112,5 +116,38 @@ impl EncoderWatchdog {
     pub fn reset(&mut self) {
         self.count = 0;
         self.tripped = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stuck_after_the_window_and_free_at_the_first_edge() {
+        let mut d = StictionDetector::new(2).unwrap();
+        assert!(!d.update(3));
+        assert!(!d.update(0), "one quiet period is within the window");
+        assert!(d.update(0));
+        assert!(d.update(0));
+        assert!(!d.update(1), "an edge ends it at once");
+        assert!(StictionDetector::new(0).is_err());
+    }
+
+    #[test]
+    fn watchdog_latches_only_on_silence_while_driven() {
+        let mut w = EncoderWatchdog::new(3).unwrap();
+        // Silent but not driven (genuine stiction at rest), or driven with edges: never.
+        for _ in 0..10 {
+            assert!(!w.update(0, false));
+            assert!(!w.update(5, true));
+        }
+        assert!(!w.update(0, true));
+        assert!(!w.update(0, true));
+        assert!(w.update(0, true), "third driven silent period");
+        assert!(w.update(7, false), "latched");
+        w.reset();
+        assert!(!w.tripped());
+        assert!(EncoderWatchdog::new(0).is_err());
     }
 }

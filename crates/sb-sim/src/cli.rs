@@ -57,6 +57,11 @@ sensors:
   --seed N                 IMU noise seed
 integrator:
   --rtol X --atol X        Dormand-Prince tolerances
+
+estimator study (issue 12):
+  switchblade estimator-table [--seeds 20] [--draws 100] [--spread 0.1]
+                           completion, RMS tracking and peak u1 of ideal sensors, the paper's chain
+                           and the Kalman filter over seeds x encoder errors, and over drawn plants
 ";
 
 /// Parses the scenario command line (scenario name first).
@@ -167,9 +172,41 @@ pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<
     Ok((s, out, plots, quiet))
 }
 
+/// `switchblade estimator-table [--seeds N] [--draws N] [--spread X]`: the estimator study of
+/// [`crate::study`] as a markdown table on stdout.
+fn estimator_table(args: &[String]) -> ExitCode {
+    let (mut seeds, mut draws, mut spread) = (20u64, 100u64, 0.1f64);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let v = it.next();
+        let parsed = match (a.as_str(), v) {
+            ("--seeds", Some(v)) => v.parse().map(|n| seeds = n).map_err(|_| format!("--seeds: '{v}' is not a count")),
+            ("--draws", Some(v)) => v.parse().map(|n| draws = n).map_err(|_| format!("--draws: '{v}' is not a count")),
+            ("--spread", Some(v)) => match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && (0.0..1.0).contains(&x) => {
+                    spread = x;
+                    Ok(())
+                }
+                _ => Err(format!("--spread: '{v}' must be a fraction in [0, 1)")),
+            },
+            (flag, None) if flag.starts_with("--") => Err(format!("{flag} needs a value")),
+            (other, _) => Err(format!("estimator-table: unknown option '{other}'")),
+        };
+        if let Err(e) = parsed {
+            eprintln!("switchblade: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    print!("{}", crate::study::estimator_table(seeds, draws, spread));
+    ExitCode::SUCCESS
+}
+
 /// Runs a scenario command (`args` without the program name) and returns the exit code.
 #[must_use]
 pub fn main(args: &[String]) -> ExitCode {
+    if args.first().map(String::as_str) == Some("estimator-table") {
+        return estimator_table(&args[1..]);
+    }
     if args.is_empty() || args.iter().any(|a| a == "--help" || a == "-h") {
         print!("{HELP}");
         return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };

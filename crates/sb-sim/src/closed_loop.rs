@@ -58,6 +58,9 @@ pub struct LoopSettings {
     pub max_events_per_step: usize,
     /// |u − u*| [-] above which a motor counts as driven for the encoder watchdogs (default 0.3).
     pub driven_threshold: f64,
+    /// Periods of encoder silence while driven after which a watchdog trips (default
+    /// sb-estim's `DEFAULT_SILENT_STEPS`, 0.5 s).
+    pub watchdog_steps: u32,
 }
 
 impl Default for LoopSettings {
@@ -70,6 +73,7 @@ impl Default for LoopSettings {
             limits: FallLimits::default(),
             max_events_per_step: 200,
             driven_threshold: 0.3,
+            watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
         }
     }
 }
@@ -134,7 +138,7 @@ pub fn run<const N: usize>(
 ///
 /// Each step with modelled sensors: sense at t_k; the observer corrects with that measurement
 /// (or the paper's chain fuses it); the controller computes u_k, or the safe command u = 0 when
-/// the observer flags its estimate or an encoder watchdog has tripped (no edge for 0.5 s while
+/// the observer flags its estimate or an encoder watchdog has tripped (no edge for `watchdog_steps` periods while
 /// |u − u*| ≥ `driven_threshold`); u_k is held over [t_k, t_k + h); the observer predicts t_{k+1}.
 ///
 /// # Errors
@@ -176,7 +180,8 @@ pub fn run_with_progress<const N: usize, const M: usize>(
     trace.energy0 = plant.energy(q0, qd0);
     let mut u_prev: Input<f64> = Input::zeros();
     let mut u_star_prev: Input<f64> = Input::zeros();
-    let mut watchdogs = [EncoderWatchdog::default(); 2];
+    let watchdog = EncoderWatchdog::new(settings.watchdog_steps).map_err(|_| LoopError::Setting("watchdog_steps must be > 0"))?;
+    let mut watchdogs = [watchdog; 2];
     let mut end = EndReason::Completed;
     'control: for k in 0..=steps {
         let t = k as f64 * settings.h;

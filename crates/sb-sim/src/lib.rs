@@ -15,6 +15,7 @@
 //! - [`closed_loop`]: sensors → estimator → controller → ZOH → plant, every 10 ms.
 //! - [`trace`]: what a run records, the end reason, Table II statistics.
 //! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
+//! - [`study`]: the estimator study (completion over seeds and plant draws), on rayon.
 //! - [`log`]: MCAP logs (JSON messages with JSON schemas) and reading them back.
 //! - [`plot`]: SVG charts of a run for the CLI.
 //! - [`cli`]: the scenario commands of the `switchblade` CLI; [`params_file`]: parameter files.
@@ -30,4 +31,5 @@ pub mod plant;
 pub mod plot;
 pub mod scenario;
 pub mod sensors;
+pub mod study;
 pub mod trace;

@@ -116,6 +116,10 @@ pub struct Scenario {
     pub encoder_errors: bool,
     /// Noise seed.
     pub seed: u64,
+    /// Fault injection: the tread-shaft encoder stops giving edges at this time [s].
+    pub tread_encoder_fails_at: Option<f64>,
+    /// Encoder watchdog window [control periods] (default 50).
+    pub watchdog_steps: u32,
     /// Integrator relative tolerance.
     pub rtol: f64,
     /// Integrator absolute tolerance.
@@ -147,6 +151,8 @@ impl Scenario {
             observer: ObserverSettings::default(),
             encoder_errors: false,
             seed: 1,
+            tread_encoder_fails_at: None,
+            watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
             rtol: 1e-9,
             atol: 1e-12,
         };
@@ -372,13 +378,15 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
             },
             seed: s.seed,
             state_estimator: s.state_estimator,
+            tread_encoder_fails_at: s.tread_encoder_fails_at,
             ..SensorSettings::default()
         })
     };
     let mut tolerances = crate::integrator::Tolerances::default();
     tolerances.rtol = s.rtol;
     tolerances.atol = s.atol;
-    let loop_settings = LoopSettings { duration: s.duration, tolerances, sensing, ..LoopSettings::default() };
+    let loop_settings =
+        LoopSettings { duration: s.duration, tolerances, sensing, watchdog_steps: s.watchdog_steps, ..LoopSettings::default() };
     let run = run_with_progress(
         &plant,
         &q0,

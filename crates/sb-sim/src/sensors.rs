@@ -37,6 +37,9 @@ pub struct SensorSettings {
     pub fusion: FusionConfig<f64>,
     /// Which state estimate the controller gets.
     pub state_estimator: StateEstimator,
+    /// Fault injection: the tread-shaft encoder gives no edge from this time on [s] (a cut
+    /// cable). `None` (default): it works throughout.
+    pub tread_encoder_fails_at: Option<f64>,
 }
 
 impl Default for SensorSettings {
@@ -49,6 +52,7 @@ impl Default for SensorSettings {
             edge_sample_dt: 5e-4,
             fusion: FusionConfig::default(),
             state_estimator: StateEstimator::default(),
+            tread_encoder_fails_at: None,
         }
     }
 }
@@ -197,7 +201,12 @@ impl SensorChain {
         let motor_angle = self.settings.fusion.gamma_t * ((q[2] - q[3]) - self.rel0[1]);
         let mut errors = 0;
         let est = &mut self.tread_est;
-        self.tread_gen.advance(t, tread_angle, |e| errors += u64::from(est.push_edge(e).is_err()));
+        let failed = self.settings.tread_encoder_fails_at.is_some_and(|tf| t >= tf);
+        self.tread_gen.advance(t, tread_angle, |e| {
+            if !failed {
+                errors += u64::from(est.push_edge(e).is_err());
+            }
+        });
         let est = &mut self.motor_est;
         self.motor_gen.advance(t, motor_angle, |e| errors += u64::from(est.push_edge(e).is_err()));
         self.edge_errors += errors;

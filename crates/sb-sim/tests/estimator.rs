@@ -1,0 +1,147 @@
+//! Issue 12 in the hybrid loop: the stiction detector against the plant's true mode, the Kalman
+//! filter completing the climb the paper's chain cannot, a dead encoder caught by the watchdog
+//! with the safe command sent, and plant parameters that differ from the design's.
+
+use sb_model::Mode;
+use sb_sim::scenario::{Kind, Scenario, simulate};
+use sb_sim::sensors::StateEstimator;
+use sb_sim::study::preset;
+
+/// Per-step agreement of the detector with the plant's mode for one contact.
+struct Confusion {
+    stuck_steps: usize,
+    detected_of_stuck: usize,
+    sliding_steps: usize,
+    false_alarms: usize,
+}
+
+fn confusion(s: &Scenario, tread: bool) -> Confusion {
+    let o = simulate(s).unwrap();
+    let tr = &o.run.trace;
+    assert_eq!(tr.stuck.len(), tr.mode.len());
+    let truth = |m: Mode| if tread { m.tread_stiction() } else { m.chassis_stiction() };
+    let mut c = Confusion { stuck_steps: 0, detected_of_stuck: 0, sliding_steps: 0, false_alarms: 0 };
+    // The detector needs its window (2 steps) of silence: a step counts as stuck when the plant
+    // was stuck at it and at the two instants before. A sliding step counts as a false alarm only
+    // when the joint moves faster than twice the slowest speed the window can see, one encoder
+    // quantum per two periods (sb-estim stiction.rs): slower sliding *is* "stopped" to it.
+    let quantum = if tread { std::f64::consts::TAU / 20_000.0 } else { std::f64::consts::TAU / (1440.0 * 30.0) };
+    let v_min = quantum / 0.02;
+    for i in 2..tr.mode.len() {
+        let detected = tr.stuck[i][usize::from(!tread)];
+        let (qd, k) = (tr.qd[i], usize::from(!tread));
+        let rate = (qd[1 + k] - qd[2 + k]).abs();
+        if (i - 2..=i).all(|j| truth(tr.mode[j])) {
+            c.stuck_steps += 1;
+            c.detected_of_stuck += usize::from(detected);
+        } else if !truth(tr.mode[i]) && rate > 2.0 * v_min {
+            c.sliding_steps += 1;
+            c.false_alarms += usize::from(detected);
+        }
+    }
+    c
+}
+
+#[test]
+fn stiction_detector_finds_the_stuck_intervals_with_few_false_alarms() {
+    // The Table II balance: both contacts stick ~40 % of the time.
+    for (tread, name) in [(true, "tread"), (false, "chassis")] {
+        for encoder_errors in [false, true] {
+            let mut s = Scenario::preset(Kind::Balance);
+            s.encoder_errors = encoder_errors;
+            let c = confusion(&s, tread);
+            let hit = c.detected_of_stuck as f64 / c.stuck_steps as f64;
+            let fa = c.false_alarms as f64 / c.sliding_steps as f64;
+            println!(
+                "{name}, encoder errors {encoder_errors}: {} stuck steps, {:.1} % detected; {} sliding steps, {:.1} % false alarms",
+                c.stuck_steps,
+                100.0 * hit,
+                c.sliding_steps,
+                100.0 * fa
+            );
+            assert!(c.stuck_steps > 100 && c.sliding_steps > 50);
+            assert!(hit > 0.95, "{name}: detected {hit}");
+            assert!(fa < 0.10, "{name}: false alarms {fa}");
+        }
+    }
+}
+
+#[test]
+fn the_kalman_filter_climbs_where_the_papers_chain_falls() {
+    for seed in [3, 4] {
+        let mut s = preset(Kind::Climb);
+        s.seed = seed;
+        s.encoder_errors = seed == 4;
+        let o = simulate(&s).unwrap();
+        assert!(o.run.end.completed(), "seed {seed}: {}", o.run.end);
+        assert!(o.observer_radius.iter().all(|(_, e, c)| *e < 1.0 && *c < 1.0), "{:?}", o.observer_radius);
+        s.state_estimator = StateEstimator::Paper;
+        let o = simulate(&s).unwrap();
+        assert!(!o.run.end.completed(), "seed {seed}: the paper's chain completed the climb");
+    }
+}
+
+#[test]
+fn a_dead_tread_encoder_trips_the_watchdog_and_the_motors_go_safe() {
+    let mut s = Scenario::preset(Kind::Balance);
+    s.tread_encoder_fails_at = Some(2.0);
+    // A window short enough to trip before the robot tips (0.65 s after the failure); the
+    // default 0.5 s is chosen against false alarms (sb-estim stiction.rs).
+    s.watchdog_steps = 20;
+    let o = simulate(&s).unwrap();
+    let tr = &o.run.trace;
+    let peak = tr.u_feedback.iter().skip(200).map(|u| u[0].abs()).fold(0.0, f64::max);
+    println!("run: {}; peak |u~1| after 2 s: {peak}", o.run.end);
+    let trip = tr.watchdog.iter().position(|w| *w).expect("the watchdog tripped");
+    let t_trip = tr.t[trip];
+    println!("encoder dead at 2.0 s; watchdog at {t_trip} s; run: {}", o.run.end);
+    assert!(t_trip > 2.0 && t_trip < 2.65, "{t_trip}");
+    for i in trip..tr.t.len() {
+        assert!(tr.fault[i] && tr.u[i] == [0.0, 0.0], "t = {}: u = {:?}", tr.t[i], tr.u[i]);
+    }
+    assert!(tr.x_hat.iter().all(|x| x.iter().all(|v| v.is_finite())), "the estimate stayed finite");
+    // Without the fault the same run never trips.
+    let o = simulate(&Scenario::preset(Kind::Balance)).unwrap();
+    assert!(o.run.end.completed() && o.run.trace.watchdog.iter().all(|w| !w));
+}
+
+#[test]
+fn the_plant_can_differ_from_the_design() {
+    let base = Scenario::preset(Kind::Balance);
+    let mut heavy = base;
+    let mut plant = base.params;
+    plant.m_c *= 1.1;
+    heavy.plant_params = Some(plant);
+    let (a, b) = (simulate(&base).unwrap(), simulate(&heavy).unwrap());
+    // Same design (gains) ...
+    assert_eq!(a.schedule, b.schedule);
+    // ... but another plant: a different trajectory, still balanced by the integral action.
+    let d = a.run.trace.q.iter().zip(&b.run.trace.q).map(|(x, y)| (x[3] - y[3]).abs()).fold(0.0, f64::max);
+    assert!(d > 1e-3, "chassis angle differs by {d}");
+    assert!(b.run.end.completed(), "{}", b.run.end);
+    assert!(b.metadata().contains_key("plant_param.m_C"));
+    // Invalid plant parameters are refused before the run.
+    let mut bad = base;
+    let mut p = base.params;
+    p.m_c = -1.0;
+    bad.plant_params = Some(p);
+    assert!(simulate(&bad).unwrap_err().contains("plant parameters"));
+}
+
+#[test]
+fn plant_draws_stay_within_the_spread_and_repeat() {
+    let base = preset(Kind::Climb);
+    let a = sb_sim::study::drawn_plant(&base, 7, 0.1);
+    let b = sb_sim::study::drawn_plant(&base, 7, 0.1);
+    assert_eq!(a.plant_params, b.plant_params, "seeded");
+    let plant = a.plant_params.unwrap();
+    let mut moved = 0;
+    for name in sb_sim::study::DRAWN {
+        let (v, v0) = (plant.get(name).unwrap(), base.params.get(name).unwrap());
+        assert!((v / v0 - 1.0).abs() <= 0.1 + 1e-12, "{name}: {v} vs {v0}");
+        moved += usize::from((v / v0 - 1.0).abs() > 1e-3);
+    }
+    assert!(moved >= 10, "only {moved} parameters moved");
+    assert_eq!(a.params, base.params, "the design keeps the nominal robot");
+    assert_ne!(sb_sim::study::drawn_plant(&base, 8, 0.1).plant_params, a.plant_params);
+}
