@@ -75,7 +75,8 @@ def test_bad_settings_raise_the_right_exception():
 
 def test_climb_reports_the_fall_and_a_stronger_robot_climbs():
     weak = sb.simulate("climb", ideal_sensors=True)
-    assert not weak["completed"] and "tipped" in weak["end"]
+    # Table I tips: the tread angle passes 180 deg, where the model ends (issue 12's fall rule).
+    assert not weak["completed"] and "left the model's domain" in weak["end"]
     strong = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True)
     assert strong["completed"], strong["end"]
     assert strong["q"][-1, 0] > 0.24  # the contact point reached the far end of the tread
@@ -106,3 +107,28 @@ def test_params_file_round_trip(tmp_path):
     path.write_text("[params]\nm_C = -1\n")
     with pytest.raises(ValueError, match="m_C"):
         sb.Params.from_file(path)
+
+
+def test_kalman_filter_climbs_and_the_plant_can_differ_from_the_design():
+    p = sb.Params(sigma_S=8.0)
+    kalman = sb.simulate("climb", params=p, seed=2)
+    assert kalman["completed"], kalman["end"]
+    paper = sb.simulate("climb", params=p, seed=2, estimator="paper")
+    assert not paper["completed"]
+    assert np.all(np.isnan(paper["friction_hat"])) and np.all(np.isfinite(kalman["friction_hat"]))
+    assert kalman["stuck"].shape == (len(kalman["t"]), 2)
+    assert kalman["observer_radius"].shape == (5, 3) and np.all(kalman["observer_radius"][:, 1:] < 1.0)
+    # The Kalman filter's rates track the truth on the climb better than the paper's chain's.
+    def rate_error(r):
+        n = len(r["t"])
+        return np.sqrt(np.mean((r["x_hat"][:, 3:] - r["qd"][:n, 1:]) ** 2))
+    assert rate_error(kalman) < rate_error(paper)
+    heavy = sb.simulate("balance", plant_params={"m_C": 3.9})
+    nominal = sb.simulate("balance")
+    assert np.max(np.abs(heavy["q"][:, 3] - nominal["q"][:, 3])) > 1e-3
+    with pytest.raises(ValueError, match="plant_params"):
+        sb.simulate("balance", plant_params={"m_X": 1.0})
+    with pytest.raises(TypeError):
+        sb.simulate("balance", plant_params=3)
+    with pytest.raises(ValueError, match="estimator"):
+        sb.simulate("balance", estimator="magic")

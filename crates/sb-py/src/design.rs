@@ -40,7 +40,7 @@ fn parse_method(method: &str) -> PyResult<RiccatiMethod> {
     }
 }
 
-fn riccati_settings(method: &str, tol: f64, max_iterations: usize) -> PyResult<RiccatiSettings> {
+pub(crate) fn riccati_settings(method: &str, tol: f64, max_iterations: usize) -> PyResult<RiccatiSettings> {
     Ok(RiccatiSettings { method: parse_method(method)?, tol, max_iterations })
 }
 

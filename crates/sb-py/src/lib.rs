@@ -18,6 +18,7 @@ mod compensator;
 mod design;
 mod errors;
 mod estim;
+mod kalman;
 mod model;
 mod params;
 mod sim;
@@ -34,6 +35,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     params::register(m)?;
     model::register(m)?;
     design::register(m)?;
+    kalman::register(m)?;
     trajectory::register(m)?;
     compensator::register(m)?;
     estim::register(m)?;

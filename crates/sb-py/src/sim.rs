@@ -9,6 +9,7 @@ use pyo3::types::{PyDict, PyList};
 use sb_estim::EstimatorKind;
 use sb_model::Mode;
 use sb_sim::scenario::{Kind, Scenario, simulate as run_scenario};
+use sb_sim::sensors::StateEstimator;
 
 use crate::errors::{type_error, value};
 use crate::params::PyParams;
@@ -61,6 +62,7 @@ fn estimator(name: &str) -> PyResult<EstimatorKind> {
 /// Applies keyword settings to a scenario (names as in the docstring of `simulate`).
 fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
     let Some(d) = settings else { return Ok(()) };
+    let mut plant_overrides: Option<Bound<'_, PyDict>> = None;
     for (k, v) in d.iter() {
         let key: String = k.extract()?;
         match key.as_str() {
@@ -88,7 +90,34 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
             "ideal_sensors" => s.ideal_sensors = flag(&key, &v)?,
             "estimator" => {
                 let name: String = v.extract().map_err(|_| type_error("setting estimator must be a str"))?;
+                match name.as_str() {
+                    "kalman" => s.state_estimator = StateEstimator::Kalman,
+                    "paper" => s.state_estimator = StateEstimator::Paper,
+                    // A velocity estimator's name: the paper's chain with that estimator.
+                    other => {
+                        s.estimator = estimator(other).map_err(|_| {
+                            value(format!(
+                                "unknown estimator '{other}': expected kalman, paper, or a velocity estimator (like-edge, any-edge, counts-per-step, mt, pll)"
+                            ))
+                        })?;
+                        s.state_estimator = StateEstimator::Paper;
+                    }
+                }
+            }
+            "velocity_estimator" => {
+                let name: String = v.extract().map_err(|_| type_error("setting velocity_estimator must be a str"))?;
                 s.estimator = estimator(&name)?;
+            }
+            "plant_params" => {
+                // A dict {paper name: value} applied on top of the design's parameters, or a Params.
+                if v.is_none() {
+                    s.plant_params = None;
+                } else if let Ok(p) = v.cast::<PyParams>() {
+                    s.plant_params = Some(p.get().inner.to_builder());
+                } else {
+                    let d = v.cast::<PyDict>().map_err(|_| type_error("setting plant_params must be a dict of {name: value} or a Params"))?;
+                    plant_overrides = Some(d.clone());
+                }
             }
             "encoder_errors" => s.encoder_errors = flag(&key, &v)?,
             "seed" => s.seed = v.extract().map_err(|_| type_error("setting seed must be a non-negative int"))?,
@@ -100,6 +129,18 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
                 )));
             }
         }
+    }
+    // After the loop: plant_params={...} goes on top of whatever params the design got.
+    if let Some(over) = plant_overrides {
+        let mut plant = s.params;
+        for (k, v) in over.iter() {
+            let name: String = k.extract().map_err(|_| type_error("plant_params keys must be parameter names (str)"))?;
+            let x = float(&format!("plant_params[{name:?}]"), &v)?;
+            plant.set(&name, x).map_err(|_| {
+                value(format!("plant_params: unknown parameter '{name}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", ")))
+            })?;
+        }
+        s.plant_params = Some(plant);
     }
     if s.kind != Kind::Balance && s.duration < s.move_time && !d.contains("duration")? {
         s.duration = s.move_time;
@@ -113,11 +154,19 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// paper's values). Keyword settings override the preset: duration, move_time [s], alpha [rad]
 /// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
-/// estimator ("like-edge", "any-edge", "counts-per-step", "mt", "pll"), encoder_errors, seed,
-/// rtol, atol; `params` a Params; `out` a path to write the MCAP log to.
+/// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
+/// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
+/// velocity_estimator, plant_params (a dict {paper name: value} on top of `params`, or a Params:
+/// the simulated robot differs from the designed one), encoder_errors, seed, rtol, atol;
+/// `params` a Params (what the controller and the observer are designed with); `out` a path to
+/// write the MCAP log to.
 ///
 /// Returns a dict: arrays "t" (n,), "q", "qd" (n, 4), "mode" (n,) codes into "mode_names",
 /// "x_hat", "x_ref" (n, 6), "u", "u_feedback", "u_friction", "u_ref" (n, 2), "fault" (n,),
+/// with modelled sensors "stuck" (n, 2) (stiction detected, tread and chassis, 0/1),
+/// "friction_hat" (n, 2) (the Kalman filter's friction torques [N·m], NaN with the paper's chain),
+/// "watchdog" (n,) (an encoder watchdog had tripped), and "observer_radius" (k, 3) (φ*, the
+/// estimator's and the output-feedback loop's spectral radius at each scheduled point),
 /// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "table2"
 /// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
 /// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".
@@ -161,6 +210,12 @@ fn simulate<'py>(
     d.set_item("u_friction", rows(py, &tr.u_friction))?;
     d.set_item("u_ref", rows(py, &tr.u_ref))?;
     d.set_item("fault", PyArray1::from_vec(py, tr.fault.clone()))?;
+    let stuck: Vec<[f64; 2]> = tr.stuck.iter().map(|s| [f64::from(u8::from(s[0])), f64::from(u8::from(s[1]))]).collect();
+    d.set_item("stuck", rows(py, &stuck))?;
+    d.set_item("friction_hat", rows(py, &tr.friction_hat))?;
+    d.set_item("watchdog", PyArray1::from_vec(py, tr.watchdog.clone()))?;
+    let radius: Vec<[f64; 3]> = outcome.observer_radius.iter().map(|&(a, b, c)| [a, b, c]).collect();
+    d.set_item("observer_radius", rows(py, &radius))?;
     d.set_item("energy", PyArray1::from_slice(py, &tr.energy))?;
     let events = PyList::empty(py);
     for e in &tr.events {

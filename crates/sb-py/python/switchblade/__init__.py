@@ -10,6 +10,8 @@ Conventions
 - q = (w, phi, alpha, theta) [m, rad, rad, rad]; reduced state x = (phi, alpha, theta, phid,
   alphad, thetad); augmented x_bar = (x - x*, xi_1, xi_2); commands u in [-1, 1]^2.
 - ``dlqr`` follows python-control (u = -K x); ``Design.K`` is the paper's (u_tilde = K x_bar).
+- ``dlqe`` follows python-control too: (L, P, E), the predictor gain, a-priori covariance and
+  estimator poles.
 - A wrong shape or type raises ``TypeError``; a bad value raises ``ValueError`` (the subclasses
   ``ParamError``, ``EquilibriumError``, ``DesignError``, ``ConfigError``, ``EdgeError`` carry the
   Rust message unchanged).
@@ -42,6 +44,7 @@ from switchblade._core import (
     climb_reference,
     com_offset,
     design,
+    dlqe,
     dlqr,
     encoder_fault_names,
     equilibrium,
@@ -102,6 +105,7 @@ __all__ = [
     "climb_reference",
     "com_offset",
     "design",
+    "dlqe",
     "dlqr",
     "encoder_fault_names",
     "equilibrium",

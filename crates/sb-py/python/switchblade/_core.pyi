@@ -264,6 +264,21 @@ def dlqr(
     """(K (2, n), S (n, n), E (n,) complex) as python-control's dlqr: u = -K x, S the DARE
     solution, E the eigenvalues of A - B K. n = 6 or 8, two inputs (else TypeError)."""
 
+def dlqe(
+    A: ArrayLike,
+    G: ArrayLike,
+    C: ArrayLike,
+    QN: ArrayLike,
+    RN: ArrayLike,
+    *,
+    method: Method = "doubling",
+    tol: float = 1e-12,
+    max_iterations: int = 200000,
+) -> Tuple[FloatArray, FloatArray, npt.NDArray[np.complex128]]:
+    """(L (n, ny), P (n, n), E (n,) complex) as python-control's dlqe: L the predictor gain of
+    x[k+1] = A x[k] + B u[k] + L (y[k] - C x[k]), P the a-priori error covariance, E the
+    eigenvalues of A - L C. n <= 8 states, ny <= 8 measurements (else TypeError)."""
+
 def bryson_weights(
     state_excursions: Optional[ArrayLike] = None, input_excursions: Optional[ArrayLike] = None
 ) -> Tuple[FloatArray, FloatArray]:
@@ -533,7 +548,9 @@ def simulate(
     phi_gain_scale: float = ...,
     constant_gain_norm: bool = ...,
     ideal_sensors: bool = ...,
-    estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
+    estimator: Literal["kalman", "paper", "like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
+    velocity_estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
+    plant_params: Optional[Union[Dict[str, float], Params]] = ...,
     encoder_errors: bool = ...,
     seed: int = ...,
     rtol: float = ...,
@@ -541,6 +558,7 @@ def simulate(
 ) -> Dict[str, Any]:
     """Runs a scenario of sb-sim (the GIL released) and returns its recording: arrays "t", "q",
     "qd", "mode", "x_hat", "x_ref", "u", "u_feedback", "u_friction", "u_ref", "fault", "energy",
+    (modelled sensors) "stuck", "friction_hat", "watchdog", "observer_radius",
     and "events", "end", "completed", "table2", "peak_u", "mode_time", "switches",
     "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log".
     ValueError for bad settings, TypeError for unknown settings or wrong types."""
