@@ -98,6 +98,22 @@ fn gain<T: Real, const N: usize, const M: usize>(
 /// pick nalgebra's Cholesky for a second const dimension inside functions that carry a
 /// `Const<N>: DimMin` bound.)
 pub(crate) fn spd_inverse<T: Real, const M: usize>(m: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
+    if M == 2 {
+        // The closed form for the two inputs of the controller: the gains (and so every
+        // trajectory and table made with them) stay bit for bit what they were before the
+        // solver took other sizes.
+        let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
+        let det = a * d - b * c;
+        if !(a > T::zero() && det > T::zero()) {
+            return None;
+        }
+        let mut inv = SMatrix::<T, M, M>::zeros();
+        inv[(0, 0)] = d / det;
+        inv[(0, 1)] = -b / det;
+        inv[(1, 0)] = -c / det;
+        inv[(1, 1)] = a / det;
+        return Some(inv);
+    }
     // m = L Lᵀ, column by column.
     let mut l = SMatrix::<T, M, M>::zeros();
     for j in 0..M {

@@ -247,24 +247,31 @@ PAPER_TABLE_TWO = {
 }
 """Table II of the paper: (RMS (φ−α)−(φ*−α*) [rad], RMS (φ̇−α̇) [rad/s], RMS u₁) by (row, a_S)."""
 
-_BALANCE_CACHE: Dict[Tuple[float, bool], dict] = {}
+_BALANCE_CACHE: Dict[Tuple[float, str], dict] = {}
+
+SENSING = {"ideal": "ideal sensors", "paper": "sensor models, paper's chain", "kalman": "sensor models, Kalman filter"}
+"""How the controller sees the plant: ideal sensors, or the modelled sensors through an estimator."""
 
 
-def balance_runs(a_s: float, ideal_sensors: bool) -> dict:
-    """The 10 s balance scenario of §IV-D (cached: Fig. 7 and Table II share the runs)."""
-    key = (a_s, ideal_sensors)
+def balance_runs(a_s: float, sensing: str) -> dict:
+    """The 10 s balance scenario of §IV-D with ``sensing`` a key of :data:`SENSING` (cached:
+    Fig. 7 and Table II share the runs)."""
+    key = (a_s, sensing)
     if key not in _BALANCE_CACHE:
-        _BALANCE_CACHE[key] = sb.simulate("balance", a_S=a_s, ideal_sensors=ideal_sensors)
+        if sensing == "ideal":
+            _BALANCE_CACHE[key] = sb.simulate("balance", a_S=a_s, ideal_sensors=True)
+        else:
+            _BALANCE_CACHE[key] = sb.simulate("balance", a_S=a_s, estimator=sensing)
     return _BALANCE_CACHE[key]
 
 
-@register("fig7", "fig7_balance.png", "Balance at α* = θ* = π/2 with and without friction compensation (sensor models)",
+@register("fig7", "fig7_balance.png", "Balance at α* = θ* = π/2 with and without friction compensation (sensor models, the paper's chain)",
           size_px=(1000, 800), needs_simulation=True)
 def fig7_balance(path: Path) -> None:
     fig = new_figure((1000, 800))
     axes = fig.subplots(3, 1, sharex=True)
     for a_s, colour in ((0.0, "tab:red"), (0.06, "tab:blue")):
-        r = balance_runs(a_s, ideal_sensors=False)
+        r = balance_runs(a_s, "paper")
         t, q, qd, x_ref, u = r["t"], r["q"], r["qd"], r["x_ref"], r["u"]
         label = f"a_S = {a_s:g}"
         axes[0].plot(t, (q[:, 1] - q[:, 2]) - (x_ref[:, 0] - x_ref[:, 1]), color=colour, lw=1, label=label)
@@ -307,6 +314,42 @@ def fig8_traverse(path: Path) -> None:
     save(fig, path)
 
 
+@register("rates", "climb_rates.png", "True and estimated rates on the σ_S = 8 climb: the paper's chain against the Kalman filter",
+          size_px=(1000, 800), needs_simulation=True)
+def climb_rates(path: Path) -> None:
+    """The climb of the README's main job (seed 1) once with each estimator: the true relative
+    rates and θ̇ beside each estimate, until the paper's chain falls."""
+    params = sb.Params(sigma_S=8.0)
+    runs = {e: sb.simulate("climb", params=params, estimator=e) for e in ("paper", "kalman")}
+    t_end = min(float(r["t"][-1]) for r in runs.values())
+    fig = new_figure((1000, 800))
+    axes = fig.subplots(3, 1, sharex=True)
+    truth = runs["kalman"]
+    rates = (
+        ("φ̇ − α̇ [rad/s]", lambda x: x[:, 0] - x[:, 1]),
+        ("α̇ − θ̇ [rad/s]", lambda x: x[:, 1] - x[:, 2]),
+        ("θ̇ [rad/s]", lambda x: x[:, 2]),
+    )
+    for ax, (label, f) in zip(axes, rates):
+        for name, colour in (("paper", "tab:red"), ("kalman", "tab:blue")):
+            r = runs[name]
+            keep = r["t"] <= t_end
+            ax.plot(r["t"][keep], f(r["qd"][keep, 1:]), color="0.6", lw=2.5, alpha=0.6,
+                    label="true" if name == "paper" else None)
+            err = np.sqrt(np.mean((f(r["x_hat"][keep, 3:]) - f(r["qd"][keep, 1:])) ** 2))
+            ax.plot(r["t"][keep], f(r["x_hat"][keep, 3:]), color=colour, lw=0.8,
+                    label=f"{SENSING[name].split(', ')[1]} (RMS error {err:.3f})")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
+    axes[2].set_xlabel("time t [s]")
+    fig.suptitle(
+        f"Climb α* = 150°, σ_S = 8 N·m: paper's chain {runs['paper']['end'].split(' (')[0]}; "
+        f"Kalman filter {runs['kalman']['end']}"
+    )
+    save(fig, path)
+
+
 def table_two_markdown() -> str:
     """Table II beside the paper's numbers, as markdown."""
     lines = [
@@ -315,13 +358,12 @@ def table_two_markdown() -> str:
     ]
     for (row, a_s), (e, rate, u1) in PAPER_TABLE_TWO.items():
         lines.append(f"| paper, {row} | {a_s:g} | {e:.3f} | {rate:.3f} | {u1:.3f} | | |")
-    for ideal in (True, False):
+    for sensing, name in SENSING.items():
         for a_s in (0.0, 0.06):
-            r = balance_runs(a_s, ideal)
+            r = balance_runs(a_s, sensing)
             t2 = r["table2"]
             share = 100.0 * r["mode_time"] / max(r["mode_time"].sum(), 1e-12)
             modes = " / ".join(f"{v:.1f}" for v in share)
-            name = "ideal sensors" if ideal else "sensor models"
             lines.append(
                 f"| switchblade, {name} | {a_s:g} | {t2['rms_tread_error']:.4f} | {t2['rms_tread_rate']:.4f} "
                 f"| {t2['rms_u1']:.4f} | {modes} | {r['switches']} |"
