@@ -22,16 +22,22 @@ fn confusion(s: &Scenario, tread: bool) -> Confusion {
     let truth = |m: Mode| if tread { m.tread_stiction() } else { m.chassis_stiction() };
     let mut c = Confusion { stuck_steps: 0, detected_of_stuck: 0, sliding_steps: 0, false_alarms: 0 };
     // The detector needs its window (2 steps) of silence: a step counts as stuck when the plant
-    // was stuck at it and at the two instants before. A sliding step counts as a false alarm only
+    // was stuck at it and at the two instants before and the relative angle did not move in
+    // between (a slip and re-stick inside a period is motion, and gives edges). A sliding step counts as a false alarm only
     // when the joint moves faster than twice the slowest speed the window can see, one encoder
     // quantum per two periods (sb-estim stiction.rs): slower sliding *is* "stopped" to it.
     let quantum = if tread { std::f64::consts::TAU / 20_000.0 } else { std::f64::consts::TAU / (1440.0 * 30.0) };
     let v_min = quantum / 0.02;
-    for i in 2..tr.mode.len() {
+    // From 0.5 s on: the sensor chain zeroes each encoder at power-up with its disc exactly on a
+    // count boundary, and the 1e-16 rounding of the relative angle at rest dithers it across,
+    // giving a few spurious edges a step until the robot first moves (sensors.rs; left alone so
+    // that the paper's chain's recorded numbers stay what they are).
+    for i in 50..tr.mode.len() {
         let detected = tr.stuck[i][usize::from(!tread)];
         let (qd, k) = (tr.qd[i], usize::from(!tread));
         let rate = (qd[1 + k] - qd[2 + k]).abs();
-        if (i - 2..=i).all(|j| truth(tr.mode[j])) {
+        let rel = |j: usize| tr.q[j][1 + k] - tr.q[j][2 + k];
+        if (i - 2..=i).all(|j| truth(tr.mode[j])) && (rel(i) - rel(i - 2)).abs() < 1e-9 {
             c.stuck_steps += 1;
             c.detected_of_stuck += usize::from(detected);
         } else if !truth(tr.mode[i]) && rate > 2.0 * v_min {
@@ -60,7 +66,8 @@ fn stiction_detector_finds_the_stuck_intervals_with_few_false_alarms() {
                 100.0 * fa
             );
             assert!(c.stuck_steps > 100 && c.sliding_steps > 50);
-            assert!(hit > 0.95, "{name}: detected {hit}");
+            assert!(hit > 0.98, "{name}: detected {hit}");
+            assert!(fa < 0.02 || c.false_alarms < 5, "{name}: false alarms {fa}");
             assert!(fa < 0.10, "{name}: false alarms {fa}");
         }
     }
