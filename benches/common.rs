@@ -1,13 +1,17 @@
 //! Shared set-up of the benchmarks and the allocation test: the firmware path of one 100 Hz
-//! step (encoder estimators + fusion + gain-scheduled controller with friction compensation).
+//! step (encoder estimators + fusion + gain-scheduled controller with friction compensation), with
+//! the paper's chain (`step`) or the Kalman filter (`step_kalman`).
 
 #![allow(dead_code)]
 
 use switchblade::control::schedule::PAPER_POINTS;
-use switchblade::control::{Climb, Controller, ControllerSettings, DesignSettings, NormRule, Reference, schedule};
+use switchblade::control::{
+    Climb, Command, Controller, ControllerSettings, DesignSettings, Measurement, NormRule, Observer, ObserverSchedule,
+    ObserverSettings, Reference, observer_design, schedule,
+};
 use switchblade::estim::encoder::{Channel, Edge, Polarity};
 use switchblade::estim::{
-    EncoderConfig, FusionConfig, ImuSample, Levels, LikeEdge, Real, SensorFusion, VelocityEstimator,
+    EncoderConfig, FusionConfig, ImuSample, Levels, LikeEdge, Real, SensorFusion, StictionDetector, VelocityEstimator,
 };
 use switchblade::model::Params;
 
@@ -17,10 +21,15 @@ pub struct FirmwareLoop<T: Real> {
     pub motor: LikeEdge<T>,
     pub fusion: SensorFusion<T>,
     pub controller: Controller<T, PAPER_POINTS>,
+    pub observer: Observer<T, OBSERVER_POINTS>,
+    pub stiction: [StictionDetector; 2],
     pub reference: Reference<T>,
     tick: u64,
     phase: usize,
 }
+
+/// The observer's schedule points along the climb (as sb-sim's scenarios).
+pub const OBSERVER_POINTS: usize = 17;
 
 const KINDS: [(Channel, Polarity); 4] = [
     (Channel::A, Polarity::Rising),
@@ -39,11 +48,18 @@ impl<T: Real> FirmwareLoop<T> {
             schedule::<f64, PAPER_POINTS>(&p, &climb, &DesignSettings::default(), NormRule::None).expect("design");
         let e = designs[2].equilibrium;
         let reference = Reference { x: e.state().map(|v| T::lit(v)), u: e.u.map(|v| T::lit(v)) };
+        let observers: [_; OBSERVER_POINTS] = core::array::from_fn(|i| {
+            let e = climb.at(&p, i as f64 / (OBSERVER_POINTS - 1) as f64).expect("feasible");
+            observer_design(&p, &e, 0.01, &ObserverSettings::default()).expect("observer design")
+        });
+        let observer = Observer::new(ObserverSchedule::from_designs(&observers, p.g()).cast());
         Self {
             tread: LikeEdge::new(EncoderConfig::tread_shaft(), Levels::default()),
             motor: LikeEdge::new(EncoderConfig::motor_shaft(), Levels::default()),
             fusion: SensorFusion::new(FusionConfig::default()).expect("default fusion"),
             controller: Controller::new(table.cast(), ControllerSettings::default()),
+            observer,
+            stiction: [StictionDetector::default(); 2],
             reference,
             tick: 0,
             phase: 0,
@@ -70,6 +86,21 @@ impl<T: Real> FirmwareLoop<T> {
         let motor = self.motor.update(self.tick);
         let fused = self.fusion.update(imu, &tread, &motor, None);
         let cmd = self.controller.step(&fused.x, &self.reference);
+        [cmd.u[0], cmd.u[1]]
+    }
+}
+
+impl<T: Real> FirmwareLoop<T> {
+    /// One control step with the Kalman filter: encoder updates, the observer's correction, the
+    /// controller (or the safe command), the observer's prediction.
+    pub fn step_kalman(&mut self, imu: ImuSample<T>) -> [T; 2] {
+        let tread = self.tread.update(self.tick);
+        let motor = self.motor.update(self.tick);
+        let [a, b] = &mut self.stiction;
+        let y = Measurement::from_sensors(&self.fusion, &imu, &tread, &motor, a, b);
+        let est = self.observer.correct(&y, &self.reference);
+        let cmd = if est.faults.safe_stop() { Command::safe() } else { self.controller.step(&est.x, &self.reference) };
+        self.observer.predict(&cmd.u);
         [cmd.u[0], cmd.u[1]]
     }
 }

@@ -29,6 +29,17 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The same step with the Kalman filter instead of the paper's chain (issue 12).
+    for edges in [0u64, 4] {
+        let mut f = FirmwareLoop::<f32>::new();
+        let s = imu::<f32>(-0.19);
+        g.bench_function(format!("f32 Kalman filter, {edges} edges/encoder"), |b| {
+            b.iter(|| {
+                f.push_edges(edges);
+                black_box(f.step_kalman(black_box(s)))
+            })
+        });
+    }
     // The controller alone (no estimator).
     let mut f = FirmwareLoop::<f32>::new();
     let x = f.reference.x;

@@ -1,6 +1,7 @@
 //! The firmware path allocates nothing: a counting global allocator sees zero allocations over
-//! 1 000 steps of encoder estimators + fusion + gain-scheduled controller (f32 and f64), and
-//! over the model's projected dynamics.
+//! 1 000 steps of encoder estimators + fusion + gain-scheduled controller (f32 and f64), of the
+//! same with the Kalman filter (its correction and prediction), and over the model's projected
+//! dynamics.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -54,6 +55,7 @@ fn firmware_step_and_model_never_allocate() {
         f64_loop.push_edges(i % 7);
         f32_loop.push_edges(i % 5);
         sink += f64_loop.step(s64)[0] + f64::from(f32_loop.step(s32)[1]);
+        sink += f64_loop.step_kalman(s64)[0] + f64::from(f32_loop.step_kalman(s32)[1]);
         for mode in switchblade::model::Mode::ALL {
             let d = switchblade::model::projected_dynamics(&p, mode, &q, &qd, &u, switchblade::model::friction::FrictionLaw::Coulomb);
             sink += d.map_or(0.0, |d| d.qdd[0]);

@@ -25,7 +25,7 @@
 //! whenever [`ObserverFaults::safe_stop`] is set.
 
 use crate::augment::AugA;
-use crate::observer_design::{NY, NZ, ObserverDesign, measurement_matrix};
+use crate::observer_design::{NY, NZ, ObserverDesign};
 use crate::schedule::{bracket, lerp};
 use crate::trajectory::Reference;
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
@@ -144,6 +144,12 @@ pub struct ObserverFaults {
 }
 
 impl ObserverFaults {
+    /// Whether any flag is set.
+    #[must_use]
+    pub fn any(&self) -> bool {
+        self.not_initialised || self.missing_measurement || self.measurement_lost || self.non_finite_reference || self.diverged
+    }
+
     /// Whether the estimate must not be used for control.
     #[must_use]
     pub fn safe_stop(&self) -> bool {
@@ -257,13 +263,15 @@ pub struct Observer<T: Real, const N: usize> {
     u_prev: Input<T>,
     /// Reference rates (φ̇*, α̇*, θ̇*) of the last `correct`.
     rates_ref: nalgebra::Vector3<T>,
+    /// (θ*, sin θ*, cos θ*) of the last rotation (recomputed only when θ* changes).
+    trig: (T, T, T),
 }
 
 impl<T: Real, const N: usize> Observer<T, N> {
     /// A filter that initializes from its first good measurement.
     #[must_use]
     pub fn new(table: ObserverSchedule<T, N>) -> Self {
-        Self { table, z: SVector::zeros(), initialised: false, at: (0, 0, T::zero()), u_star: Input::zeros(), missing: 0, u_prev: Input::zeros(), rates_ref: nalgebra::Vector3::zeros() }
+        Self { table, z: SVector::zeros(), initialised: false, at: (0, 0, T::zero()), u_star: Input::zeros(), missing: 0, u_prev: Input::zeros(), rates_ref: nalgebra::Vector3::zeros(), trig: (T::zero(), T::zero(), T::one()) }
     }
 
     /// The tables.
@@ -313,26 +321,39 @@ impl<T: Real, const N: usize> Observer<T, N> {
                 self.z = SVector::zeros();
                 self.z.fixed_rows_mut::<6>(0).copy_from(&(x - reference.x));
                 self.initialised = true;
+                let (st, ct) = reference.x[2].sin_cos();
+                self.trig = (reference.x[2], st, ct);
             } else {
                 faults.not_initialised = true;
             }
         } else {
             let (i, j, s) = self.at;
-            let m = lerp(&self.table.m[i][mode.index()], &self.table.m[j][mode.index()], s);
-            let h = lerp(&self.table.accel[i], &self.table.accel[j], s);
-            let hu = lerp(&self.table.accel_u[i], &self.table.accel_u[j], s);
-            let c = measurement_matrix::<T>(&h);
+            // At a table entry (s = 0: a one-point schedule, or the ends) the tables are used in
+            // place; between entries they are interpolated into these.
+            let (m_lerp, h_lerp, hu_lerp);
+            let (m, h, hu) = if s == T::zero() {
+                (&self.table.m[i][mode.index()], &self.table.accel[i], &self.table.accel_u[i])
+            } else {
+                m_lerp = lerp(&self.table.m[i][mode.index()], &self.table.m[j][mode.index()], s);
+                h_lerp = lerp(&self.table.accel[i], &self.table.accel[j], s);
+                hu_lerp = lerp(&self.table.accel_u[i], &self.table.accel_u[j], s);
+                (&m_lerp, &h_lerp, &hu_lerp)
+            };
             let xr = reference.x;
             // The accelerometer reading rotated into the inertial frame with θ* (module docs of
             // observer_design), minus gravity.
-            let (st, ct) = xr[2].sin_cos();
+            if xr[2] != self.trig.0 {
+                let (st, ct) = xr[2].sin_cos();
+                self.trig = (xr[2], st, ct);
+            }
+            let (_, st, ct) = self.trig;
             let f_x = -ct * y.accel_x + st * y.accel_y;
             let f_y = st * y.accel_x + ct * y.accel_y - self.table.gravity;
             // What the linear model expects besides H z: the previous command's feedthrough and
             // the reference's own rates (x* moves along the manifold).
             let rates_ref = xr.fixed_rows::<3>(3);
-            let rates = y.rates();
             let expected = hu * (self.u_prev - reference.u) + h.fixed_view::<2, 3>(0, 3) * rates_ref;
+            let rates = y.rates();
             let y_dev = SVector::<T, NY>::from_column_slice(&[
                 y.tread_angle - (xr[0] - xr[1]),
                 y.chassis_angle - (xr[1] - xr[2]),
@@ -342,7 +363,11 @@ impl<T: Real, const N: usize> Observer<T, N> {
                 rates.0 - (xr[3] - xr[4]),
                 rates.1 - (xr[4] - xr[5]),
             ]);
-            innovation = y_dev - c * self.z;
+            // C z of observer_design::measurement_matrix, written out (most of C is 0 and ±1).
+            let z = &self.z;
+            let hz = h * z;
+            let predicted = SVector::<T, NY>::from_column_slice(&[z[0] - z[1], z[1] - z[2], z[5], hz[0], hz[1], z[3] - z[4], z[4] - z[5]]);
+            innovation = y_dev - predicted;
             for (row, ok) in finite.iter().enumerate() {
                 if !ok {
                     innovation[row] = T::zero();
@@ -371,12 +396,18 @@ impl<T: Real, const N: usize> Observer<T, N> {
             return;
         }
         let (i, j, s) = self.at;
-        let f = lerp(&self.table.f[i], &self.table.f[j], s);
-        let g = lerp(&self.table.g[i], &self.table.g[j], s);
+        let (f_lerp, g_lerp, rr_lerp);
+        let (f, g, rr) = if s == T::zero() {
+            (&self.table.f[i], &self.table.g[i], &self.table.reference_rates[i])
+        } else {
+            f_lerp = lerp(&self.table.f[i], &self.table.f[j], s);
+            g_lerp = lerp(&self.table.g[i], &self.table.g[j], s);
+            rr_lerp = lerp(&self.table.reference_rates[i], &self.table.reference_rates[j], s);
+            (&f_lerp, &g_lerp, &rr_lerp)
+        };
         let u = if u_applied.iter().all(|v| v.finite()) { *u_applied } else { Input::zeros() };
         self.u_prev = u;
         let u_tilde = u - self.u_star;
-        let rr = lerp(&self.table.reference_rates[i], &self.table.reference_rates[j], s);
         let next = f * self.z + g * u_tilde + rr * self.rates_ref;
         if next.iter().all(|v| v.finite()) {
             self.z = next;

@@ -1,10 +1,18 @@
 //! The firmware loop: encoder edges in (interrupt), one command per 100 Hz tick out.
+//!
+//! Each tick: the two like-edge readings, the stiction detectors and the encoder watchdogs
+//! (sb-estim), the Kalman filter's correction (sb-control `Observer`, issue 12), the controller
+//! step, or the safe command u = 0 when the filter or a watchdog says so, and the filter's
+//! prediction with the command sent.
 
 use nalgebra::{SMatrix, Vector2};
-use sb_control::{Command, Controller, ControllerSettings, Faults, GainSchedule, Reference};
+use sb_control::{
+    Command, Controller, ControllerSettings, GainSchedule, Measurement, Observer, ObserverFaults,
+    ObserverSchedule, Reference,
+};
 use sb_estim::{
-    ConfigError, Edge, EncoderConfig, EncoderReading, FusionConfig, FusionFaults, ImuSample,
-    Levels, LikeEdge, SensorFusion, VelocityEstimator,
+    ConfigError, Edge, EncoderConfig, EncoderReading, EncoderWatchdog, FusionConfig, ImuSample,
+    Levels, LikeEdge, SensorFusion, StictionDetector, VelocityEstimator,
 };
 use sb_model::{Real, State};
 
@@ -21,7 +29,7 @@ pub enum EncoderId {
 ///
 /// Plain arrays, so that a generated `const` of it can be written in f32 bit patterns.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Setup<T> {
+pub struct Setup<T: Real> {
     /// Paper-convention gain ũ = K x̄ (§III-D/E), rows u₁, u₂; columns φ, α, θ, φ̇, α̇, θ̇, ξ₁, ξ₂.
     pub k: [[T; 8]; 2],
     /// Reference state x* = (φ*, α*, θ*, φ̇*, α̇*, θ̇*) [rad, rad/s].
@@ -36,6 +44,8 @@ pub struct Setup<T> {
     pub tread_shaft_levels: Levels,
     /// Tread-motor channel levels at power-up.
     pub tread_motor_levels: Levels,
+    /// The Kalman filter's tables at the design point (sb-control `observer_design`).
+    pub observer: ObserverSchedule<T, 1>,
 }
 
 impl<T: Real> Setup<T> {
@@ -51,6 +61,7 @@ impl<T: Real> Setup<T> {
             alpha_minus_theta_offset: c(self.alpha_minus_theta_offset),
             tread_shaft_levels: self.tread_shaft_levels,
             tread_motor_levels: self.tread_motor_levels,
+            observer: self.observer.cast(),
         }
     }
 }
@@ -58,11 +69,13 @@ impl<T: Real> Setup<T> {
 /// One tick's result.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output<T: Real> {
-    /// The controller's command (u = 0 with no faults set when the loop did not engage, see
-    /// [`FirmwareLoop::control_step`]).
+    /// The controller's command (the safe u = 0, with `faults.estimator` set, while the filter is
+    /// not initialised or a watchdog has tripped, see [`FirmwareLoop::control_step`]).
     pub command: Command<T>,
-    /// The fusion's flags this tick (empty: every sensor was good).
-    pub fusion: FusionFaults,
+    /// The filter's flags this tick (none set: every sensor was good).
+    pub observer: ObserverFaults,
+    /// An encoder watchdog has tripped (latched).
+    pub watchdog: bool,
 }
 
 /// The robot's estimation and control loop (§III, §IV-C) for one scalar type.
@@ -74,11 +87,20 @@ pub struct Output<T: Real> {
 pub struct FirmwareLoop<T: Real> {
     tread_shaft: LikeEdge<T>,
     tread_motor: LikeEdge<T>,
+    /// The encoders' signs, ratio and homing offsets, and the IMU checks (§IV-C-3).
     fusion: SensorFusion<T>,
+    stiction: [StictionDetector; 2],
+    watchdogs: [EncoderWatchdog; 2],
+    observer: Observer<T, 1>,
     controller: Controller<T, 5>,
     reference: Reference<T>,
+    /// The command sent last tick (what the watchdogs call driven).
+    u_prev: Vector2<T>,
     rejected_edges: u32,
 }
+
+/// |u − u*| above which a motor counts as driven for the watchdogs (as sb-sim's loop).
+const DRIVEN: f64 = 0.3;
 
 impl<T: Real> FirmwareLoop<T> {
     /// The loop from a setup, with the paper's estimator and controller settings otherwise
@@ -97,12 +119,16 @@ impl<T: Real> FirmwareLoop<T> {
             tread_shaft: LikeEdge::new(EncoderConfig::tread_shaft(), setup.tread_shaft_levels),
             tread_motor: LikeEdge::new(EncoderConfig::motor_shaft(), setup.tread_motor_levels),
             fusion,
+            stiction: [StictionDetector::default(); 2],
+            watchdogs: [EncoderWatchdog::default(); 2],
+            observer: Observer::new(setup.observer),
             // One design point (the balance scenario): the schedule holds the same K five times.
             controller: Controller::new(GainSchedule::constant(k), ControllerSettings::default()),
             reference: Reference {
                 x: State::from_column_slice(&setup.x_star),
                 u: Vector2::new(setup.u_star[0], setup.u_star[1]),
             },
+            u_prev: Vector2::zeros(),
             rejected_edges: 0,
         })
     }
@@ -119,19 +145,27 @@ impl<T: Real> FirmwareLoop<T> {
         }
     }
 
-    /// The 100 Hz tick at capture-clock time `now` \[ticks\]: encoder readings, fusion (§IV-C-3),
-    /// controller step (§III-E). Until the first IMU sample has been accepted θ is meaningless,
-    /// so the loop does not engage: u = 0 and the controller state is untouched.
+    /// The 100 Hz tick at capture-clock time `now` \[ticks\]: encoder readings, the filter's
+    /// correction, the controller step (§III-E) and the filter's prediction. Until the filter has
+    /// had a good IMU sample (θ is unknown before), and after a watchdog trips, the command is the
+    /// safe u = 0 and the controller state is untouched.
     pub fn control_step(&mut self, imu: ImuSample<T>, now: u64) -> Output<T> {
         let tread_shaft: EncoderReading<T> = self.tread_shaft.update(now);
         let tread_motor: EncoderReading<T> = self.tread_motor.update(now);
-        let fused = self.fusion.update(imu, &tread_shaft, &tread_motor, None);
-        if fused.faults.contains(FusionFaults::IMU_NOT_INITIALISED) {
-            let zero = Vector2::zeros();
-            let command = Command { u: zero, u_feedback: zero, u_friction: zero, faults: Faults::default() };
-            return Output { command, fusion: fused.faults };
-        }
-        Output { command: self.controller.step(&fused.x, &self.reference), fusion: fused.faults }
+        let [tread_stiction, chassis_stiction] = &mut self.stiction;
+        let y = Measurement::from_sensors(&self.fusion, &imu, &tread_shaft, &tread_motor, tread_stiction, chassis_stiction);
+        let driven = |i: usize| (self.u_prev[i] - self.reference.u[i]).abs() >= T::lit(DRIVEN);
+        let (d0, d1) = (driven(0), driven(1));
+        let watchdog = self.watchdogs[0].update(tread_shaft.edges, d0) | self.watchdogs[1].update(tread_motor.edges, d1);
+        let estimate = self.observer.correct(&y, &self.reference);
+        let command = if estimate.faults.safe_stop() || watchdog {
+            Command::safe()
+        } else {
+            self.controller.step(&estimate.x, &self.reference)
+        };
+        self.observer.predict(&command.u);
+        self.u_prev = command.u;
+        Output { command, observer: estimate.faults, watchdog }
     }
 
     /// Edges rejected by the estimators since start-up.

@@ -76,7 +76,7 @@ pub struct Summary {
     pub saturated: u32,
     /// Steps where the controller forced u = 0 or did not engage.
     pub stopped: u32,
-    /// Steps with a fusion fault flag.
+    /// Steps with a filter fault flag or a tripped watchdog.
     pub sensor_faults: u32,
     /// Edges rejected by the estimators.
     pub rejected_edges: u32,
@@ -94,7 +94,7 @@ impl Summary {
         self.saturated += u32::from(c.faults.saturated.iter().any(|&s| s));
         let engaged = c.u_feedback.iter().any(|v| *v != 0.0) || c.u.iter().any(|v| *v != 0.0);
         self.stopped += u32::from(c.faults.safe_stop() || !engaged);
-        self.sensor_faults += u32::from(!output.fusion.is_empty());
+        self.sensor_faults += u32::from(output.observer.any() || output.watchdog);
         for v in c.u.iter() {
             for b in v.to_bits().to_le_bytes() {
                 self.fnv1a = (self.fnv1a ^ u32::from(b)).wrapping_mul(Self::FNV_PRIME);

@@ -3,6 +3,7 @@
 //! 1. Design (f64, §III-D/E): `sb_control::design` at the horizontal equilibrium of Table I
 //!    (α* = θ* = π/2, the balance scenario of §IV-D); the gain is rounded to f32 for the image,
 //!    so the firmware never runs the design (it would not fit the `.text` budget).
+//!    The Kalman filter's tables (`sb_control::observer_design`, issue 12) likewise.
 //! 2. Recording: the balance scenario's plant ([`plant::balance_plant`]: sb-sim's hybrid plant
 //!    with stiction modes) starts off the equilibrium and is driven by the same [`FirmwareLoop`] in f64, at
 //!    100 Hz with ten 1 ms plant sub-steps a period; the true angles become quadrature edges
@@ -22,7 +23,7 @@ use std::process::ExitCode;
 use firmware_m4::{EncoderId, FirmwareLoop, Hooks, Output, Setup, Stream, StreamEdge, StreamStep, replay};
 use plant::{Plant, balance_plant};
 use sb_control::design::SAMPLE_TIME;
-use sb_control::{Design, DesignSettings, design};
+use sb_control::{Design, DesignSettings, ObserverSchedule, ObserverSettings, design, observer_design};
 use sb_estim::sensor_model::{EdgeGenerator, EncoderImperfections, ImuModel, ImuModelConfig};
 use sb_estim::{EncoderConfig, FusionConfig, ImuSample, Levels};
 use sb_model::{Input, Params, State, horizontal_equilibrium};
@@ -71,7 +72,7 @@ impl Encoder {
     }
 }
 
-fn record(p: &Params<f64>, design: &Design<f64>) -> Recording {
+fn record(p: &Params<f64>, design: &Design<f64>, observer: ObserverSchedule<f64, 1>) -> Recording {
     let eq = design.equilibrium;
     let mut plant = balance_plant(p, design, State::from_column_slice(&DX0));
     let x0 = plant.state();
@@ -93,6 +94,7 @@ fn record(p: &Params<f64>, design: &Design<f64>) -> Recording {
         alpha_minus_theta_offset: encoders[1].0.zero,
         tread_shaft_levels: shaft_levels,
         tread_motor_levels: motor_levels,
+        observer,
     };
     let mut fw = FirmwareLoop::new(&setup).expect("default fusion settings are valid");
     let mut imu = ImuModel::new(ImuModelConfig::default(), IMU_SEED);
@@ -162,6 +164,34 @@ fn bits(v: f32) -> String {
     format!("f32::from_bits(0x{:08x})", v.to_bits())
 }
 
+/// `SMatrix::from_array_storage(ArrayStorage([[column], ...]))` of f32 bit patterns (nalgebra
+/// stores columns).
+fn matrix<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f32, R, C>) -> String {
+    let cols: Vec<String> = (0..C)
+        .map(|c| format!("[{}]", (0..R).map(|r| bits(m[(r, c)])).collect::<Vec<_>>().join(", ")))
+        .collect();
+    format!("SMatrix::from_array_storage(ArrayStorage([{}]))", cols.join(", "))
+}
+
+fn observer_rs(o: &ObserverSchedule<f32, 1>) -> String {
+    let mut out = String::new();
+    writeln!(out, "    observer: ObserverSchedule {{").unwrap();
+    writeln!(out, "        phi: [{}],", bits(o.phi[0])).unwrap();
+    writeln!(out, "        f: [{}],", matrix(&o.f[0])).unwrap();
+    writeln!(out, "        g: [{}],", matrix(&o.g[0])).unwrap();
+    writeln!(out, "        m: [[").unwrap();
+    for m in &o.m[0] {
+        writeln!(out, "            {},", matrix(m)).unwrap();
+    }
+    writeln!(out, "        ]],").unwrap();
+    writeln!(out, "        reference_rates: [{}],", matrix(&o.reference_rates[0])).unwrap();
+    writeln!(out, "        accel: [{}],", matrix(&o.accel[0])).unwrap();
+    writeln!(out, "        accel_u: [{}],", matrix(&o.accel_u[0])).unwrap();
+    writeln!(out, "        gravity: {},", bits(o.gravity)).unwrap();
+    writeln!(out, "    }},").unwrap();
+    out
+}
+
 fn gains_rs(rec: &Recording, design: &Design<f64>) -> String {
     let s = rec.setup.cast::<f32>();
     let row = |r: &[f32]| r.iter().map(|&v| bits(v)).collect::<Vec<_>>().join(", ");
@@ -178,8 +208,11 @@ fn gains_rs(rec: &Recording, design: &Design<f64>) -> String {
         writeln!(o, "//!     [{} ]", vals.join("")).unwrap();
     }
     writeln!(o, "//! Encoder offsets: the relative angles at power-up (homing), the stream's initial pose.").unwrap();
+    writeln!(o, "//! Observer: `sb_control::observer_design` at the same equilibrium (default noise model), f32.").unwrap();
     writeln!(o).unwrap();
     writeln!(o, "use firmware_m4::Setup;").unwrap();
+    writeln!(o, "use nalgebra::{{ArrayStorage, SMatrix}};").unwrap();
+    writeln!(o, "use sb_control::ObserverSchedule;").unwrap();
     writeln!(o, "use sb_estim::Levels;").unwrap();
     writeln!(o).unwrap();
     writeln!(o, "/// Gains, reference and encoder homing of the balance scenario.").unwrap();
@@ -195,6 +228,7 @@ fn gains_rs(rec: &Recording, design: &Design<f64>) -> String {
     writeln!(o, "    alpha_minus_theta_offset: {},", bits(s.alpha_minus_theta_offset)).unwrap();
     writeln!(o, "    tread_shaft_levels: {},", levels(s.tread_shaft_levels)).unwrap();
     writeln!(o, "    tread_motor_levels: {},", levels(s.tread_motor_levels)).unwrap();
+    o.push_str(&observer_rs(&s.observer));
     writeln!(o, "}};").unwrap();
     o
 }
@@ -281,7 +315,14 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let rec = record(&p, &design);
+    let observer = match observer_design(&p, &design.equilibrium, SAMPLE_TIME, &ObserverSettings::default()) {
+        Ok(o) => ObserverSchedule::constant(&o, p.g()),
+        Err(e) => {
+            eprintln!("gen: observer design at the horizontal equilibrium failed: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let rec = record(&p, &design, observer);
     let u32s = replay_f32(&rec);
     let max_diff = rec
         .u
