@@ -1,5 +1,5 @@
 //! The runtime state estimator: the gain-scheduled steady-state Kalman filter of
-//! [`crate::observer_design`], in the form a 100 Hz loop calls (`f32` or `f64`, no allocation,
+//! [`observer_design`](mod@crate::observer_design), in the form a 100 Hz loop calls (`f32` or `f64`, no allocation,
 //! no panic path).
 //!
 //! Each control step, in this order:
@@ -33,21 +33,21 @@ use sb_estim::{EncoderReading, ImuSample, SensorFusion, StictionDetector};
 use sb_model::{Input, Mode, Real, State};
 
 /// One instant's measurements, in the quantities of the measurement rows
-/// ([`crate::observer_design`]).
+/// ([`observer_design`](mod@crate::observer_design)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Measurement<T> {
-    /// φ − α from the tread-shaft encoder [rad].
+    /// φ − α from the tread-shaft encoder \[rad\].
     pub tread_angle: T,
-    /// α − θ from the tread-assembly motor encoder [rad].
+    /// α − θ from the tread-assembly motor encoder \[rad\].
     pub chassis_angle: T,
-    /// Raw gyro rate θ̇ [rad/s].
+    /// Raw gyro rate θ̇ \[rad/s\].
     pub gyro: T,
-    /// Accelerometer x axis (`g sin θ` at rest) [m/s²].
+    /// Accelerometer x axis (`g sin θ` at rest) \[m/s²\].
     pub accel_x: T,
-    /// Accelerometer y axis (`g cos θ` at rest) [m/s²].
+    /// Accelerometer y axis (`g cos θ` at rest) \[m/s²\].
     pub accel_y: T,
     /// φ̇ − α̇ from the tread-shaft encoder's like-edge timing, when it gave at least
-    /// [`MIN_RATE_EDGES`] edges this step (else NaN) [rad/s]: row 5 when not stuck.
+    /// [`MIN_RATE_EDGES`] edges this step (else NaN) \[rad/s\]: row 5 when not stuck.
     pub tread_rate: T,
     /// α̇ − θ̇ from the tread-assembly motor encoder's like-edge timing, as `tread_rate`: row 6.
     pub chassis_rate: T,
@@ -162,11 +162,11 @@ impl ObserverFaults {
 pub struct Estimate<T: Real> {
     /// x̂ = (φ, α, θ, φ̇, α̇, θ̇) [rad, rad/s].
     pub x: State<T>,
-    /// Estimated friction torques (d_T, d_C) [N·m].
+    /// Estimated friction torques (d_T, d_C) \[N·m\].
     pub friction: Vector2<T>,
     /// Innovation ỹ − C z⁻ of the six rows (zero for rows not used this step).
     pub innovation: SVector<T, NY>,
-    /// Rate rows measured this step (as a [`Mode`], see [`Measurement::rate_rows`]).
+    /// Rate rows measured this step (as a [`Mode`], see [`Measurement::mode`]).
     pub mode: Mode,
     /// Fault flags.
     pub faults: ObserverFaults,
@@ -176,7 +176,7 @@ pub struct Estimate<T: Real> {
 /// (ascending, the same points as the controller's [`crate::GainSchedule`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObserverSchedule<T: Real, const N: usize> {
-    /// Scheduled φ* [rad], ascending.
+    /// Scheduled φ* \[rad\], ascending.
     pub phi: [T; N],
     /// Transition matrices F.
     pub f: [AugA<T>; N],
@@ -190,7 +190,7 @@ pub struct ObserverSchedule<T: Real, const N: usize> {
     pub accel: [SMatrix<T, 2, NZ>; N],
     /// Accelerometer feedthrough H_u of the previous step's ũ.
     pub accel_u: [Matrix2<T>; N],
-    /// Gravitational acceleration [m/s²] (Table I's g).
+    /// Gravitational acceleration \[m/s²\] (Table I's g).
     pub gravity: T,
 }
 

@@ -2,10 +2,10 @@
 //! reduced model with two friction-torque states, at each scheduled equilibrium (issue 12).
 //!
 //! **Model.** z = (x̃, d) ∈ R⁸: the deviation x̃ = x − x* of the reduced state (§III) and the two
-//! Coulomb friction torques d = (d_T, d_C) [N·m] of eq (3) that the linear design leaves out
+//! Coulomb friction torques d = (d_T, d_C) \[N·m\] of eq (3) that the linear design leaves out
 //! (§III-B), entering along [`sb_model::reduced::friction_input`] (E):
 //!
-//! ż = [[A, E], [0, 0]] z + [[B], [0]] ũ + w,     A, B of §III-C (consistent Jacobian)
+//! `ż = [[A, E], [0, 0]] z + [[B], [0]] ũ + w`, A, B of §III-C (consistent Jacobian),
 //!
 //! with w white: acceleration noise on (φ̈, α̈, θ̈) (model error) and a random walk on d (the
 //! friction jumps when a relative velocity changes sign). Discretized over h with a zero-order
@@ -24,10 +24,10 @@
 //!
 //! | row | quantity | sensor | noise σ (default) |
 //! |---|---|---|---|
-//! | 0 | φ − α [rad] | tread-shaft encoder, 5000 CPR ×4 | quantum/√12 = 9.1e-5 |
-//! | 1 | α − θ [rad] | tread-assembly motor encoder, 360 CPR ×4 × γ_T = 30 | 4.2e-5 |
-//! | 2 | θ̇ [rad/s] | gyro (raw, not low-passed) | 4.9e-3 (0.04 °/s/√Hz, 50 Hz) |
-//! | 3, 4 | specific force − (0, g), inertial X, Y [m/s²] | accelerometer, rotated by θ* | 0.05 (model error; the part's own noise is 7.6e-3) |
+//! | 0 | φ − α \[rad\] | tread-shaft encoder, 5000 CPR ×4 | quantum/√12 = 9.1e-5 |
+//! | 1 | α − θ \[rad\] | tread-assembly motor encoder, 360 CPR ×4 × γ_T = 30 | 4.2e-5 |
+//! | 2 | θ̇ \[rad/s\] | gyro (raw, not low-passed) | 4.9e-3 (0.04 °/s/√Hz, 50 Hz) |
+//! | 3, 4 | specific force − (0, g), inertial X, Y \[m/s²\] | accelerometer, rotated by θ* | 0.05 (model error; the part's own noise is 7.6e-3) |
 //! | 5 | φ̇ − α̇ | like-edge rate of the tread-shaft encoder (≥ 2 edges this step), or 0 in detected stiction | 0.01 |
 //! | 6 | α̇ − θ̇ | the same for the tread-assembly motor encoder | 0.01 |
 //!
@@ -83,26 +83,26 @@ pub const NY: usize = 7;
 /// filter. `Default` is the modelled robot's (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ObserverSettings {
-    /// σ of the tread-shaft encoder angle φ − α [rad].
+    /// σ of the tread-shaft encoder angle φ − α \[rad\].
     pub tread_angle_sigma: f64,
-    /// σ of the tread-assembly motor encoder angle α − θ [rad].
+    /// σ of the tread-assembly motor encoder angle α − θ \[rad\].
     pub chassis_angle_sigma: f64,
-    /// σ of one gyro sample [rad/s].
+    /// σ of one gyro sample \[rad/s\].
     pub gyro_sigma: f64,
-    /// σ of each accelerometer row, the part's noise plus the linear model's error [m/s²].
+    /// σ of each accelerometer row, the part's noise plus the linear model's error \[m/s²\].
     pub accel_sigma: f64,
     /// σ of the relative-rate rows 5 and 6: a like-edge rate, or zero in detected stiction
-    /// [rad/s].
+    /// \[rad/s\].
     pub rate_sigma: f64,
-    /// White acceleration noise density on φ̈, α̈, θ̈ [(rad/s²)²·s].
+    /// White acceleration noise density on φ̈, α̈, θ̈ \[(rad/s²)²·s\].
     pub accel_noise: f64,
-    /// Random-walk density of the friction torques [N²·m²/s].
+    /// Random-walk density of the friction torques \[N²·m²/s\].
     pub friction_noise: f64,
     /// Riccati solver settings.
     pub riccati: RiccatiSettings,
 }
 
-/// σ of a quantizer of `counts_per_rev` counts per revolution: (2π/counts)/√12 [rad].
+/// σ of a quantizer of `counts_per_rev` counts per revolution: (2π/counts)/√12 \[rad\].
 #[must_use]
 pub fn quantization_sigma(counts_per_rev: f64) -> f64 {
     core::f64::consts::TAU / counts_per_rev / 12f64.sqrt()

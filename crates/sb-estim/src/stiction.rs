@@ -2,7 +2,7 @@
 //! estimator that can detect when the treads are in stiction").
 //!
 //! Pulse timing cannot measure a speed of zero (§IV-C-2), but its silence can: an encoder whose
-//! quantum is Δ [rad] that produces no edge for a window of n control periods is turning slower
+//! quantum is Δ \[rad\] that produces no edge for a window of n control periods is turning slower
 //! than Δ / (n h), the slowest speed the window can tell from rest. [`StictionDetector`] declares
 //! the relative motion stopped after `quiet_steps` periods without an edge, and moving again at
 //! the first edge. With the defaults (n = 2, h = 10 ms) the tread-shaft encoder

@@ -75,7 +75,7 @@ pub fn reduced_dynamics<T: Real>(p: &Params<T>, x: &State<T>, law: FrictionLaw<T
 /// column 0 for a torque d_T between treads and tread assembly, applied along eq (3)'s tread
 /// direction (0, −1, 1, 0) (so d_T = μ_k m g r / sin α · sgn(φ̇ − α̇) is the Coulomb term),
 /// column 1 for a torque d_C between chassis and tread assembly along (0, 0, −1, 1)
-/// (d_C = c_T sgn(α̇ − θ̇)). Rows 0..3 are zero [rad/s² per N·m]. The observer of sb-control
+/// (d_C = c_T sgn(α̇ − θ̇)). Rows 0..3 are zero \[rad/s² per N·m\]. The observer of sb-control
 /// estimates the friction as these two unknown torques. `None` for a non-finite state.
 #[must_use]
 pub fn friction_input<T: Real>(p: &Params<T>, x: &State<T>) -> Option<Matrix6x2<T>> {

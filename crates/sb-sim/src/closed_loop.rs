@@ -56,7 +56,7 @@ pub struct LoopSettings {
     pub limits: FallLimits,
     /// Most mode changes in one control period before the run is stopped as chattering.
     pub max_events_per_step: usize,
-    /// |u − u*| [-] above which a motor counts as driven for the encoder watchdogs (default 0.3).
+    /// |u − u*| \[-\] above which a motor counts as driven for the encoder watchdogs (default 0.3).
     pub driven_threshold: f64,
     /// Periods of encoder silence while driven after which a watchdog trips (default
     /// sb-estim's `DEFAULT_SILENT_STEPS`, 0.5 s).

@@ -116,9 +116,9 @@ pub struct Scenario {
     pub encoder_errors: bool,
     /// Noise seed.
     pub seed: u64,
-    /// Fault injection: the tread-shaft encoder stops giving edges at this time [s].
+    /// Fault injection: the tread-shaft encoder stops giving edges at this time \[s\].
     pub tread_encoder_fails_at: Option<f64>,
-    /// Encoder watchdog window [control periods] (default 50).
+    /// Encoder watchdog window \[control periods\] (default 50).
     pub watchdog_steps: u32,
     /// Integrator relative tolerance.
     pub rtol: f64,

@@ -37,7 +37,7 @@ pub struct SensorSettings {
     pub fusion: FusionConfig<f64>,
     /// Which state estimate the controller gets.
     pub state_estimator: StateEstimator,
-    /// Fault injection: the tread-shaft encoder gives no edge from this time on [s] (a cut
+    /// Fault injection: the tread-shaft encoder gives no edge from this time on \[s\] (a cut
     /// cable). `None` (default): it works throughout.
     pub tread_encoder_fails_at: Option<f64>,
 }

@@ -47,9 +47,9 @@ pub struct RunResult {
     pub completed: bool,
     /// Why it ended.
     pub end: String,
-    /// RMS (φ − α) − (φ* − α*) [rad].
+    /// RMS (φ − α) − (φ* − α*) \[rad\].
     pub rms_tread_error: f64,
-    /// RMS φ̇ − α̇ [rad/s].
+    /// RMS φ̇ − α̇ \[rad/s\].
     pub rms_tread_rate: f64,
     /// Peak |u₁|.
     pub peak_u1: f64,

@@ -39,7 +39,7 @@ pub enum EndReason {
     OutOfDomain {
         /// When [s].
         t: f64,
-        /// α then [rad].
+        /// α then \[rad\].
         alpha: f64,
     },
     /// Too many mode changes in one control period.
@@ -150,7 +150,7 @@ pub struct Trace {
     pub sensors: Vec<SensorReadings>,
     /// Stiction detected from encoder silence (tread, chassis) (modelled sensors only).
     pub stuck: Vec<[bool; 2]>,
-    /// The observer's friction torques (d_T, d_C) [N·m] (NaN with the paper's chain; modelled
+    /// The observer's friction torques (d_T, d_C) \[N·m\] (NaN with the paper's chain; modelled
     /// sensors only).
     pub friction_hat: Vec<[f64; 2]>,
     /// An encoder watchdog had tripped (modelled sensors only).
