@@ -21,15 +21,12 @@ pub struct FirmwareLoop<T: Real> {
     pub motor: LikeEdge<T>,
     pub fusion: SensorFusion<T>,
     pub controller: Controller<T, PAPER_POINTS>,
-    pub observer: Observer<T, OBSERVER_POINTS>,
+    pub observer: Observer<T, PAPER_POINTS>,
     pub stiction: [StictionDetector; 2],
     pub reference: Reference<T>,
     tick: u64,
     phase: usize,
 }
-
-/// The observer's schedule points along the climb (as sb-sim's scenarios).
-pub const OBSERVER_POINTS: usize = 17;
 
 const KINDS: [(Channel, Polarity); 4] = [
     (Channel::A, Polarity::Rising),
@@ -48,10 +45,7 @@ impl<T: Real> FirmwareLoop<T> {
             schedule::<f64, PAPER_POINTS>(&p, &climb, &DesignSettings::default(), NormRule::None).expect("design");
         let e = designs[2].equilibrium;
         let reference = Reference { x: e.state().map(|v| T::lit(v)), u: e.u.map(|v| T::lit(v)) };
-        let observers: [_; OBSERVER_POINTS] = core::array::from_fn(|i| {
-            let e = climb.at(&p, i as f64 / (OBSERVER_POINTS - 1) as f64).expect("feasible");
-            observer_design(&p, &e, 0.01, &ObserverSettings::default()).expect("observer design")
-        });
+        let observers = designs.map(|d| observer_design(&p, &d.equilibrium, 0.01, &ObserverSettings::default()).expect("observer design"));
         let observer = Observer::new(ObserverSchedule::from_designs(&observers, p.g()).cast());
         Self {
             tread: LikeEdge::new(EncoderConfig::tread_shaft(), Levels::default()),

@@ -8,8 +8,8 @@ use sb_model::{Equilibrium, Params, State};
 
 macro_rules! mono {
     ($t:ty, $step:ident, $design:ident, $observe:ident) => {
-        /// The observer's two calls around the step, with a 17-point schedule.
-        pub fn $observe(o: &mut Observer<$t, 17>, y: &Measurement<$t>, r: &Reference<$t>, u: &Input<$t>) -> Estimate<$t> {
+        /// The observer's two calls around the step, with the paper's five-point schedule.
+        pub fn $observe(o: &mut Observer<$t, 5>, y: &Measurement<$t>, r: &Reference<$t>, u: &Input<$t>) -> Estimate<$t> {
             let e = o.correct(y, r);
             o.predict(u);
             e

@@ -27,10 +27,6 @@ use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
 use crate::plant::{Contacts, Plant};
 use crate::sensors::{SensorSettings, StateEstimator};
 
-/// Points of the observer's schedule along a path (K has [`PAPER_POINTS`]); K's points are
-/// among them.
-pub const OBSERVER_POINTS: usize = 17;
-
 /// Which preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -310,50 +306,40 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
     let (a_s, b_s, a_t, b_t) = s.compensator;
     let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
     let csettings = ControllerSettings { friction: compensator, phi_gain_scale: s.phi_gain_scale, ..ControllerSettings::default() };
-    #[allow(clippy::type_complexity)]
-    let (table, designs, climb, start, mut reference): (_, Vec<Design<f64>>, Option<Climb<f64>>, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
+    let (table, designs, start, mut reference): (_, Vec<Design<f64>>, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
         if s.kind == Kind::Balance {
             let e = horizontal_equilibrium(&p).map_err(|e| e.to_string())?;
             let d = design(&p, &e, &settings).map_err(|e| e.to_string())?;
             let r = Reference::from(e);
-            (GainSchedule::constant(d.k_paper()), vec![d], None, e, Box::new(move |_| Ok(r)))
+            (GainSchedule::constant(d.k_paper()), vec![d], e, Box::new(move |_| Ok(r)))
         } else {
             let climb = Climb::between(&p, s.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
             let rule = if s.constant_gain_norm { NormRule::ConstantFrobenius { target: None } } else { NormRule::None };
             let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &climb, &settings, rule).map_err(|e| e.to_string())?;
             let start = equilibrium_at_w(&p, w0, s.alpha).map_err(|e| e.to_string())?;
             let move_time = s.move_time;
-            (table, designs.to_vec(), Some(climb), start, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
+            (table, designs.to_vec(), start, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
         };
     let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
     let osettings = s.observer;
-    let observer_at = |e: &sb_model::Equilibrium<f64>| observer_design(&p, e, settings.h, &osettings);
-    // The observer's tables are denser than K's (its accelerometer rows turn with θ*, and
-    // friction torques of ~2 N·m multiply them): OBSERVER_POINTS along the same path, every
-    // (OBSERVER_POINTS − 1)/(PAPER_POINTS − 1)-th of them at one of K's points.
-    let observers = match &climb {
-        None => vec![observer_at(&designs[0].equilibrium).map_err(|e| format!("observer design: {e}"))?],
-        Some(c) => (0..OBSERVER_POINTS)
-            .map(|i| {
-                let e = c.at(&p, i as f64 / (OBSERVER_POINTS - 1) as f64).map_err(|e| e.to_string())?;
-                observer_at(&e).map_err(|e| format!("observer design: {e}"))
-            })
-            .collect::<Result<Vec<_>, String>>()?,
-    };
-    let stride = (OBSERVER_POINTS - 1) / (PAPER_POINTS - 1);
-    let observer_radius = designs
+    // The observer is scheduled exactly like K: designed at K's points, interpolated in φ* the
+    // same way. (A 17-point table was tried: the same completion over the estimator table, so
+    // the paper's n_G = 5 stays.)
+    let observers = designs
         .iter()
-        .enumerate()
-        .map(|(j, d)| {
-            let o = &observers[if observers.len() == 1 { 0 } else { j * stride }];
-            Ok((d.equilibrium.phi, o.spectral_radius[0], output_feedback_radius(o, &d.k_paper(), settings.h)?))
-        })
+        .map(|d| observer_design(&p, &d.equilibrium, settings.h, &osettings))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("observer design: {e}"))?;
+    let observer_radius = observers
+        .iter()
+        .zip(&designs)
+        .map(|(o, d)| Ok((d.equilibrium.phi, o.spectral_radius[0], output_feedback_radius(o, &d.k_paper(), settings.h)?)))
         .collect::<Result<Vec<_>, sb_control::DesignError>>()
         .map_err(|e| format!("output-feedback check: {e}"))?;
-    let otable: ObserverSchedule<f64, OBSERVER_POINTS> = match observers.as_slice() {
+    let otable: ObserverSchedule<f64, PAPER_POINTS> = match observers.as_slice() {
         [one] => ObserverSchedule::constant(one, p.g()),
         many => ObserverSchedule::from_designs(
-            &<[_; OBSERVER_POINTS]>::try_from(many).map_err(|_| "observer schedule size".to_string())?,
+            &<[_; PAPER_POINTS]>::try_from(many).map_err(|_| "observer schedule size".to_string())?,
             p.g(),
         ),
     };
