@@ -19,6 +19,24 @@
 //! control is computed: x̂_k = x̂⁻_k + M (y_k − C x̂⁻_k), x̂⁻_{k+1} = A x̂_k + B u_k. That is the form
 //! [`crate::observer`] runs, because the 100 Hz loop samples and commands at the same instant.
 
+//! # Example
+//!
+//! A random walk seen through noise, whose filter has a closed form
+//! (P = (q + √(q² + 4 q r)) / 2, L = P / (P + r)):
+//!
+//! ```
+//! use nalgebra::Matrix1;
+//! use sb_control::{RiccatiSettings, dlqe};
+//!
+//! let (q, r) = (1.0f64, 4.0f64);
+//! let one = Matrix1::new(1.0);
+//! let k = dlqe(&one, &one, &one, &Matrix1::new(q), &Matrix1::new(r), &RiccatiSettings::default()).unwrap();
+//! let p = (q + (q * q + 4.0 * q * r).sqrt()) / 2.0;
+//! assert!((k.p[(0, 0)] - p).abs() < 1e-9);
+//! assert!((k.l[(0, 0)] - p / (p + r)).abs() < 1e-12);
+//! assert!(k.e[0].re < 1.0); // the estimator pole 1 − L is stable
+//! ```
+
 use crate::error::DesignError;
 use crate::riccati::{Eigenvalues, RiccatiSettings, dlqr, spd_inverse};
 use nalgebra::{Complex, Const, DimMin, SMatrix};

@@ -16,6 +16,49 @@
 //!
 //! F, G, the accelerometer rows and the four gains are interpolated in φ* like K ([`crate::schedule::bracket`]).
 //!
+//! # Example
+//!
+//! Design at the horizontal equilibrium, then the three calls of a control step:
+//!
+//! ```
+//! use sb_control::{
+//!     Command, Controller, ControllerSettings, DesignSettings, GainSchedule, Measurement, Observer,
+//!     ObserverSchedule, ObserverSettings, Reference, design, observer_design,
+//! };
+//! use sb_model::{Params, horizontal_equilibrium};
+//!
+//! let p = Params::<f64>::switchblade();
+//! let eq = horizontal_equilibrium(&p).unwrap();
+//! let k = design(&p, &eq, &DesignSettings::default()).unwrap().k_paper();
+//! let filter = observer_design(&p, &eq, 0.01, &ObserverSettings::default()).unwrap();
+//! // The firmware runs f32: design in f64, cast the tables.
+//! let mut controller = Controller::<f32, 1>::new(GainSchedule::constant(k).cast(), ControllerSettings::default());
+//! let mut observer = Observer::<f32, 1>::new(ObserverSchedule::constant(&filter, p.g()).cast());
+//! let r = Reference::<f32> { x: eq.state().cast(), u: eq.u.cast() };
+//! // At rest on the equilibrium: what the encoders (homed there) and the IMU report.
+//! let theta = r.x[2];
+//! let y = Measurement {
+//!     tread_angle: r.x[0] - r.x[1],
+//!     chassis_angle: r.x[1] - r.x[2],
+//!     gyro: 0.0,
+//!     accel_x: 9.81 * theta.sin(),
+//!     accel_y: 9.81 * theta.cos(),
+//!     tread_rate: f32::NAN, // fewer than two edges this step: no like-edge rate
+//!     chassis_rate: f32::NAN,
+//!     tread_stuck: true, // no edge for two periods
+//!     chassis_stuck: true,
+//! };
+//! for _ in 0..100 {
+//!     let estimate = observer.correct(&y, &r);
+//!     let command = if estimate.faults.safe_stop() { Command::safe() } else { controller.step(&estimate.x, &r) };
+//!     observer.predict(&command.u);
+//!     assert!(command.u.iter().all(|u| u.abs() <= 1.0));
+//! }
+//! // At rest the estimate stays at the equilibrium.
+//! let estimate = observer.correct(&y, &r);
+//! assert!((estimate.x - r.x).norm() < 1e-3);
+//! ```
+//!
 //! Bad input: a non-finite measurement row (an IMU sample the inertial checks reject, an encoder
 //! angle that is not finite) is not used: its innovation is zero, i.e. the prediction stands in
 //! for it, and the step is flagged. A single rejected sample is routine (the accelerometer can
