@@ -11,8 +11,8 @@
 //! 0.007 rad/s of α̇ − θ̇.
 //!
 //! [`EncoderWatchdog`] is the other side of the same silence: an encoder that stays silent for
-//! `silent_steps` periods while its motor is driven hard is taken as broken (cable, supply), and
-//! latched, so that the loop sends its safe command.
+//! `silent_steps` periods while its motor is driven beyond what stiction can hold is taken as
+//! broken (cable, supply), and latched, so that the loop sends its safe command.
 
 use crate::error::{ConfigError, positive};
 
@@ -73,12 +73,14 @@ pub struct EncoderWatchdog {
     tripped: bool,
 }
 
-/// Default watchdog window: 50 periods (0.5 s at 100 Hz). None of the 680 runs of the estimator
-/// table trips it; at 20 periods the end of the descent does (the treads hold still against a
-/// saturated sprocket motor). A balancing robot whose tread encoder dies tips within ~0.65 s
-/// (`crates/sb-sim/tests/estimator.rs`), so the watchdog stops the motors, it does not save the
-/// robot.
-pub const DEFAULT_SILENT_STEPS: u32 = 50;
+/// Default watchdog window: 20 periods (0.2 s at 100 Hz). A balancing robot whose tread encoder
+/// dies tips ~0.65 s later (`crates/sb-sim/tests/estimator.rs`: the watchdog trips at 0.43 s and
+/// the motors are off before the fall). Whether a silent encoder is a fault depends on what
+/// "driven" means: sb-sim's loop and the firmware take a command beyond twice the stiction the
+/// contact can hold, and with that no completed run of the estimator table (680 runs) trips it.
+/// (With a fixed |u − u*| ≥ 0.3 instead, the treads held by stiction at the end of the descent
+/// tripped it in 3 to 4 of 40 descents at 0.5 s, and in all 40 at 0.2 s.)
+pub const DEFAULT_SILENT_STEPS: u32 = 20;
 
 impl Default for EncoderWatchdog {
     fn default() -> Self {

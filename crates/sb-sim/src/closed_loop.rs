@@ -56,10 +56,13 @@ pub struct LoopSettings {
     pub limits: FallLimits,
     /// Most mode changes in one control period before the run is stopped as chattering.
     pub max_events_per_step: usize,
-    /// |u − u*| \[-\] above which a motor counts as driven for the encoder watchdogs (default 0.3).
-    pub driven_threshold: f64,
+    /// |uᵢ − uᵢ*| \[-\] above which the sprocket (i = 0) and tread-assembly (i = 1) motors count
+    /// as driven for the encoder watchdogs: a command that far from the feed-forward moves a
+    /// contact whose stiction cannot hold it. Default [`driven_thresholds`] of Table I at
+    /// α = π/2.
+    pub driven_threshold: [f64; 2],
     /// Periods of encoder silence while driven after which a watchdog trips (default
-    /// sb-estim's `DEFAULT_SILENT_STEPS`, 0.5 s).
+    /// sb-estim's `DEFAULT_SILENT_STEPS`, 0.2 s).
     pub watchdog_steps: u32,
 }
 
@@ -72,10 +75,21 @@ impl Default for LoopSettings {
             sensing: Sensing::Ideal,
             limits: FallLimits::default(),
             max_events_per_step: 200,
-            driven_threshold: 0.3,
+            driven_threshold: driven_thresholds(&sb_model::Params::switchblade(), core::f64::consts::FRAC_PI_2),
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
         }
     }
+}
+
+/// The watchdogs' driven thresholds at tread angle α: twice the stiction bound of each contact in
+/// command units, 2 μ_s m g r / (σ_S sin α) for the treads (eq 2's normal force) and 2 c_s / σ_T
+/// for the chassis joint. Below them a silent encoder may be a contact that stiction holds.
+#[must_use]
+pub fn driven_thresholds(p: &sb_model::Params<f64>, alpha: f64) -> [f64; 2] {
+    [
+        2.0 * sb_model::friction::tread_friction_bound(p, alpha, p.mu_s()) / p.sigma_s(),
+        2.0 * p.c_s() / p.sigma_t(),
+    ]
 }
 
 /// Why a run could not start.
@@ -139,7 +153,7 @@ pub fn run<const N: usize>(
 /// Each step with modelled sensors: sense at t_k; the observer corrects with that measurement
 /// (or the paper's chain fuses it); the controller computes u_k, or the safe command u = 0 when
 /// the observer flags its estimate or an encoder watchdog has tripped (no edge for `watchdog_steps` periods while
-/// |u − u*| ≥ `driven_threshold`); u_k is held over [t_k, t_k + h); the observer predicts t_{k+1}.
+/// |uᵢ − uᵢ*| ≥ `driven_threshold[i]`); u_k is held over [t_k, t_k + h); the observer predicts t_{k+1}.
 ///
 /// # Errors
 /// As [`run`].
@@ -202,7 +216,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
                 let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
                 let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
                 let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
-                let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold;
+                let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))
                     | watchdogs[1].update(sensed.readings.tread_motor.edges, driven(1));
                 let m = &sensed.measurement;

@@ -114,7 +114,7 @@ pub struct Scenario {
     pub seed: u64,
     /// Fault injection: the tread-shaft encoder stops giving edges at this time \[s\].
     pub tread_encoder_fails_at: Option<f64>,
-    /// Encoder watchdog window \[control periods\] (default 50).
+    /// Encoder watchdog window \[control periods\] (default 20).
     pub watchdog_steps: u32,
     /// Integrator relative tolerance.
     pub rtol: f64,
@@ -371,8 +371,14 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
     let mut tolerances = crate::integrator::Tolerances::default();
     tolerances.rtol = s.rtol;
     tolerances.atol = s.atol;
-    let loop_settings =
-        LoopSettings { duration: s.duration, tolerances, sensing, watchdog_steps: s.watchdog_steps, ..LoopSettings::default() };
+    let loop_settings = LoopSettings {
+        duration: s.duration,
+        tolerances,
+        sensing,
+        watchdog_steps: s.watchdog_steps,
+        driven_threshold: crate::closed_loop::driven_thresholds(&p, s.alpha),
+        ..LoopSettings::default()
+    };
     let run = run_with_progress(
         &plant,
         &q0,

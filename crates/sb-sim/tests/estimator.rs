@@ -92,9 +92,7 @@ fn the_kalman_filter_climbs_where_the_papers_chain_falls() {
 fn a_dead_tread_encoder_trips_the_watchdog_and_the_motors_go_safe() {
     let mut s = Scenario::preset(Kind::Balance);
     s.tread_encoder_fails_at = Some(2.0);
-    // A window short enough to trip before the robot tips (0.65 s after the failure); the
-    // default 0.5 s is chosen against false alarms (sb-estim stiction.rs).
-    s.watchdog_steps = 20;
+    assert_eq!(s.watchdog_steps, 20, "the default window, 0.2 s");
     let o = simulate(&s).unwrap();
     let tr = &o.run.trace;
     let peak = tr.u_feedback.iter().skip(200).map(|u| u[0].abs()).fold(0.0, f64::max);

@@ -46,6 +46,9 @@ pub struct Setup<T: Real> {
     pub tread_motor_levels: Levels,
     /// The Kalman filter's tables at the design point (sb-control `observer_design`).
     pub observer: ObserverSchedule<T, 1>,
+    /// |uᵢ − uᵢ*| above which a motor counts as driven for the encoder watchdogs (twice the
+    /// stiction its contact can hold, sb-sim's `driven_thresholds`).
+    pub driven_threshold: [T; 2],
 }
 
 impl<T: Real> Setup<T> {
@@ -62,6 +65,7 @@ impl<T: Real> Setup<T> {
             tread_shaft_levels: self.tread_shaft_levels,
             tread_motor_levels: self.tread_motor_levels,
             observer: self.observer.cast(),
+            driven_threshold: self.driven_threshold.map(c),
         }
     }
 }
@@ -96,11 +100,9 @@ pub struct FirmwareLoop<T: Real> {
     reference: Reference<T>,
     /// The command sent last tick (what the watchdogs call driven).
     u_prev: Vector2<T>,
+    driven_threshold: [T; 2],
     rejected_edges: u32,
 }
-
-/// |u − u*| above which a motor counts as driven for the watchdogs (as sb-sim's loop).
-const DRIVEN: f64 = 0.3;
 
 impl<T: Real> FirmwareLoop<T> {
     /// The loop from a setup, with the paper's estimator and controller settings otherwise
@@ -129,6 +131,7 @@ impl<T: Real> FirmwareLoop<T> {
                 u: Vector2::new(setup.u_star[0], setup.u_star[1]),
             },
             u_prev: Vector2::zeros(),
+            driven_threshold: setup.driven_threshold,
             rejected_edges: 0,
         })
     }
@@ -154,7 +157,7 @@ impl<T: Real> FirmwareLoop<T> {
         let tread_motor: EncoderReading<T> = self.tread_motor.update(now);
         let [tread_stiction, chassis_stiction] = &mut self.stiction;
         let y = Measurement::from_sensors(&self.fusion, &imu, &tread_shaft, &tread_motor, tread_stiction, chassis_stiction);
-        let driven = |i: usize| (self.u_prev[i] - self.reference.u[i]).abs() >= T::lit(DRIVEN);
+        let driven = |i: usize| (self.u_prev[i] - self.reference.u[i]).abs() >= self.driven_threshold[i];
         let (d0, d1) = (driven(0), driven(1));
         let watchdog = self.watchdogs[0].update(tread_shaft.edges, d0) | self.watchdogs[1].update(tread_motor.edges, d1);
         let estimate = self.observer.correct(&y, &self.reference);

@@ -40,4 +40,5 @@ pub const SETUP: Setup<f32> = Setup {
         accel_u: [SMatrix::from_array_storage(ArrayStorage([[f32::from_bits(0xc11c4b45), f32::from_bits(0xbe466cdd)], [f32::from_bits(0x3d5f532e), f32::from_bits(0xc0ab7d4d)]]))],
         gravity: f32::from_bits(0x411cf5c3),
     },
+    driven_threshold: [f32::from_bits(0x3ec1a091), f32::from_bits(0x3e128f13)],
 };

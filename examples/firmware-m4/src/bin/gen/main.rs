@@ -95,6 +95,7 @@ fn record(p: &Params<f64>, design: &Design<f64>, observer: ObserverSchedule<f64,
         tread_shaft_levels: shaft_levels,
         tread_motor_levels: motor_levels,
         observer,
+        driven_threshold: sb_sim::closed_loop::driven_thresholds(p, eq.alpha),
     };
     let mut fw = FirmwareLoop::new(&setup).expect("default fusion settings are valid");
     let mut imu = ImuModel::new(ImuModelConfig::default(), IMU_SEED);
@@ -229,6 +230,7 @@ fn gains_rs(rec: &Recording, design: &Design<f64>) -> String {
     writeln!(o, "    tread_shaft_levels: {},", levels(s.tread_shaft_levels)).unwrap();
     writeln!(o, "    tread_motor_levels: {},", levels(s.tread_motor_levels)).unwrap();
     o.push_str(&observer_rs(&s.observer));
+    writeln!(o, "    driven_threshold: [{}],", row(&s.driven_threshold)).unwrap();
     writeln!(o, "}};").unwrap();
     o
 }
