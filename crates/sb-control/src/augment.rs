@@ -2,7 +2,7 @@
 //!
 //! ξ̇ = C x̃ with C = [[1, −1, 0, 0, 0, 0], [0, 1, −1, 0, 0, 0]]: the integrated errors of
 //! (φ − α), nearly the tread displacement w / r, and of (α − θ), the chassis–tread separation.
-//! x̄ = (x̃, ξ) ∈ R⁸ and 𝒜 = [[A, 0], [C, 0]], ℬ = [[B], [0]].
+//! x̄ = (x̃, ξ) ∈ R⁸ and 𝒜 = [[A, 0], [C, 0]], ℬ = [\[B\], \[0\]].
 
 use crate::linearize::Linearization;
 use nalgebra::{Matrix2x6, SMatrix};

@@ -12,7 +12,7 @@ use sb_model::Real;
 /// Largest acceptable excursions, from which Bryson's rule builds Q_C and R_C.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bryson<T: Real> {
-    /// Excursions of x̄ = (φ, α, θ [rad], φ̇, α̇, θ̇ [rad/s], ξ₁, ξ₂ [rad·s]).
+    /// Excursions of x̄ = (φ, α, θ \[rad\], φ̇, α̇, θ̇ [rad/s], ξ₁, ξ₂ [rad·s]).
     pub state: SVector<T, 8>,
     /// Excursions of u = (u₁, u₂) [normalised command].
     pub input: Vector2<T>,

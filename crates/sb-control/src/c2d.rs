@@ -33,7 +33,7 @@ pub struct Discrete<T: Real> {
     pub n: AugB<T>,
 }
 
-/// Discretizes (𝒜, ℬ) with weights (Q_C, R_C) over step h [s]. `None` if h is not positive
+/// Discretizes (𝒜, ℬ) with weights (Q_C, R_C) over step h \[s\]. `None` if h is not positive
 /// and finite, or an input is not finite.
 #[must_use]
 pub fn c2d<T: Real>(a: &AugA<T>, b: &AugB<T>, qc: &AugA<T>, rc: &Matrix2<T>, h: T) -> Option<Discrete<T>> {

@@ -25,7 +25,7 @@ use sb_model::{Input, Real, State};
 /// Runtime settings. `Default` is the paper's (h = 0.01 s, compensator of §IV-D, full gain).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerSettings<T: Real> {
-    /// Control period h [s].
+    /// Control period h \[s\].
     pub h: T,
     /// Friction compensator (eq 20).
     pub friction: FrictionCompensator<T>,

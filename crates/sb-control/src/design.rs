@@ -16,7 +16,7 @@ pub const SAMPLE_TIME: f64 = 0.01;
 /// Everything a design takes besides the model and the equilibrium. `Default` is the paper's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DesignSettings<T: Real> {
-    /// Sample time h [s] (default 0.01).
+    /// Sample time h \[s\] (default 0.01).
     pub h: T,
     /// Bryson excursions for Q_C, R_C (default §III-D).
     pub weights: Bryson<T>,

@@ -83,7 +83,7 @@ impl<T: Real> FrictionCompensator<T> {
         self.a_s <= p.mu_k() * p.m() * p.g() * p.r() / p.sigma_s() && self.a_t <= p.c_t() / p.sigma_t()
     }
 
-    /// u_F of eq (20) for feedback command ũ and tread angle α [rad]. Finite for finite input;
+    /// u_F of eq (20) for feedback command ũ and tread angle α \[rad\]. Finite for finite input;
     /// a NaN component of ũ gives 0 in that component.
     #[must_use]
     pub fn compensate(&self, u_tilde: &Input<T>, alpha: T) -> Input<T> {

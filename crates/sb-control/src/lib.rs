@@ -5,12 +5,12 @@
 //! **Design** (offline, still `no_std` and allocation-free, meant for `f64`):
 //! [`linearize`](linearize::linearize) the reduced dynamics at an equilibrium (§III-C; the
 //! consistent Jacobian by default, the paper's as an option), [`augment`](augment::augment) with
-//! the integral states (eq 21), [`c2d`](c2d::c2d) by Van Loan's block exponential with
-//! discretized weights (§III-E; our own Padé-13 [`expm`](expm::expm)), [`Bryson`](bryson::Bryson)
+//! the integral states (eq 21), [`c2d`](fn@c2d::c2d) by Van Loan's block exponential with
+//! discretized weights (§III-E; our own Padé-13 [`expm`](fn@expm::expm)), [`Bryson`]
 //! weights (§III-D), discrete LQR with cross term by Riccati iteration
-//! ([`dlqr`](riccati::dlqr): doubling by default, plain recursion as the reference), trajectories
-//! on the equilibrium manifold ([`Climb`](trajectory::Climb)) and the gain
-//! [`schedule`](schedule::schedule) (§III-F).
+//! ([`dlqr`]: doubling by default, plain recursion as the reference), trajectories
+//! on the equilibrium manifold ([`Climb`]) and the gain
+//! [`schedule`](fn@schedule::schedule) (§III-F).
 //!
 //! **Runtime** (what the 100 Hz loop calls, `f32` or `f64`): [`Controller::step`]:
 //! u = sat(K x̄ + u* + u_F) with the friction compensator of eq (20).

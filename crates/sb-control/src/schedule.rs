@@ -34,7 +34,7 @@ pub enum NormRule {
 /// A 2×8×N gain table indexed by φ*, stored with φ* ascending.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GainSchedule<T: Real, const N: usize> {
-    /// Scheduled φ* [rad], ascending.
+    /// Scheduled φ* \[rad\], ascending.
     pub phi: [T; N],
     /// The paper-convention gain (ũ = K x̄) at each φ*.
     pub k: [SMatrix<T, 2, 8>; N],

@@ -16,18 +16,18 @@ use sb_model::{Equilibrium, EquilibriumError, Input, Params, Real, State};
 /// A straight climb on the manifold: constant α*, w* from `w_start` to `w_end`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Climb<T: Real> {
-    /// α* [rad].
+    /// α* \[rad\].
     pub alpha: T,
-    /// w* at the start [m].
+    /// w* at the start \[m\].
     pub w_start: T,
-    /// w* at the end [m].
+    /// w* at the end \[m\].
     pub w_end: T,
 }
 
 /// A point of the manifold was unreachable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Infeasible {
-    /// w* of the unreachable point [m].
+    /// w* of the unreachable point \[m\].
     pub w: f64,
     /// Why: the equilibrium error there.
     pub error: EquilibriumError,

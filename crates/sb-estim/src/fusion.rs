@@ -150,7 +150,7 @@ impl<T: Real> SensorFusion<T> {
         &self.config
     }
 
-    /// The relative angles (φ − α, α − θ) [rad] the tread-shaft and tread-assembly motor
+    /// The relative angles (φ − α, α − θ) \[rad\] the tread-shaft and tread-assembly motor
     /// encoders measure, with the configured signs, gear ratio and offsets.
     #[must_use]
     pub fn relative_angles(&self, tread_shaft: &EncoderReading<T>, tread_motor: &EncoderReading<T>) -> (T, T) {

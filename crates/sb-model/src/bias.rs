@@ -1,7 +1,7 @@
 //! The bias vector F(q, q̇) of eq (1): Coriolis and centrifugal terms plus the gravity
 //! gradient ∂V/∂q.
 //!
-//! With m, R = r + ρ, δ = α − θ as in [`crate::mass_matrix`]:
+//! With m, R = r + ρ, δ = α − θ as in [`crate::mass_matrix()`]:
 //!
 //! - F₁ = (m_T L_T − m w) α̇² + m_C L_C θ̇² cos δ − m g cos α
 //! - F₂ = 0

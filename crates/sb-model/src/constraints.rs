@@ -6,7 +6,7 @@
 //! - Tread stiction, treads not moving on the tread assemblies (φ̇ = α̇): A₂ = (0, 1, −1, 0).
 //! - Chassis stiction, tread assemblies not moving on the chassis (α̇ = θ̇): A₃ = (0, 0, 1, −1).
 //!
-//! The modes stack these rows: NS = [A₁], T = [A₁; A₂], C = [A₁; A₃], TC = [A₁; A₂; A₃].
+//! The modes stack these rows: NS = \[A₁\], T = [A₁; A₂], C = [A₁; A₃], TC = [A₁; A₂; A₃].
 //! With S a basis of the null space of A (q̇ = S ν), eq (12) is
 //!
 //! q̈ = S (Sᵀ M S)⁻¹ Sᵀ Q,  Q = B [Σ u − Z(q̇)] + δP/δq̇ − F(q, q̇),
@@ -126,7 +126,7 @@ pub fn constraint_rates<T: Real>(p: &Params<T>, qd: &Coords<T>) -> nalgebra::Vec
     )
 }
 
-/// Residual of the holonomic no-slip constraint (eq 7), w + r (φ − α) + ρ (π/2 − α) [m].
+/// Residual of the holonomic no-slip constraint (eq 7), w + r (φ − α) + ρ (π/2 − α) \[m\].
 #[must_use]
 pub fn no_slip_residual<T: Real>(p: &Params<T>, q: &Coords<T>) -> T {
     q[0] + p.r() * (q[1] - q[2]) + p.rho() * (T::frac_pi_2() - q[2])
@@ -233,7 +233,7 @@ pub fn impact<T: Real>(p: &Params<T>, mode: Mode, q: &Coords<T>, qd: &Coords<T>)
 pub struct ProjectedDynamics<T: Real> {
     /// q̈ = (ẅ, φ̈, α̈, θ̈) [m/s², rad/s²].
     pub qdd: Coords<T>,
-    /// λ₁, the no-slip constraint force along A₁ᵀ [N].
+    /// λ₁, the no-slip constraint force along A₁ᵀ \[N\].
     pub no_slip_force: T,
     /// λ₂, torque holding the treads to the tread assemblies along A₂ᵀ = (0, 1, −1, 0) [N·m];
     /// zero when the treads slide. Stiction holds while |λ₂| is within the tread friction bound.

@@ -6,13 +6,13 @@
 //! V = g (m_S y_S + m_T y_T + m_C y_C)
 //!   = g [m ((r + ρ) sin α − w cos α) + m_T L_T cos α + m_C L_C cos θ].
 //!
-//! The kinetic energy here is built independently of [`crate::mass_matrix`]; the tests check
+//! The kinetic energy here is built independently of [`crate::mass_matrix()`]; the tests check
 //! T = ½ q̇ᵀ M(q) q̇, which ties the two together.
 
 use crate::kinematics::{body_velocities, pose};
 use crate::{Coords, Params, Real};
 
-/// Kinetic energy T(q, q̇) [J].
+/// Kinetic energy T(q, q̇) \[J\].
 #[must_use]
 pub fn kinetic_energy<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>) -> T {
     let (v_s, v_t, v_c) = body_velocities(p, q, qd);
@@ -27,7 +27,7 @@ pub fn kinetic_energy<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>) -> 
     half * (translation + rotation)
 }
 
-/// Gravitational potential energy V(q) [J], zero at the height of the edge centre.
+/// Gravitational potential energy V(q) \[J\], zero at the height of the edge centre.
 #[must_use]
 pub fn potential_energy<T: Real>(p: &Params<T>, q: &Coords<T>) -> T {
     let pose = pose(p, q);

@@ -21,13 +21,13 @@ use core::fmt;
 /// A point of the equilibrium manifold: pose and feedforward commands.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Equilibrium<T: Real> {
-    /// φ* [rad].
+    /// φ* \[rad\].
     pub phi: T,
-    /// α* [rad].
+    /// α* \[rad\].
     pub alpha: T,
-    /// θ* [rad] (eq 17).
+    /// θ* \[rad\] (eq 17).
     pub theta: T,
-    /// w* [m] (eq 7).
+    /// w* \[m\] (eq 7).
     pub w: T,
     /// u* = (u₁*, u₂*) (eqs 15–16), unsaturated.
     pub u: Input<T>,
@@ -147,7 +147,7 @@ pub fn horizontal_equilibrium<T: Real>(p: &Params<T>) -> Result<Equilibrium<T>, 
     Ok(Equilibrium { phi, alpha, theta: alpha, w, u: Input::new(T::zero(), u2) })
 }
 
-/// Horizontal offset of the total centre of mass from the contact point, x_com − x_contact [m]:
+/// Horizontal offset of the total centre of mass from the contact point, x_com − x_contact \[m\]:
 /// zero on the equilibrium manifold (the static reading of eq 17).
 #[must_use]
 pub fn com_offset<T: Real>(p: &Params<T>, q: &Coords<T>) -> T {

@@ -17,13 +17,13 @@
 //! - [`params`]: Table I, validated ([`Params`], [`ParamError`]).
 //! - [`kinematics`]: body positions and velocities, centre of mass, contact point.
 //! - [`energy`]: kinetic and potential energy T(q, q̇), V(q).
-//! - [`mass_matrix`]: M(q) (eq 1). [`bias`]: F(q, q̇) (eq 1).
+//! - [`mass_matrix`](mod@mass_matrix): M(q) (eq 1). [`bias`]: F(q, q̇) (eq 1).
 //! - [`input`]: the input map B (eq 4) and the motor model τ = Σu − Z(q̇) (eqs 5–6).
 //! - [`friction`]: Coulomb friction δP/δq̇ (eqs 2–3), with a smooth variant.
 //! - [`constraints`]: no-slip and stiction constraints, the four modes, null-space bases,
 //!   projected accelerations and constraint forces (eqs 7–12).
 //! - [`reduced`]: the reduced state x = (φ, α, θ, φ̇, α̇, θ̇), f(x), Γ(x), f_l(x) (§III, eq 19).
-//! - [`equilibrium`]: the static equilibrium manifold (eqs 13–17).
+//! - [`equilibrium`](mod@equilibrium): the static equilibrium manifold (eqs 13–17).
 //!
 //! Everything is `no_std`, allocation-free and generic over the scalar (`f32` or `f64`) through
 //! the [`Real`] bound.

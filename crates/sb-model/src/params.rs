@@ -48,14 +48,14 @@ pub enum ParamError {
     NonPositiveMass {
         /// Parameter name.
         name: &'static str,
-        /// The rejected value [kg].
+        /// The rejected value \[kg\].
         value: f64,
     },
     /// A length (L_C, L_T, r, tread length) is zero or negative.
     NonPositiveLength {
         /// Parameter name.
         name: &'static str,
-        /// The rejected value [m].
+        /// The rejected value \[m\].
         value: f64,
     },
     /// A rotational inertia is zero or negative.
@@ -79,7 +79,7 @@ pub enum ParamError {
     },
     /// The step-edge radius ρ is negative (ρ = 0 is a sharp edge and allowed).
     NegativeEdgeRadius {
-        /// The rejected value [m].
+        /// The rejected value \[m\].
         value: f64,
     },
     /// A friction coefficient (μ_k, μ_s, c_T, c_s) is negative.
@@ -239,19 +239,19 @@ macro_rules! define_params {
 }
 
 define_params! {
-    /// m_C, chassis mass [kg] (Table I: 3.662).
+    /// m_C, chassis mass \[kg\] (Table I: 3.662).
     m_c, "m_C", Mass, 3.662;
-    /// m_T, mass of the combined tread assemblies [kg] (Table I: 1.828).
+    /// m_T, mass of the combined tread assemblies \[kg\] (Table I: 1.828).
     m_t, "m_T", Mass, 1.828;
-    /// m_S, mass of the combined tread sprockets [kg] (Table I: 0.090).
+    /// m_S, mass of the combined tread sprockets \[kg\] (Table I: 0.090).
     m_s, "m_S", Mass, 0.090;
-    /// L_C, distance from the chassis centre of mass to its pivot [m] (Table I: 0.122).
+    /// L_C, distance from the chassis centre of mass to its pivot \[m\] (Table I: 0.122).
     l_c, "L_C", Length, 0.122;
-    /// L_T, distance from the tread-assembly centre of mass to the pivot [m] (Table I: 0.126).
+    /// L_T, distance from the tread-assembly centre of mass to the pivot \[m\] (Table I: 0.126).
     l_t, "L_T", Length, 0.126;
-    /// r, sprocket radius (sprocket axis to tread surface) [m] (Table I: 0.066).
+    /// r, sprocket radius (sprocket axis to tread surface) \[m\] (Table I: 0.066).
     r, "r", Length, 0.066;
-    /// ρ, radius of curvature of the step edge [m] (Table I: 0.011; 0 is a sharp edge).
+    /// ρ, radius of curvature of the step edge \[m\] (Table I: 0.011; 0 is a sharp edge).
     rho, "rho", EdgeRadius, 0.011;
     /// μ_k, kinetic friction coefficient between treads and tread assemblies (Table I: 0.216).
     mu_k, "mu_k", Friction, 0.216;
@@ -283,13 +283,13 @@ define_params! {
     j_s, "J_S", Inertia, 0.001;
     /// g, gravitational acceleration [m/s²] (not in Table I; 9.81).
     g, "g", Gravity, 9.81;
-    /// Length of the tread run a contact point can traverse, from the sprocket end [m]. The paper
+    /// Length of the tread run a contact point can traverse, from the sprocket end \[m\]. The paper
     /// gives none; 2 L_T = 0.252 m puts the tread centre of mass at mid-tread and fits the
     /// paper's remark that a full traverse needs α* near 150°.
     tread_length, "tread_length", Length, 0.252;
 }
 
-/// Table I's printed total mass m [kg], kept only to check that the parts add up to it.
+/// Table I's printed total mass m \[kg\], kept only to check that the parts add up to it.
 pub const TABLE_I_TOTAL_MASS: f64 = 5.580;
 
 impl<T: Real> Params<T> {
@@ -313,14 +313,14 @@ impl<T: Real> Params<T> {
         self.normal_force
     }
 
-    /// Total mass m = m_S + m_T + m_C [kg].
+    /// Total mass m = m_S + m_T + m_C \[kg\].
     #[must_use]
     #[inline]
     pub fn m(&self) -> T {
         self.m_s + self.m_t + self.m_c
     }
 
-    /// r + ρ, distance from the edge centre to the sprocket axis along the tread normal [m].
+    /// r + ρ, distance from the edge centre to the sprocket axis along the tread normal \[m\].
     #[must_use]
     #[inline]
     pub fn r_rho(&self) -> T {

@@ -28,7 +28,7 @@ pub struct ReducedDynamics<T: Real> {
     pub gamma: Matrix6x2<T>,
 }
 
-/// w from the no-slip constraint (eq 7): w = −r (φ − α) − ρ (π/2 − α) [m].
+/// w from the no-slip constraint (eq 7): w = −r (φ − α) − ρ (π/2 − α) \[m\].
 #[must_use]
 #[inline]
 pub fn tread_position<T: Real>(p: &Params<T>, phi: T, alpha: T) -> T {

@@ -4,10 +4,10 @@
 //! pure-Python package `switchblade` (`python/switchblade/`) re-exports everything here and adds
 //! the figures; the stubs `python/switchblade/_core.pyi` document the Python signatures.
 //!
-//! One concern a file: [`params`] (Table I), [`model`] (M, F, modes, equilibrium, poses),
-//! [`design`] (linearize, c2d, dlqr, design, schedule), [`trajectory`] (climb references),
-//! [`compensator`] (eq 20), [`estim`] (encoders, filters), [`sim`] (the scenarios of sb-sim), [`errors`] (exceptions) and
-//! [`arrays`] (numpy ⇄ nalgebra with shape checks).
+//! One concern a file: `params` (Table I), `model` (M, F, modes, equilibrium, poses),
+//! `design` (linearize, c2d, dlqr, design, schedule), `kalman` (dlqe), `trajectory` (climb
+//! references), `compensator` (eq 20), `estim` (encoders, filters), `sim` (the scenarios of
+//! sb-sim), `errors` (exceptions) and `arrays` (numpy ⇄ nalgebra with shape checks).
 //!
 //! Conventions: float64 numpy arrays in and out; shapes are checked (`TypeError`); every Rust
 //! error becomes a `ValueError` subclass with the Rust message; long computations release the

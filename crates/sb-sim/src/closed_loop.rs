@@ -26,12 +26,12 @@ pub enum Sensing {
 /// When a run is stopped as a fall.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FallLimits {
-    /// Largest |θ − θ*| before the robot counts as tipped past recovery [rad] (default 1.0).
+    /// Largest |θ − θ*| before the robot counts as tipped past recovery \[rad\] (default 1.0).
     pub max_theta_error: f64,
-    /// Largest |α − α*| before the robot counts as tipped past recovery [rad] (default 0.8).
+    /// Largest |α − α*| before the robot counts as tipped past recovery \[rad\] (default 0.8).
     pub max_alpha_error: f64,
     /// How far beyond the tread run [0, tread length] the contact point may go before it has left
-    /// the tread [m] (default 0.02, the sprocket's wrap).
+    /// the tread \[m\] (default 0.02, the sprocket's wrap).
     pub tread_margin: f64,
 }
 
@@ -44,9 +44,9 @@ impl Default for FallLimits {
 /// Settings of one closed-loop run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopSettings {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
-    /// Control period [s] (default 0.01).
+    /// Control period \[s\] (default 0.01).
     pub h: f64,
     /// Integrator tolerances (default rtol 1e-9, atol 1e-12).
     pub tolerances: Tolerances,

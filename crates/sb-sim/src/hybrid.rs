@@ -15,12 +15,12 @@ use crate::trace::{EventKind, EventRecord};
 pub enum AdvanceError {
     /// More than the allowed number of mode changes in one call.
     Chattering {
-        /// When [s].
+        /// When \[s\].
         t: f64,
     },
     /// The integrator failed.
     Integration {
-        /// When [s].
+        /// When \[s\].
         t: f64,
         /// The error.
         error: IntegrationError,
@@ -35,12 +35,12 @@ pub struct Hybrid<'a> {
     pub contacts: Contacts,
     /// (q, q̇, work integrals).
     pub y: Y,
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     integrator: Integrator,
     /// Mode changes so far.
     pub events: Vec<EventRecord>,
-    /// Time spent in NS, T, C, TC [s].
+    /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
 }
 

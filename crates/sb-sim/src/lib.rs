@@ -2,7 +2,7 @@
 //!
 //! §III-G of *Stair Climbing via Successive Perching*: the full nonlinear dynamics (eq 12) are
 //! integrated with a variable-step Runge–Kutta method (Dormand & Prince 1980, the paper's
-//! reference [24]), the controller runs in discrete time with a zero-order hold on u, and the
+//! reference \[24\]), the controller runs in discrete time with a zero-order hold on u, and the
 //! stiction constraint S_β switches at zero crossings of logical functions of the state.
 //!
 //! Module map:

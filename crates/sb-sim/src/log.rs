@@ -6,7 +6,7 @@
 //!
 //! | topic | fields | when |
 //! |---|---|---|
-//! | `/state` | `t` [s], `q` (w, φ, α, θ) [m, rad], `qd` [m/s, rad/s], `mode` ("NS", "T", "C", "TC"), `energy` [J] | every control instant |
+//! | `/state` | `t` \[s\], `q` (w, φ, α, θ) [m, rad], `qd` [m/s, rad/s], `mode` ("NS", "T", "C", "TC"), `energy` \[J\] | every control instant |
 //! | `/sensors` | `t`, `gyro` [rad/s], `accel` (x, y) [m/s²], `tread_counts`, `tread_velocity` [rad/s], `motor_counts`, `motor_velocity` [rad/s], `tread_edges`, `motor_edges` | every control instant (modelled sensors) |
 //! | `/estimate` | `t`, `x` (φ, α, θ, φ̇, α̇, θ̇), `fault` | every control instant |
 //! | `/command` | `t`, `u`, `u_feedback`, `u_friction`, `x_ref`, `u_ref` | every control instant |
@@ -107,12 +107,12 @@ fn json_string(out: &mut String, s: &str) {
     out.push('"');
 }
 
-/// One message as written or read: topic, log time [ns], JSON text.
+/// One message as written or read: topic, log time \[ns\], JSON text.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Message {
     /// Channel topic.
     pub topic: String,
-    /// Log time [ns].
+    /// Log time \[ns\].
     pub log_time: u64,
     /// JSON payload.
     pub data: String,

@@ -2,7 +2,7 @@
 //!
 //! State y = (q, q̇, W_in, W_fric, W_emf) ∈ R¹¹: the generalized coordinates and rates of
 //! sb-model, plus three work integrals that the energy balance needs (motor input work, friction
-//! loss, back-EMF loss [J]).
+//! loss, back-EMF loss \[J\]).
 //!
 //! **Contacts.** Two Coulomb contacts, each stuck or sliding: the treads on the tread assemblies
 //! (relative rate φ̇ − α̇, bound μ N r of [`tread_friction_bound`]) and the chassis on the tread
@@ -57,7 +57,7 @@ pub struct Contacts {
     pub tread_slip: f64,
     /// Slip direction of the chassis joint (±1) while it slides.
     pub chassis_slip: f64,
-    /// Kinetic energy lost in sticking impacts so far [J].
+    /// Kinetic energy lost in sticking impacts so far \[J\].
     pub impact_loss: f64,
 }
 
@@ -78,11 +78,11 @@ pub struct Evaluation {
     pub tread_force: f64,
     /// λ₃, the chassis stiction torque (0 when sliding) [N·m].
     pub chassis_force: f64,
-    /// Power of the motors' Σu [W].
+    /// Power of the motors' Σu \[W\].
     pub input_power: f64,
-    /// Friction dissipation (≥ 0) [W].
+    /// Friction dissipation (≥ 0) \[W\].
     pub friction_loss: f64,
-    /// Back-EMF dissipation (≥ 0) [W].
+    /// Back-EMF dissipation (≥ 0) \[W\].
     pub emf_loss: f64,
 }
 
@@ -161,7 +161,7 @@ impl Plant {
         })
     }
 
-    /// Mechanical energy T + V [J].
+    /// Mechanical energy T + V \[J\].
     #[must_use]
     pub fn energy(&self, q: &Coords<f64>, qd: &Coords<f64>) -> f64 {
         kinetic_energy(&self.params, q, qd) + potential_energy(&self.params, q)

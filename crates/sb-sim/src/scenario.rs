@@ -78,19 +78,19 @@ pub struct Scenario {
     /// Parameters of the simulated plant when they differ from the design's (robustness runs);
     /// `None`: the plant is the designed robot.
     pub plant_params: Option<ParamsBuilder>,
-    /// α* [rad] (balance: π/2).
+    /// α* \[rad\] (balance: π/2).
     pub alpha: f64,
-    /// w* at the start [m] (balance: the horizontal equilibrium's, computed).
+    /// w* at the start \[m\] (balance: the horizontal equilibrium's, computed).
     pub w_start: f64,
-    /// w* at the end [m] (climb: from `rise`).
+    /// w* at the end \[m\] (climb: from `rise`).
     pub w_end: f64,
-    /// Step rise for climb/descend [m]; `None` = the whole tread.
+    /// Step rise for climb/descend \[m\]; `None` = the whole tread.
     pub rise: Option<f64>,
-    /// Time to move from w_start to w_end [s] (0 for balance).
+    /// Time to move from w_start to w_end \[s\] (0 for balance).
     pub move_time: f64,
-    /// Total simulated time [s].
+    /// Total simulated time \[s\].
     pub duration: f64,
-    /// Initial chassis pitch from the equilibrium pose [rad].
+    /// Initial chassis pitch from the equilibrium pose \[rad\].
     pub pitch0: f64,
     /// Start with both contacts stuck (TC) rather than sliding (NS).
     pub start_stuck: bool,

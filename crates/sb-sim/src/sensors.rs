@@ -31,7 +31,7 @@ pub struct SensorSettings {
     pub imu: ImuModelConfig,
     /// Seed of the IMU noise.
     pub seed: u64,
-    /// Sampling interval of the true angles for edge generation [s] (default 0.5 ms).
+    /// Sampling interval of the true angles for edge generation \[s\] (default 0.5 ms).
     pub edge_sample_dt: f64,
     /// Fusion settings (gear ratios, filter constants).
     pub fusion: FusionConfig<f64>,

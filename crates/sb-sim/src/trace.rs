@@ -14,42 +14,42 @@ pub enum EndReason {
     Completed,
     /// |θ − θ*| or |α − α*| passed its limit: tipped past recovery.
     Tipped {
-        /// When [s].
+        /// When \[s\].
         t: f64,
-        /// θ − θ* then [rad].
+        /// θ − θ* then \[rad\].
         theta_error: f64,
-        /// α − α* then [rad].
+        /// α − α* then \[rad\].
         alpha_error: f64,
     },
     /// The contact point left the tread run.
     LeftTread {
-        /// When [s].
+        /// When \[s\].
         t: f64,
-        /// w then [m].
+        /// w then \[m\].
         w: f64,
     },
     /// The reference became infeasible (an unreachable equilibrium).
     Infeasible {
-        /// When [s].
+        /// When \[s\].
         t: f64,
         /// The reason.
         message: String,
     },
     /// α reached 0 or π: the model (eq 2's normal force m g / sin α) no longer holds.
     OutOfDomain {
-        /// When [s].
+        /// When \[s\].
         t: f64,
         /// α then \[rad\].
         alpha: f64,
     },
     /// Too many mode changes in one control period.
     Chattering {
-        /// When [s].
+        /// When \[s\].
         t: f64,
     },
     /// The integrator failed.
     IntegrationFailed {
-        /// When [s].
+        /// When \[s\].
         t: f64,
         /// The error.
         error: IntegrationError,
@@ -111,7 +111,7 @@ impl EventKind {
 /// One mode change.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventRecord {
-    /// When [s].
+    /// When \[s\].
     pub t: f64,
     /// What happened.
     pub kind: EventKind,
@@ -122,7 +122,7 @@ pub struct EventRecord {
 /// Time series at the control instants, plus events and energy bookkeeping.
 #[derive(Clone, Debug, Default)]
 pub struct Trace {
-    /// Control instants [s].
+    /// Control instants \[s\].
     pub t: Vec<f64>,
     /// True q = (w, φ, α, θ).
     pub q: Vec<[f64; 4]>,
@@ -144,7 +144,7 @@ pub struct Trace {
     pub u_friction: Vec<[f64; 2]>,
     /// Controller went safe (non-finite input).
     pub fault: Vec<bool>,
-    /// T + V [J].
+    /// T + V \[J\].
     pub energy: Vec<f64>,
     /// Sensor readings (modelled sensors only).
     pub sensors: Vec<SensorReadings>,
@@ -157,15 +157,15 @@ pub struct Trace {
     pub watchdog: Vec<bool>,
     /// Mode changes.
     pub events: Vec<EventRecord>,
-    /// Time spent in NS, T, C, TC [s].
+    /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
-    /// T + V at the start [J].
+    /// T + V at the start \[J\].
     pub energy0: f64,
-    /// T + V at the end [J].
+    /// T + V at the end \[J\].
     pub energy_end: f64,
-    /// (motor input work, friction loss, back-EMF loss) over the run [J].
+    /// (motor input work, friction loss, back-EMF loss) over the run \[J\].
     pub work: [f64; 3],
-    /// Kinetic energy lost in sticking impacts [J].
+    /// Kinetic energy lost in sticking impacts \[J\].
     pub impact_loss: f64,
 }
 
@@ -226,7 +226,7 @@ impl Trace {
         self.events.iter().filter(|e| e.kind != EventKind::Reversal).count()
     }
 
-    /// Energy balance residual: ΔE − (W_in − W_fric − W_emf − W_impact) [J]; zero up to the
+    /// Energy balance residual: ΔE − (W_in − W_fric − W_emf − W_impact) \[J\]; zero up to the
     /// integration error when modes and impacts are right.
     #[must_use]
     pub fn energy_residual(&self) -> f64 {
@@ -260,7 +260,7 @@ impl Trace {
 /// The columns of Table II.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TableTwo {
-    /// RMS of (φ − α) − (φ* − α*) [rad].
+    /// RMS of (φ − α) − (φ* − α*) \[rad\].
     pub rms_tread_error: f64,
     /// RMS of φ̇ − α̇ [rad/s].
     pub rms_tread_rate: f64,

@@ -88,13 +88,13 @@ impl<const N: usize> DenseOutput<N> {
         }
     }
 
-    /// Start of the segment [s].
+    /// Start of the segment \[s\].
     #[must_use]
     pub fn t_start(&self) -> f64 {
         self.t_old
     }
 
-    /// End of the segment [s].
+    /// End of the segment \[s\].
     #[must_use]
     pub fn t_end(&self) -> f64 {
         self.t_new
@@ -203,7 +203,7 @@ impl<const N: usize> Dopri5<N> {
         })
     }
 
-    /// Current time [s] (the end of the last accepted step).
+    /// Current time \[s\] (the end of the last accepted step).
     #[must_use]
     pub fn t(&self) -> f64 {
         self.t
@@ -221,7 +221,7 @@ impl<const N: usize> Dopri5<N> {
         &self.f
     }
 
-    /// The end of the interval [s].
+    /// The end of the interval \[s\].
     #[must_use]
     pub fn t_bound(&self) -> f64 {
         self.t_bound
@@ -239,7 +239,7 @@ impl<const N: usize> Dopri5<N> {
         &self.dense
     }
 
-    /// The step the controller proposes next [s]. After the final step, which was shortened to
+    /// The step the controller proposes next \[s\]. After the final step, which was shortened to
     /// land on `t_bound`, it is the larger of the proposal and the step it replaced, so a
     /// following interval starts at the step size the solution supports. (On a zero-length
     /// interval nothing was learned and this is only a placeholder.)

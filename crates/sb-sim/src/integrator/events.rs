@@ -102,7 +102,7 @@ impl Crossing {
 pub struct EventHit<const N: usize> {
     /// Index k of the event function gₖ.
     pub index: usize,
-    /// Crossing time [s], within `event_tol` after the root of the computed trajectory.
+    /// Crossing time \[s\], within `event_tol` after the root of the computed trajectory.
     pub t: f64,
     /// y(t) from the dense output (the step end itself when the crossing is there).
     pub y: SVector<f64, N>,

@@ -1,7 +1,7 @@
 //! Adaptive Dormand–Prince 5(4) integration with dense output and event location.
 //!
 //! The plant of §III-G ("Simulation") is "numerically integrated with a variable time step
-//! Runge–Kutta method [24]" — [24] is Dormand & Prince (1980). This module is that method,
+//! Runge–Kutta method \[24\]" — \[24\] is Dormand & Prince (1980). This module is that method,
 //! shaped for a hybrid system: the right-hand side is smooth between events, a contact mode and
 //! a zero-order-held input are fixed during one call, and a call stops at the first zero
 //! crossing of any event function so the caller can switch the mode and restart.
@@ -87,21 +87,21 @@ pub struct Tolerances {
     /// Absolute tolerance [units of y]. Default `1e-12`. Must be finite and > 0. One value for all
     /// components: scale the state so its components are of comparable size.
     pub atol: f64,
-    /// First step size [s]. Default `None`: a later call of [`Integrator::integrate_until`] starts
+    /// First step size \[s\]. Default `None`: a later call of [`Integrator::integrate_until`] starts
     /// with the step the previous call proposed, the very first one with Hairer's starting-step
     /// heuristic (one extra right-hand-side evaluation). `Some(h)` forces `h` at every call
     /// (capped by `h_max` and the interval); must be finite and > 0.
     pub h_init: Option<f64>,
-    /// Smallest step the controller may ask for [s]. Default `0` (only the round-off floor
+    /// Smallest step the controller may ask for \[s\]. Default `0` (only the round-off floor
     /// 10·ε·|t| applies). A rejected step that would need less fails with
     /// [`IntegrationError::StepSizeTooSmall`]. Must be finite, ≥ 0 and ≤ `h_max`.
     pub h_min: f64,
-    /// Largest step [s]. Default `+∞` (unbounded). Must be > 0 (`+∞` allowed). Bound it when an
+    /// Largest step \[s\]. Default `+∞` (unbounded). Must be > 0 (`+∞` allowed). Bound it when an
     /// event function may cross zero twice within one step (such a pair is not seen).
     pub h_max: f64,
     /// Most step attempts (accepted + rejected) in one call. Default `100_000`. Must be > 0.
     pub max_steps: usize,
-    /// Width of the final bracket of an event time [s]. Default `1e-12`. Must be finite and > 0.
+    /// Width of the final bracket of an event time \[s\]. Default `1e-12`. Must be finite and > 0.
     pub event_tol: f64,
 }
 
@@ -220,9 +220,9 @@ pub enum ToleranceError {
     },
     /// `h_min > h_max`.
     StepBoundsInverted {
-        /// Smallest step [s].
+        /// Smallest step \[s\].
         h_min: f64,
-        /// Largest step [s].
+        /// Largest step \[s\].
         h_max: f64,
     },
     /// `max_steps == 0`.
@@ -265,37 +265,37 @@ pub enum IntegrationError {
     InvalidTolerances(ToleranceError),
     /// `t0` or `t_end` is not finite, or `t_end < t0` (only forward integration is supported).
     InvalidInterval {
-        /// Start [s].
+        /// Start \[s\].
         t0: f64,
-        /// Requested end [s].
+        /// Requested end \[s\].
         t_end: f64,
     },
     /// The initial state, or the right-hand side at the initial point, is not finite; or every
     /// step from `t`, down to the smallest allowed step, met a non-finite derivative. Usually a
     /// modelling error (a singular mass matrix, a division by zero) at or just after `t`.
     NonFinite {
-        /// Time of the last finite state [s].
+        /// Time of the last finite state \[s\].
         t: f64,
     },
     /// An event function returned NaN or ±∞.
     EventNonFinite {
         /// Index of the event function.
         index: usize,
-        /// Time at which it was evaluated [s].
+        /// Time at which it was evaluated \[s\].
         t: f64,
     },
     /// The error test needed a step below `max(h_min, 10·ε·|t|)`: a singularity, a discontinuity
     /// the caller did not declare as an event, or a stiff mode. Lower `h_min`, loosen the
     /// tolerances, or stop at the discontinuity with an event.
     StepSizeTooSmall {
-        /// Time reached [s].
+        /// Time reached \[s\].
         t: f64,
-        /// The step the controller asked for [s].
+        /// The step the controller asked for \[s\].
         h: f64,
     },
     /// `max_steps` step attempts were made without reaching `t_end` or an event.
     TooManySteps {
-        /// Time reached [s].
+        /// Time reached \[s\].
         t: f64,
         /// Attempts made (accepted + rejected).
         steps: usize,
@@ -368,7 +368,7 @@ impl AddAssign for Stats {
 pub enum Outcome<const N: usize> {
     /// `t_end` was reached without an event.
     Reached {
-        /// Exactly the requested `t_end` [s].
+        /// Exactly the requested `t_end` \[s\].
         t: f64,
         /// y(t_end).
         y: SVector<f64, N>,
@@ -378,7 +378,7 @@ pub enum Outcome<const N: usize> {
 }
 
 impl<const N: usize> Outcome<N> {
-    /// The time the call stopped at [s].
+    /// The time the call stopped at \[s\].
     #[must_use]
     pub fn t(&self) -> f64 {
         match self {
@@ -442,7 +442,7 @@ impl Integrator {
         self.stats = Stats::default();
     }
 
-    /// The first step the next call will try, if one is carried over [s].
+    /// The first step the next call will try, if one is carried over \[s\].
     #[must_use]
     pub fn step_hint(&self) -> Option<f64> {
         self.h_next
