@@ -148,6 +148,9 @@ def test_design_by_phi_alpha_equals_design_by_equilibrium():
     np.testing.assert_array_equal(rc, a.Rc)
     aa, bb = sb.augment(a.A, a.B)
     np.testing.assert_array_equal(aa, a.A_aug)
+    # Keywords as the stub (and python-control) spell them.
+    aa_kw, _ = sb.augment(A=a.A, B=a.B)
+    np.testing.assert_array_equal(aa_kw, aa)
     np.testing.assert_array_equal(aa[6:, :6], sb.integral_output())
 
 

@@ -107,13 +107,14 @@ fn linearize<'py>(
 
 /// The integral augmentation of eq (21): (𝒜 (8, 8), ℬ (8, 2)) from (A (6, 6), B (6, 2)).
 #[pyfunction]
-#[pyo3(name = "augment")]
+#[pyo3(name = "augment", signature = (A, B))]
+#[allow(non_snake_case)]
 fn augment_py<'py>(
     py: Python<'py>,
-    a: &Bound<'py, PyAny>,
-    b: &Bound<'py, PyAny>,
+    A: &Bound<'py, PyAny>,
+    B: &Bound<'py, PyAny>,
 ) -> PyResult<MatrixPair<'py>> {
-    let lin = Linearization { a: matrix::<6, 6>(a, "A")?, b: matrix::<6, 2>(b, "B")? };
+    let lin = Linearization { a: matrix::<6, 6>(A, "A")?, b: matrix::<6, 2>(B, "B")? };
     let (aa, bb) = sb_control::augment::augment(&lin);
     Ok((to_matrix(py, &aa), to_matrix(py, &bb)))
 }

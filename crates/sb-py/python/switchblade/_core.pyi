@@ -6,19 +6,76 @@ anything numpy.asarray converts; a wrong shape raises TypeError."""
 
 import os
 
-from typing import Any, Dict, List, Literal, Optional, Tuple, Union
+from typing import Any, Dict, List, Literal, Optional, Tuple, Union, final
+
+from typing_extensions import Self, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
 
-FloatArray = npt.NDArray[np.float64]
-ArrayLike = npt.ArrayLike
-Mode = Literal["NS", "T", "C", "TC"]
-Law = Literal["coulomb", "smooth", "off"]
-Variant = Literal["consistent", "paper"]
-Method = Literal["doubling", "recursion"]
+__all__ = [
+    "__version__",
+    "ParamError",
+    "EquilibriumError",
+    "DesignError",
+    "ConfigError",
+    "EdgeError",
+    "Params",
+    "Equilibrium",
+    "mass_matrix",
+    "bias_vector",
+    "input_matrix",
+    "motor_torque",
+    "friction_force",
+    "applied_force",
+    "kinetic_energy",
+    "potential_energy",
+    "projected_dynamics",
+    "null_space_basis",
+    "no_slip_residual",
+    "impact",
+    "reduced_dynamics",
+    "full_state",
+    "tread_position",
+    "pose",
+    "equilibrium",
+    "equilibrium_at_w",
+    "horizontal_equilibrium",
+    "sin_theta_star",
+    "com_offset",
+    "feasible_w_range",
+    "Design",
+    "GainSchedule",
+    "linearize",
+    "augment",
+    "c2d",
+    "dlqr",
+    "bryson_weights",
+    "design",
+    "schedule",
+    "integral_output",
+    "dlqe",
+    "climb_reference",
+    "climb_phi_range",
+    "FrictionCompensator",
+    "EncoderEstimator",
+    "ComplementaryFilter",
+    "LowPass",
+    "InertialEstimator",
+    "generate_edges",
+    "encoder_fault_names",
+    "simulate",
+    "MODE_NAMES",
+]
+
+_FloatArray: TypeAlias = npt.NDArray[np.float64]
+_ArrayLike: TypeAlias = npt.ArrayLike
+_Mode: TypeAlias = Literal["NS", "T", "C", "TC"]
+_Law: TypeAlias = Literal["coulomb", "smooth", "off"]
+_Variant: TypeAlias = Literal["consistent", "paper"]
+_Method: TypeAlias = Literal["doubling", "recursion"]
 
 # --- exceptions (all ValueError subclasses, carrying the Rust message) -------------------------
 
@@ -39,13 +96,15 @@ class EdgeError(ValueError):
 
 # --- parameters (Table I) -------------------------------------------------------------------
 
+@final
 class Params:
     """Table I of the paper plus g and the tread length, validated. ``Params(**overrides)``
     replaces values by their paper names (``m_C=4.0``) and ``normal_force="paper"|"static"``.
     Raises ParamError (a ValueError) for a bad value, TypeError for an unknown name or a
     non-number. Immutable, comparable, picklable."""
 
-    def __init__(self, **overrides: Union[float, str]) -> None: ...
+    def __new__(cls, **overrides: Union[float, str]) -> Self: ...
+    def __getnewargs_ex__(self) -> Tuple[Tuple[Any, ...], Dict[str, Any]]: ...
     m_C: float
     """Chassis mass [kg] (3.662)."""
     m_T: float
@@ -114,6 +173,7 @@ class Params:
 
 # --- model (section II) ---------------------------------------------------------------------
 
+@final
 class Equilibrium:
     """A point of the equilibrium manifold (eqs 15-17)."""
 
@@ -136,76 +196,76 @@ class Equilibrium:
     def u2(self) -> float:
         """u2* (eq 16)."""
     @property
-    def u(self) -> FloatArray:
+    def u(self) -> _FloatArray:
         """(u1*, u2*), (2,)."""
     @property
-    def x(self) -> FloatArray:
+    def x(self) -> _FloatArray:
         """x* = (phi*, alpha*, theta*, 0, 0, 0), (6,)."""
     @property
-    def q(self) -> FloatArray:
+    def q(self) -> _FloatArray:
         """q* = (w*, phi*, alpha*, theta*), (4,)."""
     @property
     def within_torque_limits(self) -> bool:
         """|u1*|, |u2*| <= 1."""
 
-def mass_matrix(params: Params, q: ArrayLike) -> FloatArray:
+def mass_matrix(params: Params, q: _ArrayLike) -> _FloatArray:
     """M(q) (4, 4) of eq (1), q = (w, phi, alpha, theta) (4,)."""
 
-def bias_vector(params: Params, q: ArrayLike, qd: ArrayLike) -> FloatArray:
+def bias_vector(params: Params, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray:
     """F(q, qd) (4,) of eq (1): Coriolis, centrifugal and gravity terms."""
 
-def input_matrix() -> FloatArray:
+def input_matrix() -> _FloatArray:
     """B (4, 2) of eq (4)."""
 
-def motor_torque(params: Params, u: ArrayLike, qd: ArrayLike) -> FloatArray:
+def motor_torque(params: Params, u: _ArrayLike, qd: _ArrayLike) -> _FloatArray:
     """tau = Sigma u - Z(qd) (2,) [N m] (eq 5)."""
 
-def friction_force(params: Params, q: ArrayLike, qd: ArrayLike, law: Law = "coulomb", width: float = 0.01) -> FloatArray:
+def friction_force(params: Params, q: _ArrayLike, qd: _ArrayLike, law: _Law = "coulomb", width: float = 0.01) -> _FloatArray:
     """Coulomb friction dP/dqd (4,) (eqs 2-3); "smooth" uses tanh(v / width)."""
 
 def applied_force(
-    params: Params, q: ArrayLike, qd: ArrayLike, u: ArrayLike, law: Law = "coulomb", width: float = 0.01
-) -> FloatArray:
+    params: Params, q: _ArrayLike, qd: _ArrayLike, u: _ArrayLike, law: _Law = "coulomb", width: float = 0.01
+) -> _FloatArray:
     """Q = B tau + dP/dqd - F (4,) (eq 6)."""
 
-def kinetic_energy(params: Params, q: ArrayLike, qd: ArrayLike) -> float:
+def kinetic_energy(params: Params, q: _ArrayLike, qd: _ArrayLike) -> float:
     """T [J]."""
 
-def potential_energy(params: Params, q: ArrayLike) -> float:
+def potential_energy(params: Params, q: _ArrayLike) -> float:
     """V [J]."""
 
 def projected_dynamics(
     params: Params,
-    mode: Mode,
-    q: ArrayLike,
-    qd: ArrayLike,
-    u: ArrayLike,
-    law: Law = "coulomb",
+    mode: _Mode,
+    q: _ArrayLike,
+    qd: _ArrayLike,
+    u: _ArrayLike,
+    law: _Law = "coulomb",
     width: float = 0.01,
     normalised: bool = False,
 ) -> Dict[str, Any]:
     """Projected accelerations (eq 12) and constraint forces (eq 8) in one mode:
     {"qdd": (4,), "no_slip_force": float, "tread_force": float, "chassis_force": float}."""
 
-def null_space_basis(params: Params, mode: Mode, normalised: bool = False) -> FloatArray:
+def null_space_basis(params: Params, mode: _Mode, normalised: bool = False) -> _FloatArray:
     """S_beta (4, dof); normalised=True gives the paper's printed columns (eq 9)."""
 
-def no_slip_residual(params: Params, q: ArrayLike) -> float:
+def no_slip_residual(params: Params, q: _ArrayLike) -> float:
     """w + r (phi - alpha) + rho (pi/2 - alpha) [m] (eq 7)."""
 
-def impact(params: Params, mode: Mode, q: ArrayLike, qd: ArrayLike) -> FloatArray:
+def impact(params: Params, mode: _Mode, q: _ArrayLike, qd: _ArrayLike) -> _FloatArray:
     """qd after an inelastic re-entry into `mode` (4,) (section III-G)."""
 
-def reduced_dynamics(params: Params, x: ArrayLike, law: Law = "coulomb", width: float = 0.01) -> Dict[str, FloatArray]:
+def reduced_dynamics(params: Params, x: _ArrayLike, law: _Law = "coulomb", width: float = 0.01) -> Dict[str, _FloatArray]:
     """{"f": (6,), "f_l": (6,), "gamma": (6, 2)} of eq (19) at x (6,)."""
 
-def full_state(params: Params, x: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+def full_state(params: Params, x: _ArrayLike) -> Tuple[_FloatArray, _FloatArray]:
     """(q (4,), qd (4,)) of a reduced state x (6,)."""
 
 def tread_position(params: Params, phi: float, alpha: float) -> float:
     """w from eq (7) [m]."""
 
-def pose(params: Params, q: ArrayLike) -> Dict[str, FloatArray]:
+def pose(params: Params, q: _ArrayLike) -> Dict[str, _FloatArray]:
     """Positions (2,) [m]: sprocket, tread_com, chassis_com, com, contact, tread_start, tread_end."""
 
 def equilibrium(params: Params, phi: float, alpha: float) -> Equilibrium:
@@ -220,7 +280,7 @@ def horizontal_equilibrium(params: Params) -> Equilibrium:
 def sin_theta_star(params: Params, w: float, alpha: float) -> float:
     """The arcsin argument of eq (17)."""
 
-def com_offset(params: Params, q: ArrayLike) -> float:
+def com_offset(params: Params, q: _ArrayLike) -> float:
     """x_com - x_contact [m]; 0 on the manifold."""
 
 def feasible_w_range(params: Params, alpha: float, samples: int = 1001) -> Optional[Tuple[float, float]]:
@@ -232,104 +292,105 @@ def linearize(
     params: Params,
     phi: Optional[float] = None,
     alpha: Optional[float] = None,
-    variant: Variant = "consistent",
+    variant: _Variant = "consistent",
     *,
     equilibrium: Optional[Equilibrium] = None,
-) -> Tuple[FloatArray, FloatArray]:
+) -> Tuple[_FloatArray, _FloatArray]:
     """(A (6, 6), B (6, 2)) at the equilibrium given by (phi, alpha) or equilibrium=."""
 
-def augment(A: ArrayLike, B: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+def augment(A: _ArrayLike, B: _ArrayLike) -> Tuple[_FloatArray, _FloatArray]:
     """(A_aug (8, 8), B_aug (8, 2)) of eq (21)."""
 
-def integral_output() -> FloatArray:
+def integral_output() -> _FloatArray:
     """C (2, 6) of eq (21)."""
 
 def c2d(
-    A: ArrayLike, B: ArrayLike, Qc: ArrayLike, Rc: ArrayLike, h: float
-) -> Tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    A: _ArrayLike, B: _ArrayLike, Qc: _ArrayLike, Rc: _ArrayLike, h: float
+) -> Tuple[_FloatArray, _FloatArray, _FloatArray, _FloatArray, _FloatArray]:
     """(F, G, Qd, Rd, Nd) of the 8-state, 2-input system (A (8, 8), B (8, 2), Qc (8, 8),
     Rc (2, 2)) with a zero-order hold over h [s] (Van Loan, section III-E)."""
 
 def dlqr(
-    A: ArrayLike,
-    B: ArrayLike,
-    Q: ArrayLike,
-    R: ArrayLike,
-    N: Optional[ArrayLike] = None,
+    A: _ArrayLike,
+    B: _ArrayLike,
+    Q: _ArrayLike,
+    R: _ArrayLike,
+    N: Optional[_ArrayLike] = None,
     *,
-    method: Method = "doubling",
+    method: _Method = "doubling",
     tol: float = 1e-12,
     max_iterations: int = 200000,
-) -> Tuple[FloatArray, FloatArray, npt.NDArray[np.complex128]]:
+) -> Tuple[_FloatArray, _FloatArray, npt.NDArray[np.complex128]]:
     """(K (2, n), S (n, n), E (n,) complex) as python-control's dlqr: u = -K x, S the DARE
     solution, E the eigenvalues of A - B K. n = 6 or 8, two inputs (else TypeError)."""
 
 def dlqe(
-    A: ArrayLike,
-    G: ArrayLike,
-    C: ArrayLike,
-    QN: ArrayLike,
-    RN: ArrayLike,
+    A: _ArrayLike,
+    G: _ArrayLike,
+    C: _ArrayLike,
+    QN: _ArrayLike,
+    RN: _ArrayLike,
     *,
-    method: Method = "doubling",
+    method: _Method = "doubling",
     tol: float = 1e-12,
     max_iterations: int = 200000,
-) -> Tuple[FloatArray, FloatArray, npt.NDArray[np.complex128]]:
+) -> Tuple[_FloatArray, _FloatArray, npt.NDArray[np.complex128]]:
     """(L (n, ny), P (n, n), E (n,) complex) as python-control's dlqe: L the predictor gain of
     x[k+1] = A x[k] + B u[k] + L (y[k] - C x[k]), P the a-priori error covariance, E the
     eigenvalues of A - L C. n <= 8 states, ny <= 8 measurements (else TypeError)."""
 
 def bryson_weights(
-    state_excursions: Optional[ArrayLike] = None, input_excursions: Optional[ArrayLike] = None
-) -> Tuple[FloatArray, FloatArray]:
+    state_excursions: Optional[_ArrayLike] = None, input_excursions: Optional[_ArrayLike] = None
+) -> Tuple[_FloatArray, _FloatArray]:
     """(Qc (8, 8), Rc (2, 2)) by Bryson's rule; default excursions of section III-D."""
 
+@final
 class Design:
     """A design at one equilibrium and everything that produced it."""
 
     @property
-    def K(self) -> FloatArray:
+    def K(self) -> _FloatArray:
         """The paper's gain (2, 8): u_tilde = K x_bar."""
     @property
-    def K_lqr(self) -> FloatArray:
+    def K_lqr(self) -> _FloatArray:
         """python-control's gain (2, 8): u = -K x (= -self.K)."""
     @property
     def equilibrium(self) -> Equilibrium: ...
     @property
-    def A(self) -> FloatArray:
+    def A(self) -> _FloatArray:
         """(6, 6)."""
     @property
-    def B(self) -> FloatArray:
+    def B(self) -> _FloatArray:
         """(6, 2)."""
     @property
-    def A_aug(self) -> FloatArray:
+    def A_aug(self) -> _FloatArray:
         """(8, 8)."""
     @property
-    def B_aug(self) -> FloatArray:
+    def B_aug(self) -> _FloatArray:
         """(8, 2)."""
     @property
-    def Qc(self) -> FloatArray:
+    def Qc(self) -> _FloatArray:
         """(8, 8)."""
     @property
-    def Rc(self) -> FloatArray:
+    def Rc(self) -> _FloatArray:
         """(2, 2), after r_scale."""
     @property
-    def F(self) -> FloatArray:
+    def F(self) -> _FloatArray:
         """(8, 8)."""
     @property
-    def G(self) -> FloatArray:
+    def G(self) -> _FloatArray:
         """(8, 2)."""
     @property
-    def Qd(self) -> FloatArray:
+    def Qd(self) -> _FloatArray:
         """(8, 8)."""
     @property
-    def Rd(self) -> FloatArray:
+    def Rd(self) -> _FloatArray:
         """(2, 2)."""
     @property
-    def Nd(self) -> FloatArray:
+    def Nd(self) -> _FloatArray:
         """(8, 2)."""
     @property
-    def P(self) -> FloatArray:
+    def P(self) -> _FloatArray:
         """DARE solution (8, 8)."""
     @property
     def h(self) -> float:
@@ -352,24 +413,25 @@ def design(
     *,
     equilibrium: Optional[Equilibrium] = None,
     h: float = 0.01,
-    variant: Variant = "consistent",
-    state_excursions: Optional[ArrayLike] = None,
-    input_excursions: Optional[ArrayLike] = None,
+    variant: _Variant = "consistent",
+    state_excursions: Optional[_ArrayLike] = None,
+    input_excursions: Optional[_ArrayLike] = None,
     r_scale: float = 1.0,
-    method: Method = "doubling",
+    method: _Method = "doubling",
     tol: float = 1e-12,
     max_iterations: int = 200000,
 ) -> Design:
     """linearize, augment, c2d, dlqr at (phi, alpha) or equilibrium=. Releases the GIL."""
 
+@final
 class GainSchedule:
     """Gains at evenly spaced phi* along a climb (section III-F)."""
 
     @property
-    def phi(self) -> FloatArray:
+    def phi(self) -> _FloatArray:
         """Scheduled phi* (n,), ascending."""
     @property
-    def K(self) -> FloatArray:
+    def K(self) -> _FloatArray:
         """Paper-convention gains (n, 2, 8), in the order of phi."""
     @property
     def designs(self) -> List[Design]:
@@ -378,7 +440,7 @@ class GainSchedule:
     def alpha(self) -> float: ...
     @property
     def w_range(self) -> Tuple[float, float]: ...
-    def gain_at(self, phi: float) -> FloatArray:
+    def gain_at(self, phi: float) -> _FloatArray:
         """K (2, 8) interpolated at reference phi*."""
     def __len__(self) -> int: ...
 
@@ -393,19 +455,19 @@ def schedule(
     target: Optional[float] = None,
     checks: int = 101,
     h: float = 0.01,
-    variant: Variant = "consistent",
-    state_excursions: Optional[ArrayLike] = None,
-    input_excursions: Optional[ArrayLike] = None,
+    variant: _Variant = "consistent",
+    state_excursions: Optional[_ArrayLike] = None,
+    input_excursions: Optional[_ArrayLike] = None,
     r_scale: float = 1.0,
-    method: Method = "doubling",
+    method: _Method = "doubling",
     tol: float = 1e-12,
     max_iterations: int = 200000,
 ) -> GainSchedule:
     """The gain schedule of a climb at alpha* (2 to 12 points). Releases the GIL."""
 
 def climb_reference(
-    params: Params, alpha: float, t: ArrayLike, duration: float, *, w_start: float = 0.0, w_end: Optional[float] = None
-) -> Tuple[FloatArray, FloatArray]:
+    params: Params, alpha: float, t: _ArrayLike, duration: float, *, w_start: float = 0.0, w_end: Optional[float] = None
+) -> Tuple[_FloatArray, _FloatArray]:
     """(x* (n, 6), u* (n, 2)) of a traverse lasting `duration` [s] at times t (n,)."""
 
 def climb_phi_range(
@@ -415,11 +477,12 @@ def climb_phi_range(
 
 # --- friction compensator (eq 20) ----------------------------------------------------------------
 
+@final
 class FrictionCompensator:
     """u_F = (sat(u1 a_S / b_S, a_S) / sin(alpha), sat(u2 a_T / b_T, a_T)). Raises ConfigError
     for a < 0, b <= 0 or a non-finite value."""
 
-    def __init__(self, a_S: float = 0.06, b_S: float = 0.04, a_T: float = 0.0, b_T: float = 0.04) -> None: ...
+    def __new__(cls, a_S: float = 0.06, b_S: float = 0.04, a_T: float = 0.0, b_T: float = 0.04) -> Self: ...
     @staticmethod
     def paper() -> "FrictionCompensator": ...
     @staticmethod
@@ -437,23 +500,24 @@ class FrictionCompensator:
     def b_T(self) -> float: ...
     def parameters(self) -> Dict[str, float]: ...
     def within_paper_bounds(self, params: Params) -> bool: ...
-    def compensate(self, u_tilde: ArrayLike, alpha: Union[float, ArrayLike]) -> FloatArray:
+    def compensate(self, u_tilde: _ArrayLike, alpha: Union[float, _ArrayLike]) -> _FloatArray:
         """u_tilde (2,) with scalar alpha -> (2,); (n, 2) with alpha scalar or (n,) -> (n, 2)."""
 
 # --- estimators (section IV-C) -----------------------------------------------------------
 
+@final
 class EncoderEstimator:
     """A quadrature encoder velocity estimator: feed edges, read once per control step."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         kind: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = "like-edge",
         *,
         cpr: int = 360,
         clock_hz: int = 40000000,
         levels: Optional[Tuple[bool, bool]] = None,
         pll_bandwidth: Optional[float] = None,
-    ) -> None: ...
+    ) -> Self: ...
     @property
     def kind(self) -> str: ...
     @property
@@ -462,16 +526,16 @@ class EncoderEstimator:
     def clock_hz(self) -> int: ...
     def push_edge(self, channel: Literal["A", "B"], rising: bool, tick: int) -> None:
         """Raises EdgeError if the edge is rejected."""
-    def push_edges(self, channel: ArrayLike, rising: ArrayLike, tick: ArrayLike) -> int:
+    def push_edges(self, channel: _ArrayLike, rising: _ArrayLike, tick: _ArrayLike) -> int:
         """channel 0 = A, 1 = B; returns the number rejected."""
     def update(self, now: int) -> Dict[str, Any]:
         """{"counts", "angle" [rad], "velocity" [rad/s], "edges", "faults", "fault_names"}."""
-    def run(self, channel: ArrayLike, rising: ArrayLike, tick: ArrayLike, update_ticks: ArrayLike) -> Dict[str, np.ndarray]:
+    def run(self, channel: _ArrayLike, rising: _ArrayLike, tick: _ArrayLike, update_ticks: _ArrayLike) -> Dict[str, np.ndarray]:
         """Arrays counts, angle, velocity, edges, faults, one per update tick. Releases the GIL."""
 
 def generate_edges(
-    t: ArrayLike,
-    angle: ArrayLike,
+    t: _ArrayLike,
+    angle: _ArrayLike,
     *,
     cpr: int = 360,
     clock_hz: int = 40000000,
@@ -484,8 +548,9 @@ def generate_edges(
 
 def encoder_fault_names() -> List[str]: ...
 
+@final
 class ComplementaryFilter:
-    def __init__(self, crossover: float = 0.5, h: float = 0.01, bias_gain: float = 0.0) -> None: ...
+    def __new__(cls, crossover: float = 0.5, h: float = 0.01, bias_gain: float = 0.0) -> Self: ...
     @property
     def mu_ghp(self) -> float: ...
     @property
@@ -495,20 +560,22 @@ class ComplementaryFilter:
     @property
     def bias(self) -> float: ...
     def update(self, gyro: float, accel_angle: float) -> float: ...
-    def run(self, gyro: ArrayLike, accel_angle: ArrayLike) -> FloatArray: ...
+    def run(self, gyro: _ArrayLike, accel_angle: _ArrayLike) -> _FloatArray: ...
 
+@final
 class LowPass:
-    def __init__(self, cutoff: float, h: float) -> None: ...
+    def __new__(cls, cutoff: float, h: float) -> Self: ...
     @property
     def mu(self) -> float: ...
     @property
     def output(self) -> float: ...
     def update(self, x: float) -> float: ...
-    def run(self, x: ArrayLike) -> FloatArray: ...
+    def run(self, x: _ArrayLike) -> _FloatArray: ...
 
+@final
 class InertialEstimator:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         h: Optional[float] = None,
         gyro_cutoff: Optional[float] = None,
@@ -517,9 +584,9 @@ class InertialEstimator:
         gyro_range: Optional[float] = None,
         accel_range: Optional[float] = None,
         accel_min_norm: Optional[float] = None,
-    ) -> None: ...
+    ) -> Self: ...
     def update(self, gyro: float, accel_x: float, accel_y: float) -> Tuple[float, float, int]: ...
-    def run(self, gyro: ArrayLike, accel_x: ArrayLike, accel_y: ArrayLike) -> Dict[str, np.ndarray]: ...
+    def run(self, gyro: _ArrayLike, accel_x: _ArrayLike, accel_y: _ArrayLike) -> Dict[str, np.ndarray]: ...
     @staticmethod
     def fault_names() -> List[str]: ...
 
