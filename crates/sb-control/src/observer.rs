@@ -69,7 +69,7 @@
 
 use crate::augment::AugA;
 use crate::observer_design::{NY, NZ, ObserverDesign};
-use crate::schedule::{bracket, lerp};
+use crate::schedule::{ascending_order, bracket, lerp};
 use crate::trajectory::Reference;
 use nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use sb_estim::{EncoderReading, ImuSample, SensorFusion, StictionDetector};
@@ -241,10 +241,7 @@ impl<T: Real, const N: usize> ObserverSchedule<T, N> {
     /// The table of N designs (in any order; sorted by φ* here).
     #[must_use]
     pub fn from_designs(designs: &[ObserverDesign<T>; N], g: T) -> Self {
-        let mut order: [usize; N] = core::array::from_fn(|i| i);
-        order.sort_unstable_by(|&a, &b| {
-            designs[a].equilibrium.phi.partial_cmp(&designs[b].equilibrium.phi).unwrap_or(core::cmp::Ordering::Equal)
-        });
+        let order = ascending_order(&core::array::from_fn(|i| designs[i].equilibrium.phi));
         Self {
             phi: order.map(|i| designs[i].equilibrium.phi),
             f: order.map(|i| designs[i].f),

@@ -92,6 +92,15 @@ pub fn bracket<T: Real, const N: usize>(phi_table: &[T; N], phi: T) -> (usize, u
     (N - 1, N - 1, T::zero())
 }
 
+/// The indices that sort `phi` ascending (NaN compares equal): every scheduled table is stored
+/// in this order.
+#[must_use]
+pub fn ascending_order<T: Real, const N: usize>(phi: &[T; N]) -> [usize; N] {
+    let mut order: [usize; N] = core::array::from_fn(|i| i);
+    order.sort_unstable_by(|&a, &b| phi[a].partial_cmp(&phi[b]).unwrap_or(core::cmp::Ordering::Equal));
+    order
+}
+
 /// a (1 − s) + b s, entry by entry.
 #[must_use]
 #[inline]
@@ -131,10 +140,7 @@ pub fn schedule<T: Real, const N: usize>(
             Some(t) => design_with_norm(p, &eqs[i], settings, t, i)?,
         };
     }
-    let mut order: [usize; N] = core::array::from_fn(|i| i);
-    order.sort_unstable_by(|&a, &b| {
-        eqs[a].phi.partial_cmp(&eqs[b].phi).unwrap_or(core::cmp::Ordering::Equal)
-    });
+    let order = ascending_order(&eqs.map(|e| e.phi));
     let table = GainSchedule { phi: order.map(|i| eqs[i].phi), k: order.map(|i| designs[i].k_paper()) };
     Ok((table, designs))
 }

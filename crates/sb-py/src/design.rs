@@ -155,13 +155,18 @@ fn eigenvalues<const N: usize>(m: &SMatrix<f64, N, N>) -> PyResult<Vec<Complex64
         return Err(errors::design(sb_control::DesignError::Singular));
     }
     // Dynamic size: nalgebra's Schur for a const-generic N needs typenum bounds.
-    let dynamic = nalgebra::DMatrix::from_fn(N, N, |i, j| m[(i, j)]);
-    let schur = nalgebra::linalg::Schur::try_new(dynamic, f64::EPSILON, 10_000)
+    eigenvalues_dyn(nalgebra::DMatrix::from_fn(N, N, |i, j| m[(i, j)]))
+}
+
+/// Eigenvalues of a square dynamic matrix (real Schur form), complex.
+pub(crate) fn eigenvalues_dyn(m: nalgebra::DMatrix<f64>) -> PyResult<Vec<Complex64>> {
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000)
         .ok_or_else(|| value("eigenvalue (Schur) iteration did not converge"))?;
     Ok(schur.complex_eigenvalues().iter().map(|z| Complex64::new(z.re, z.im)).collect())
 }
 
-type Triple<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<Complex64>>);
+/// (gain, Riccati solution, closed-loop eigenvalues): what dlqr and dlqe return.
+pub(crate) type Triple<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<Complex64>>);
 
 fn dlqr_n<'py, const N: usize>(
     py: Python<'py>,

@@ -8,15 +8,14 @@
 
 use nalgebra::{DMatrix, SMatrix};
 use numpy::ndarray::{Array1, Array2};
-use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
+use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
 
 use crate::arrays::{array, shape_of, shape_str};
-use crate::errors::{self, type_error, value};
+use crate::design::Triple;
+use crate::errors::{self, type_error};
 
 const MAX: usize = 8;
-
-type Triple<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<Complex64>>);
 
 fn dmatrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DMatrix<f64>> {
     let a = array(obj, name)?;
@@ -97,10 +96,7 @@ fn dlqe<'py>(
         .map_err(errors::design)?;
     let l = DMatrix::from_fn(n, ny, |i, j| k.l[(i, j)]);
     let p = DMatrix::from_fn(n, n, |i, j| k.p[(i, j)]);
-    let closed = &a - &l * &c;
-    let schur = nalgebra::linalg::Schur::try_new(closed, f64::EPSILON, 10_000)
-        .ok_or_else(|| value("eigenvalue (Schur) iteration did not converge"))?;
-    let e: Vec<Complex64> = schur.complex_eigenvalues().iter().map(|z| Complex64::new(z.re, z.im)).collect();
+    let e = crate::design::eigenvalues_dyn(&a - &l * &c)?;
     Ok((to_py(py, &l), to_py(py, &p), Array1::from_vec(e).into_pyarray(py)))
 }
 

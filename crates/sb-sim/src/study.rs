@@ -34,6 +34,14 @@ impl Sensing {
             Self::Estimator(StateEstimator::Kalman) => "Kalman filter",
         }
     }
+
+    /// Sets a scenario to this sensing.
+    pub fn apply(self, s: &mut Scenario) {
+        match self {
+            Self::Ideal => s.ideal_sensors = true,
+            Self::Estimator(e) => s.state_estimator = e,
+        }
+    }
 }
 
 /// The parameters drawn in robustness cells (paper names).
@@ -145,10 +153,7 @@ pub fn seed_cell(kind: Kind, sensing: Sensing, seeds: u64) -> Cell {
             let mut s = preset(kind);
             s.seed = seed;
             s.encoder_errors = encoder_errors;
-            match sensing {
-                Sensing::Ideal => s.ideal_sensors = true,
-                Sensing::Estimator(e) => s.state_estimator = e,
-            }
+            sensing.apply(&mut s);
             run_one(&s)
         })
         .collect();
@@ -174,10 +179,7 @@ pub fn drawn_plant(base: &Scenario, seed: u64, spread: f64) -> Scenario {
 #[must_use]
 pub fn robustness_cell(kind: Kind, sensing: Sensing, draws: u64, spread: f64) -> Cell {
     let mut base = preset(kind);
-    match sensing {
-        Sensing::Ideal => base.ideal_sensors = true,
-        Sensing::Estimator(e) => base.state_estimator = e,
-    }
+    sensing.apply(&mut base);
     let runs = (1..=draws).into_par_iter().map(|seed| run_one(&drawn_plant(&base, seed, spread))).collect();
     Cell { label: format!("{}, plant parameters +/-{:.0} %", label(kind), 100.0 * spread), sensing: sensing.name(), runs }
 }
