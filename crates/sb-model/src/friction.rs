@@ -76,6 +76,18 @@ pub fn tread_friction_bound<T: Real>(p: &Params<T>, alpha: T, mu: T) -> T {
     }
 }
 
+/// [`tread_friction_bound`] from sin α already at hand (the simulator's right-hand side has it
+/// from [`crate::mode_dynamics::MassAndBias`]), the same guard applied to it.
+#[must_use]
+#[inline]
+pub fn tread_friction_bound_from_sin<T: Real>(p: &Params<T>, sin_alpha: T, mu: T) -> T {
+    let base = mu * p.m() * p.g() * p.r();
+    match p.normal_force() {
+        NormalForce::Paper => base / sin_alpha.abs().max(T::lit(MIN_SIN_ALPHA)),
+        NormalForce::Static => base * sin_alpha.abs(),
+    }
+}
+
 /// Generalized friction forces δP/δq̇ of eq (3) [N, N·m].
 #[must_use]
 pub fn friction_force<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>, law: FrictionLaw<T>) -> Coords<T> {

@@ -38,6 +38,7 @@ pub mod friction;
 pub mod input;
 pub mod kinematics;
 pub mod mass_matrix;
+pub mod mode_dynamics;
 pub mod params;
 pub mod real;
 pub mod reduced;

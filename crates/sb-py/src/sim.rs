@@ -166,7 +166,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// with modelled sensors "stuck" (n, 2) (stiction detected, tread and chassis, 0/1),
 /// "friction_hat" (n, 2) (the Kalman filter's friction torques [N·m], NaN with the paper's chain),
 /// "watchdog" (n,) (an encoder watchdog had tripped), and "observer_radius" (k, 3) (φ*, the
-/// estimator's and the output-feedback loop's spectral radius at each scheduled point),
+/// estimator's and the output-feedback loop's spectral radius at each scheduled point; no rows
+/// unless the Kalman filter ran),
 /// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "table2"
 /// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
 /// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".

@@ -175,8 +175,7 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
             if t > t_to {
                 break;
             }
-            let y = dense.eval(t);
-            (self.sampler)(t, &y.fixed_rows::<4>(0).into_owned());
+            (self.sampler)(t, &dense.eval_head::<4>(t));
             k += 1.0;
         }
     }

@@ -19,11 +19,11 @@
 //! - Both transitions are zero crossings of [`Segment`]'s event functions, located by the
 //!   integrator's root finder (not by sampling).
 
-use nalgebra::{SVector, Vector2, Vector4};
-use sb_model::constraints::{Mode, impact, projected_acceleration_from, projected_dynamics_from};
-use sb_model::friction::tread_friction_bound;
-use sb_model::input::{input_matrix, motor_torque};
-use sb_model::{Coords, Input, Params, bias_vector, kinetic_energy, mass_matrix, potential_energy};
+use nalgebra::SVector;
+use sb_model::constraints::{Mode, impact};
+use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
+use sb_model::mode_dynamics::{MassAndBias, mode_dynamics};
+use sb_model::{Coords, Input, Params, kinetic_energy, potential_energy};
 
 use crate::integrator::{EventFunctions, Ode};
 
@@ -131,33 +131,37 @@ impl Plant {
         forces: bool,
     ) -> Option<Evaluation> {
         let p = &self.params;
-        let b = input_matrix::<f64>();
-        let drive = b * Vector2::new(p.sigma_s() * u[0], p.sigma_t() * u[1]);
-        let emf = b * motor_torque(p, &Input::zeros(), qd); // −B Z(q̇)
-        let mut friction = Vector4::zeros();
+        // One sin/cos pair per angle for M, F and the friction bound (sb-model's mode_dynamics;
+        // the reference projected_dynamics_from gives the same to rounding).
+        let mb = MassAndBias::new(p, q, qd);
+        // B σ u and −B Z(q̇) (eqs 4–5): B = [0 0; −1 0; 0 −1; 1 1].
+        let (tau_s, tau_t) = (p.sigma_s() * u[0], p.sigma_t() * u[1]);
+        let emf_s = -p.zeta_s() * (qd[3] - qd[1]);
+        let emf_t = -p.zeta_t() * (qd[3] - qd[2]);
+        let mut friction = [0.0; 4];
         if !c.mode.tread_stiction() {
-            let f = self.tread_kinetic_bound(q[2]) * c.tread_slip;
-            friction += Vector4::new(0.0, -f, f, 0.0);
+            let f = tread_friction_bound_from_sin(p, mb.sin_alpha, p.mu_k()) * c.tread_slip;
+            friction[1] = -f;
+            friction[2] = f;
         }
         if !c.mode.chassis_stiction() {
             let f = p.c_t() * c.chassis_slip;
-            friction += Vector4::new(0.0, 0.0, -f, f);
+            friction[2] -= f;
+            friction[3] = f;
         }
-        let force = drive + emf + friction - bias_vector(p, q, qd);
-        let m = mass_matrix(p, q);
-        let (qdd, tread_force, chassis_force) = if forces {
-            let d = projected_dynamics_from(p, c.mode, &m, &force, false)?;
-            (d.qdd, d.tread_force, d.chassis_force)
-        } else {
-            (projected_acceleration_from(p, c.mode, &m, &force, false)?, 0.0, 0.0)
-        };
+        let drive = [0.0, -tau_s, -tau_t, tau_s + tau_t];
+        let emf = [0.0, -emf_s, -emf_t, emf_s + emf_t];
+        let force: [f64; 4] = core::array::from_fn(|i| drive[i] + emf[i] + friction[i] - mb.bias[i]);
+        let d = mode_dynamics(p, c.mode, &mb.m, &force, forces)?;
+        let (qdd, tread_force, chassis_force) = (Coords::from(d.qdd), d.tread_force, d.chassis_force);
+        let dot = |a: &[f64; 4]| a[0] * qd[0] + a[1] * qd[1] + a[2] * qd[2] + a[3] * qd[3];
         Some(Evaluation {
             qdd,
             tread_force,
             chassis_force,
-            input_power: drive.dot(qd),
-            friction_loss: -friction.dot(qd),
-            emf_loss: -emf.dot(qd),
+            input_power: dot(&drive),
+            friction_loss: -dot(&friction),
+            emf_loss: -dot(&emf),
         })
     }
 

@@ -280,7 +280,8 @@ pub struct Outcome {
     /// The gain table used.
     pub schedule: GainSchedule<f64, PAPER_POINTS>,
     /// At each scheduled φ*: the spectral radius of the estimator error dynamics (mode NS) and of
-    /// the linear output-feedback loop plant + observer + controller (both must be < 1).
+    /// the linear output-feedback loop plant + observer + controller (both must be < 1). Empty
+    /// when the Kalman filter is not in the loop (ideal sensors or the paper's chain).
     pub observer_radius: Vec<(f64, f64, f64)>,
 }
 
@@ -321,29 +322,15 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
             (table, designs.to_vec(), start, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
         };
     let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
-    let osettings = s.observer;
     // The observer is scheduled exactly like K: designed at K's points, interpolated in φ* the
     // same way. (A 17-point table was tried: the same completion over the estimator table, so
-    // the paper's n_G = 5 stays.)
-    let observers = designs
-        .iter()
-        .map(|d| observer_design(&p, &d.equilibrium, settings.h, &osettings))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| format!("observer design: {e}"))?;
-    let observer_radius = observers
-        .iter()
-        .zip(&designs)
-        .map(|(o, d)| Ok((d.equilibrium.phi, o.spectral_radius[0], output_feedback_radius(o, &d.k_paper(), settings.h)?)))
-        .collect::<Result<Vec<_>, sb_control::DesignError>>()
-        .map_err(|e| format!("output-feedback check: {e}"))?;
-    let otable: ObserverSchedule<f64, PAPER_POINTS> = match observers.as_slice() {
-        [one] => ObserverSchedule::constant(one, p.g()),
-        many => ObserverSchedule::from_designs(
-            &<[_; PAPER_POINTS]>::try_from(many).map_err(|_| "observer schedule size".to_string())?,
-            p.g(),
-        ),
+    // the paper's n_G = 5 stays.) Designed only when it runs: modelled sensors, Kalman filter.
+    let (mut observer, observer_radius) = if !s.ideal_sensors && s.state_estimator == StateEstimator::Kalman {
+        let (observer, radius) = scheduled_observer(&p, &designs, &settings, &s.observer)?;
+        (Some(observer), radius)
+    } else {
+        (None, Vec::new())
     };
-    let mut observer = Observer::new(otable);
     let mut controller = Controller::new(table, csettings);
     let mut q0: Coords<f64> = start.coords();
     q0[3] += s.pitch0;
@@ -385,13 +372,42 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
         &Coords::zeros(),
         contacts,
         &mut controller,
-        Some(&mut observer),
+        observer.as_mut(),
         &mut *reference,
         &loop_settings,
         progress,
     )
     .map_err(|e| e.to_string())?;
     Ok(Outcome { scenario: *s, run, margins, schedule: table, observer_radius })
+}
+
+/// The observer scheduled at K's design points, and its check at each: (φ*, the estimator's
+/// spectral radius in mode NS, the output-feedback loop's).
+fn scheduled_observer(
+    p: &sb_model::Params<f64>,
+    designs: &[Design<f64>],
+    settings: &DesignSettings<f64>,
+    osettings: &ObserverSettings,
+) -> Result<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>), String> {
+    let observers = designs
+        .iter()
+        .map(|d| observer_design(p, &d.equilibrium, settings.h, osettings))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("observer design: {e}"))?;
+    let radius = observers
+        .iter()
+        .zip(designs)
+        .map(|(o, d)| Ok((d.equilibrium.phi, o.spectral_radius[0], output_feedback_radius(o, &d.k_paper(), settings.h)?)))
+        .collect::<Result<Vec<_>, sb_control::DesignError>>()
+        .map_err(|e| format!("output-feedback check: {e}"))?;
+    let table: ObserverSchedule<f64, PAPER_POINTS> = match observers.as_slice() {
+        [one] => ObserverSchedule::constant(one, p.g()),
+        many => ObserverSchedule::from_designs(
+            &<[_; PAPER_POINTS]>::try_from(many).map_err(|_| "observer schedule size".to_string())?,
+            p.g(),
+        ),
+    };
+    Ok((Observer::new(table), radius))
 }
 
 impl Outcome {

@@ -80,6 +80,9 @@ pub struct EdgeGenerator {
     phase_b: f64,
     duty_b: f64,
     last: Option<(f64, f64)>,
+    /// [lo, hi): the boundaries on either side of the last sample (lo ≤ u < hi); a next sample
+    /// in it crosses none, so `advance` returns without the loops (NaN when unknown).
+    quiet: (f64, f64),
 }
 
 impl EdgeGenerator {
@@ -108,6 +111,7 @@ impl EdgeGenerator {
             phase_b: imperfections.phase_b_deg / 360.0,
             duty_b: imperfections.duty_b,
             last: None,
+            quiet: (f64::NAN, f64::NAN),
         })
     }
 
@@ -125,8 +129,29 @@ impl EdgeGenerator {
     /// Starts at time `t` \[s\] and angle `angle` \[rad\]; returns the levels there (give them to
     /// the estimator's constructor).
     pub fn start(&mut self, t: f64, angle: f64) -> Levels {
-        self.last = Some((t, angle * self.cpr / core::f64::consts::TAU));
+        let u = angle * self.cpr / core::f64::consts::TAU;
+        self.last = Some((t, u));
+        self.quiet = self.bracket(u);
         self.levels_at(angle)
+    }
+
+    /// The boundaries around cycle position u: the largest at or below it and the smallest above
+    /// it, computed as `advance` computes them (n + offset, n = ⌊u⌋). NaN beyond 2^52 cycles.
+    fn bracket(&self, u: f64) -> (f64, f64) {
+        if !(u.abs() < 4_503_599_627_370_496.0) {
+            return (f64::NAN, f64::NAN);
+        }
+        let n = u.floor();
+        let (mut lo, mut hi) = (n, n + 1.0);
+        for &(offset, _, _) in &self.boundaries {
+            let b = n + offset;
+            if b <= u {
+                lo = lo.max(b);
+            } else {
+                hi = hi.min(b);
+            }
+        }
+        (lo, hi)
     }
 
     /// Advances to time `t` \[s\] (≥ the previous sample's) and angle `angle` \[rad\], calling `sink`
@@ -137,6 +162,11 @@ impl EdgeGenerator {
         let Some((t0, u0)) = self.last.replace((t, u1)) else {
             return;
         };
+        // The common case at a fine sampling: no boundary in between.
+        if self.quiet.0 <= u1 && u1 < self.quiet.1 {
+            return;
+        }
+        self.quiet = self.bracket(u1);
         // Beyond 2^52 cycles f64 can no longer step by one cycle, so the loops below could not
         // advance; such angles (or a non-finite one) produce no edges.
         const LIMIT: f64 = 4_503_599_627_370_496.0;

@@ -100,6 +100,20 @@ impl<const N: usize> DenseOutput<N> {
         self.t_new
     }
 
+    /// The first `R` components of [`DenseOutput::eval`] (the same arithmetic, row by row), for
+    /// a caller that needs only part of the state.
+    #[must_use]
+    #[inline]
+    pub fn eval_head<const R: usize>(&self, t: f64) -> SVector<f64, R> {
+        let [r1, r2, r3, r4, r5] = &self.r;
+        if self.h == 0.0 {
+            return SVector::from_fn(|i, _| r1[i]);
+        }
+        let theta = (t - self.t_old) / self.h;
+        let theta1 = 1.0 - theta;
+        SVector::from_fn(|i, _| r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * theta1) * theta) * theta1) * theta)
+    }
+
     /// The interpolated state at `t`.
     ///
     /// Meant for `t` in [`t_start`, `t_end`]; outside it this is a polynomial extrapolation

@@ -1,0 +1,234 @@
+//! Eq (12) in closed form for one contact mode: the simulator's right-hand side.
+//!
+//! [`crate::constraints::projected_dynamics`] is the reference: it builds the mode's basis S,
+//! projects with a Cholesky factorization of SᵀMS and finds the constraint forces by a
+//! least-squares solve with the constraint rows. It is written to be read next to the paper. This
+//! module computes the same quantities with a fraction of the work, for the integrator that calls
+//! it tens of thousands of times a run:
+//!
+//! - **one sine/cosine pair per angle**: [`MassAndBias`] evaluates M(q) (eq 1's kinetic energy)
+//!   and the bias F(q, q̇) together from sin/cos of α and θ, with sin/cos(α − θ) from the
+//!   angle-difference identities (the reference calls `sin_cos(α − θ)` twice, `sin_cos(α)` and
+//!   `sin(θ)` once each, and friction's `sin(α)` again);
+//! - **the mode's reduced system solved explicitly**: q̈ = S (SᵀMS)⁻¹ SᵀF (eq 12) with the
+//!   k × k system (k = 3, 2, 2, 1 for NS, T, C, TC) solved by its adjugate, not by a general
+//!   factorization; S has the unnormalised columns of [`crate::constraints::basis_columns`];
+//! - **constraint forces by dual vectors**: with ρ = M q̈ − F = Aᵀλ (eq 8, A the active rows of
+//!   eqs 9–11), λᵢ = vᵢᵀρ for any vᵢ with A vᵢ = eᵢ. The vectors v₁ = (1, 0, 0, 0) (no-slip),
+//!   v₂ = (−r, 1, 0, 0) (treads) and v₃ = (ρ, 1, 1, 0) (chassis) satisfy that in every mode in
+//!   which their row is active (a₁ = (1, r, −(r + ρ), 0), a₂ = (0, 1, −1, 0),
+//!   a₃ = (0, 0, 1, −1)), so each force costs a dot product instead of a Gram solve.
+//!
+//! The two agree to rounding (`tests/mode_dynamics.rs`: relative 1e-12 over random states in
+//! every mode); the reference stays the definition.
+
+use nalgebra::Matrix4;
+
+use crate::constraints::Mode;
+use crate::{Coords, Params, Real};
+
+/// The distinct entries of the symmetric mass matrix M(q) (eq 1); m₁₂ = m₂₃ = 0 always.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SymMass<T: Real> {
+    /// m₁₁ = m \[kg\].
+    pub m11: T,
+    /// m₁₃ = −(r + ρ) m \[kg·m\].
+    pub m13: T,
+    /// m₁₄ = −m_c l_c sin(α − θ) \[kg·m\].
+    pub m14: T,
+    /// m₂₂ = J_s + J_sm \[kg·m²\].
+    pub m22: T,
+    /// m₂₄ = −J_sm \[kg·m²\].
+    pub m24: T,
+    /// m₃₃ \[kg·m²\].
+    pub m33: T,
+    /// m₃₄ \[kg·m²\].
+    pub m34: T,
+    /// m₄₄ \[kg·m²\].
+    pub m44: T,
+}
+
+impl<T: Real> SymMass<T> {
+    /// M s.
+    #[inline]
+    #[must_use]
+    pub fn mul(&self, s: &[T; 4]) -> [T; 4] {
+        [
+            self.m11 * s[0] + self.m13 * s[2] + self.m14 * s[3],
+            self.m22 * s[1] + self.m24 * s[3],
+            self.m13 * s[0] + self.m33 * s[2] + self.m34 * s[3],
+            self.m14 * s[0] + self.m24 * s[1] + self.m34 * s[2] + self.m44 * s[3],
+        ]
+    }
+
+    /// The full 4 × 4 matrix.
+    #[must_use]
+    pub fn matrix(&self) -> Matrix4<T> {
+        let z = T::zero();
+        Matrix4::new(
+            self.m11, z, self.m13, self.m14, //
+            z, self.m22, z, self.m24, //
+            self.m13, z, self.m33, self.m34, //
+            self.m14, self.m24, self.m34, self.m44,
+        )
+    }
+}
+
+/// M(q) and F(q, q̇) of one configuration, with the sines and cosines they were built from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassAndBias<T: Real> {
+    /// Mass matrix M(q) (eq 1), its distinct entries.
+    pub m: SymMass<T>,
+    /// Bias F(q, q̇): Coriolis, centrifugal and gravity terms, as [`crate::bias_vector`] \[N, N·m\].
+    pub bias: [T; 4],
+    /// sin α.
+    pub sin_alpha: T,
+    /// cos α.
+    pub cos_alpha: T,
+}
+
+impl<T: Real> MassAndBias<T> {
+    /// M(q) and F(q, q̇) from one `sin_cos` of α and one of θ (equal to [`crate::mass_matrix`]
+    /// and [`crate::bias_vector`] to rounding).
+    #[must_use]
+    #[inline]
+    pub fn new(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>) -> Self {
+        let (w, alpha, theta) = (q[0], q[2], q[3]);
+        let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
+        let (sa, ca) = alpha.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        // sin/cos(α − θ)
+        let sd = sa * ct - ca * st;
+        let cd = ca * ct + sa * st;
+        let m = p.m();
+        let g = p.g();
+        let big_r = p.r_rho();
+        let a = p.m_c() * p.l_c();
+        let two = T::lit(2.0);
+        let zero = T::zero();
+
+        let mass = SymMass {
+            m11: m,
+            m13: -big_r * m,
+            m14: -a * sd,
+            m22: p.j_s() + p.j_sm(),
+            m24: -p.j_sm(),
+            m33: p.j_t() + p.j_tm() + p.m_t() * p.l_t() * (p.l_t() - two * w) + m * (big_r * big_r + w * w),
+            m34: a * (big_r * sd - w * cd) - p.j_tm(),
+            m44: p.m_c() * p.l_c() * p.l_c() + p.j_c() + p.j_sm() + p.j_tm(),
+        };
+
+        let tread_moment = p.m_t() * p.l_t() - m * w;
+        let td2 = thetad * thetad;
+        let ad2 = alphad * alphad;
+        let f1 = tread_moment * ad2 + a * td2 * cd - m * g * ca;
+        let f3 = -two * tread_moment * wd * alphad - a * td2 * (big_r * cd + w * sd) + m * g * big_r * ca - g * tread_moment * sa;
+        let f4 = a * (big_r * ad2 * cd - two * alphad * wd * cd + ad2 * w * sd - g * st);
+        Self { m: mass, bias: [f1, zero, f3, f4], sin_alpha: sa, cos_alpha: ca }
+    }
+}
+
+/// q̈ and the constraint forces of eq (12) in one mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeDynamics<T: Real> {
+    /// q̈ = S (SᵀMS)⁻¹ SᵀF.
+    pub qdd: [T; 4],
+    /// λ₁, no-slip (eq 9) \[N\].
+    pub no_slip_force: T,
+    /// λ₂, tread stiction (eq 10) \[N·m\]; 0 when the treads slide.
+    pub tread_force: T,
+    /// λ₃, chassis stiction (eq 11) \[N·m\]; 0 when the chassis joint slides.
+    pub chassis_force: T,
+}
+
+/// Eq (12) in `mode` for mass matrix `m` and generalized force `force` (applied minus bias, as
+/// [`crate::constraints::projected_dynamics_from`] takes it). With `forces = false` the constraint
+/// forces are left at 0 (the integrator's right-hand side needs only q̈). `None` when SᵀMS is
+/// not positive definite (only for non-finite input).
+#[must_use]
+#[inline]
+pub fn mode_dynamics<T: Real>(p: &Params<T>, mode: Mode, m: &SymMass<T>, force: &[T; 4], forces: bool) -> Option<ModeDynamics<T>> {
+    let (o, z, r, rho) = (T::one(), T::zero(), p.r(), p.rho());
+    let rr = r + rho;
+    // The columns of crate::constraints::basis_columns, unnormalised.
+    let spin = [-r, o, z, z];
+    let roll = [rr, z, o, z];
+    let chassis = [z, z, z, o];
+    let together = [rho, o, o, z];
+    let qdd = match mode {
+        Mode::NoSlip => project3(m, force, &[spin, roll, chassis])?,
+        Mode::Tread => project2(m, force, &[together, chassis])?,
+        Mode::Chassis => project2(m, force, &[spin, [rr, z, o, o]])?,
+        Mode::TreadChassis => project1(m, force, &[rho, o, o, o])?,
+    };
+    if !forces {
+        return Some(ModeDynamics { qdd, no_slip_force: z, tread_force: z, chassis_force: z });
+    }
+    let mq = m.mul(&qdd);
+    let res = [mq[0] - force[0], mq[1] - force[1], mq[2] - force[2]];
+    let tread_force = if mode.tread_stiction() { res[1] - r * res[0] } else { z };
+    let chassis_force = if mode.chassis_stiction() { rho * res[0] + res[1] + res[2] } else { z };
+    Some(ModeDynamics { qdd, no_slip_force: res[0], tread_force, chassis_force })
+}
+
+#[inline]
+fn dot<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
+#[inline]
+fn positive<T: Real>(d: T) -> Option<T> {
+    (d > T::zero() && d.is_finite()).then_some(d)
+}
+
+#[inline]
+fn combine<T: Real, const K: usize>(s: &[[T; 4]; K], v: &[T; K]) -> [T; 4] {
+    let mut out = [T::zero(); 4];
+    for (col, &vj) in s.iter().zip(v) {
+        for i in 0..4 {
+            out[i] += col[i] * vj;
+        }
+    }
+    out
+}
+
+#[inline]
+fn project1<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[T; 4]) -> Option<[T; 4]> {
+    let a = positive(dot(s, &m.mul(s)))?;
+    Some(combine(&[*s], &[dot(s, f) / a]))
+}
+
+#[inline]
+fn project2<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 2]) -> Option<[T; 4]> {
+    let ms1 = m.mul(&s[1]);
+    let a00 = positive(dot(&s[0], &m.mul(&s[0])))?;
+    let a01 = dot(&s[0], &ms1);
+    let a11 = dot(&s[1], &ms1);
+    let (b0, b1) = (dot(&s[0], f), dot(&s[1], f));
+    let det = positive(a00 * a11 - a01 * a01)?;
+    Some(combine(s, &[(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det]))
+}
+
+#[inline]
+fn project3<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 3]) -> Option<[T; 4]> {
+    let ms = [m.mul(&s[0]), m.mul(&s[1]), m.mul(&s[2])];
+    let (a00, a01, a02) = (dot(&s[0], &ms[0]), dot(&s[0], &ms[1]), dot(&s[0], &ms[2]));
+    let (a11, a12, a22) = (dot(&s[1], &ms[1]), dot(&s[1], &ms[2]), dot(&s[2], &ms[2]));
+    let b = [dot(&s[0], f), dot(&s[1], f), dot(&s[2], f)];
+    // Adjugate of the symmetric 3×3; Sylvester's criterion for positive definiteness.
+    let c00 = a11 * a22 - a12 * a12;
+    let c01 = a02 * a12 - a01 * a22;
+    let c02 = a01 * a12 - a02 * a11;
+    let c11 = a00 * a22 - a02 * a02;
+    let c12 = a01 * a02 - a00 * a12;
+    let c22 = a00 * a11 - a01 * a01;
+    positive(a00)?;
+    positive(c22)?;
+    let det = positive(a00 * c00 + a01 * c01 + a02 * c02)?;
+    let v = [
+        (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det,
+        (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
+        (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det,
+    ];
+    Some(combine(s, &v))
+}
