@@ -3,7 +3,7 @@
 
 Same plant, same controller, same scenario as `switchblade balance --ideal-sensors` (the Rust
 crates sb-model, sb-control, sb-sim), but with NumPy for the model and SciPy's `solve_ivp`
-(RK45, rtol 1e-9, atol 1e-12, the Rust defaults) for the integration, its `events` for the
+(RK45, rtol 1e-8, atol 1e-11, the Rust simulation defaults) for the integration, its `events` for the
 contact switches. Nothing is vectorised or compiled: one function per equation, as in the paper.
 
 - Plant: q = (w, phi, alpha, theta); M(q) q'' = B tau - F(q, q') + friction (+ constraint forces),
@@ -49,16 +49,16 @@ FIXTURE = os.path.join(ROOT, "tests", "fixtures", "design_reference.json")
 
 # ---------------------------------------------------------------------------------------------
 # Tolerances of the trajectory comparison.
-# Both integrators are Dormand-Prince 5(4) at rtol 1e-9, atol 1e-12, but with different
+# Both integrators are Dormand-Prince 5(4) at rtol 1e-8, atol 1e-11, but with different
 # step-size controllers (SciPy: I controller, growth <= 10, its own starting step; Rust: PI
 # controller, growth <= 5, the step carried across control periods) and different event root
 # finders (SciPy: brentq to 4 eps; Rust: Illinois to a 1e-12 s bracket, far side). They take
 # different steps, so the two trajectories may differ by the global integration error, and a
 # stick-slip event can amplify a difference (a breakaway located at a slightly different time
-# changes the rates by ~ accel * dt). Measured: 5e-11 rad on the angles, 6e-12 m on w, 9e-10
-# rad/s on the rates over the whole 10 s run, with the same 36 switches in the same order (event
-# times within 3e-10 s). The tolerances are ~100-200x above that, so that a different machine's
-# libm or SciPy version does not trip them, and still far below the effect of any modelling
+# changes the rates by ~ accel * dt). Measured (rtol 1e-8): 2.5e-10 rad on the angles, 3.1e-11 m
+# on w, 3.3e-9 rad/s on the rates over the whole 10 s run, with the same 36 switches in the same
+# order (event times within 3.7e-9 s). The tolerances are ~30-40x above that, so that a different
+# machine's libm or SciPy version does not trip them, and still far below the effect of any modelling
 # difference (dropping the 1/sin(alpha) of eq 20, a 0.05 % change of u_F here, moves the angles
 # by 5e-4 rad and shifts four mode switches by one control period).
 # ---------------------------------------------------------------------------------------------
@@ -90,7 +90,7 @@ MIN_SIN_ALPHA = 0.05
 H = REF["h"]  # control period, 0.01 s
 DURATION = 10.0
 PITCH0 = 0.05
-RTOL, ATOL = 1e-9, 1e-12
+RTOL, ATOL = 1e-8, 1e-11  # sb-sim's closed_loop::simulation_tolerances
 MAX_EVENTS_PER_STEP = 200
 
 K_PAPER = -np.array(REF["K_CONSISTENT"])  # u_fb = K_paper x_bar (python-control: u = -K x)

@@ -298,13 +298,10 @@ pub fn observer_design(
         let rho = spectral_radius(&(disc.f - lqe.l * c)).ok_or(DesignError::Singular)?;
         Ok((lqe, rho))
     };
-    let mut lqe = [design_mode(Mode::ALL[0])?.0; 4];
-    let mut spectral_radius = [0.0; 4];
-    for (i, mode) in Mode::ALL.iter().enumerate() {
-        let (l, rho) = design_mode(*mode)?;
-        lqe[i] = l;
-        spectral_radius[i] = rho;
-    }
+    let [d0, d1, d2, d3] = Mode::ALL;
+    let designs = [design_mode(d0)?, design_mode(d1)?, design_mode(d2)?, design_mode(d3)?];
+    let lqe = designs.map(|(l, _)| l);
+    let spectral_radius = designs.map(|(_, rho)| rho);
     Ok(ObserverDesign {
         equilibrium: *eq,
         f: disc.f,

@@ -249,7 +249,9 @@ impl EventFunctions<8, 1> for RigSegment<'_> {
     }
 }
 
-/// Default integrator tolerances for the rig (as the scenarios': rtol 1e-9, atol 1e-12).
+/// Default integrator tolerances for the rig: the integrator's default, rtol 1e-9, atol 1e-12
+/// (tighter than the closed loop's 1e-8: the identification fits accelerations differenced from
+/// the recorded rates).
 #[must_use]
 pub fn tolerances() -> Tolerances {
     Tolerances::default()

@@ -41,8 +41,11 @@ fn modelled_sensors_give_every_parameter_within_ten_percent() {
 fn the_bounded_fit_stays_physical_where_the_unbounded_one_does_not() {
     // A robot with (almost) no chassis friction and a tiny sprocket-motor inertia: their
     // unbounded estimates scatter around zero.
+    // Each unbounded c_T is a draw of width ~1e-2 around ~1e-3, negative about a third of the
+    // time: 10 seeds make a case without any negative (which would not test the bounds) unlikely
+    // (4 seeds were not enough: a 1-ulp change in the simulator's sine gave none).
     let mut negative_unbounded = 0;
-    for seed in 1..=4 {
+    for seed in 1..=10 {
         let mut s = ExciteSettings {
             seed,
             ..ExciteSettings::default()
@@ -73,7 +76,7 @@ fn the_bounded_fit_stays_physical_where_the_unbounded_one_does_not() {
             .build::<f64>()
             .expect("bounded estimates are valid parameters");
     }
-    println!("unbounded negatives over 4 seeds: {negative_unbounded}");
+    println!("unbounded negatives over 10 seeds: {negative_unbounded}");
     assert!(
         negative_unbounded > 0,
         "the case did not exercise the bounds"

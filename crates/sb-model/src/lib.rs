@@ -42,6 +42,7 @@ pub mod mode_dynamics;
 pub mod params;
 pub mod real;
 pub mod reduced;
+pub mod trig;
 
 pub use bias::bias_vector;
 pub use constraints::{Mode, ProjectedDynamics, projected_dynamics};

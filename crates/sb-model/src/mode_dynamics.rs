@@ -7,9 +7,10 @@
 //! it tens of thousands of times a run:
 //!
 //! - **one sine/cosine pair per angle**: [`MassAndBias`] evaluates M(q) (eq 1's kinetic energy)
-//!   and the bias F(q, q̇) together from sin/cos of α and θ, with sin/cos(α − θ) from the
-//!   angle-difference identities (the reference calls `sin_cos(α − θ)` twice, `sin_cos(α)` and
-//!   `sin(θ)` once each, and friction's `sin(α)` again);
+//!   and the bias F(q, q̇) together from sin/cos of α and θ ([`crate::Real::sin_cos_model`]),
+//!   with sin/cos(α − θ) from the angle-difference identities (the reference calls
+//!   `sin_cos(α − θ)` twice, `sin_cos(α)` and `sin(θ)` once each, and friction's `sin(α)`
+//!   again);
 //! - **the mode's reduced system solved explicitly**: q̈ = S (SᵀMS)⁻¹ SᵀF (eq 12) with the
 //!   k × k system (k = 3, 2, 2, 1 for NS, T, C, TC) solved by its adjugate, not by a general
 //!   factorization; S has the unnormalised columns of [`crate::constraints::basis_columns`];
@@ -87,23 +88,74 @@ pub struct MassAndBias<T: Real> {
     pub cos_alpha: T,
 }
 
+/// The parameter combinations M(q) and F(q, q̇) use, computed once per robot (eq 1's
+/// coefficients; see [`crate::mass_matrix`] and [`crate::bias_vector`] for the terms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelConstants<T: Real> {
+    /// m = m_S + m_T + m_C \[kg\].
+    pub m: T,
+    /// g \[m/s²\].
+    pub g: T,
+    /// R = r + ρ \[m\].
+    pub big_r: T,
+    /// m_C l_C \[kg·m\].
+    pub a: T,
+    /// m_T l_T \[kg·m\].
+    pub mt_lt: T,
+    /// m₂₂ = J_S + J_SM \[kg·m²\].
+    pub m22: T,
+    /// m₂₄ = −J_SM \[kg·m²\].
+    pub m24: T,
+    /// m₃₃ at w = 0: J_T + J_TM + m_T l_T² + m R² \[kg·m²\].
+    pub m33_0: T,
+    /// m₄₄ = m_C l_C² + J_C + J_SM + J_TM \[kg·m²\].
+    pub m44: T,
+    /// J_TM \[kg·m²\].
+    pub j_tm: T,
+}
+
+impl<T: Real> ModelConstants<T> {
+    /// The combinations for parameters `p`.
+    #[must_use]
+    pub fn new(p: &Params<T>) -> Self {
+        let m = p.m();
+        let big_r = p.r_rho();
+        Self {
+            m,
+            g: p.g(),
+            big_r,
+            a: p.m_c() * p.l_c(),
+            mt_lt: p.m_t() * p.l_t(),
+            m22: p.j_s() + p.j_sm(),
+            m24: -p.j_sm(),
+            m33_0: p.j_t() + p.j_tm() + p.m_t() * p.l_t() * p.l_t() + m * big_r * big_r,
+            m44: p.m_c() * p.l_c() * p.l_c() + p.j_c() + p.j_sm() + p.j_tm(),
+            j_tm: p.j_tm(),
+        }
+    }
+}
+
 impl<T: Real> MassAndBias<T> {
-    /// M(q) and F(q, q̇) from one `sin_cos` of α and one of θ (equal to [`crate::mass_matrix`]
+    /// M(q) and F(q, q̇) from one `sin_cos_model` of α and one of θ (equal to [`crate::mass_matrix`]
     /// and [`crate::bias_vector`] to rounding).
     #[must_use]
     #[inline]
     pub fn new(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>) -> Self {
+        Self::with(&ModelConstants::new(p), q, qd)
+    }
+
+    /// [`MassAndBias::new`] with the parameter combinations already computed.
+    #[must_use]
+    #[inline]
+    pub fn with(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>) -> Self {
         let (w, alpha, theta) = (q[0], q[2], q[3]);
         let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
-        let (sa, ca) = alpha.sin_cos();
-        let (st, ct) = theta.sin_cos();
+        let (sa, ca) = alpha.sin_cos_model();
+        let (st, ct) = theta.sin_cos_model();
         // sin/cos(α − θ)
         let sd = sa * ct - ca * st;
         let cd = ca * ct + sa * st;
-        let m = p.m();
-        let g = p.g();
-        let big_r = p.r_rho();
-        let a = p.m_c() * p.l_c();
+        let (m, g, big_r, a) = (k.m, k.g, k.big_r, k.a);
         let two = T::lit(2.0);
         let zero = T::zero();
 
@@ -111,18 +163,20 @@ impl<T: Real> MassAndBias<T> {
             m11: m,
             m13: -big_r * m,
             m14: -a * sd,
-            m22: p.j_s() + p.j_sm(),
-            m24: -p.j_sm(),
-            m33: p.j_t() + p.j_tm() + p.m_t() * p.l_t() * (p.l_t() - two * w) + m * (big_r * big_r + w * w),
-            m34: a * (big_r * sd - w * cd) - p.j_tm(),
-            m44: p.m_c() * p.l_c() * p.l_c() + p.j_c() + p.j_sm() + p.j_tm(),
+            m22: k.m22,
+            m24: k.m24,
+            // J_T + J_TM + m_T l_T (l_T − 2w) + m (R² + w²)
+            m33: k.m33_0 + w * (m * w - two * k.mt_lt),
+            m34: a * (big_r * sd - w * cd) - k.j_tm,
+            m44: k.m44,
         };
 
-        let tread_moment = p.m_t() * p.l_t() - m * w;
+        let tread_moment = k.mt_lt - m * w;
         let td2 = thetad * thetad;
         let ad2 = alphad * alphad;
-        let f1 = tread_moment * ad2 + a * td2 * cd - m * g * ca;
-        let f3 = -two * tread_moment * wd * alphad - a * td2 * (big_r * cd + w * sd) + m * g * big_r * ca - g * tread_moment * sa;
+        let mg = m * g;
+        let f1 = tread_moment * ad2 + a * td2 * cd - mg * ca;
+        let f3 = -two * tread_moment * wd * alphad - a * td2 * (big_r * cd + w * sd) + mg * big_r * ca - g * tread_moment * sa;
         let f4 = a * (big_r * ad2 * cd - two * alphad * wd * cd + ad2 * w * sd - g * st);
         Self { m: mass, bias: [f1, zero, f3, f4], sin_alpha: sa, cos_alpha: ca }
     }

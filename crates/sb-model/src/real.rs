@@ -44,6 +44,15 @@ pub trait Real: RealField + Copy {
     /// |x| < 10⁴) that needs no `f64`, unlike libm's `sinf`.
     #[must_use]
     fn sin_single(self) -> Self;
+
+    /// (sin x, cos x) for the simulator's right-hand side: for `f64`
+    /// [`crate::trig::sin_cos_f64`] (within 1 ulp, without the library's floating-point
+    /// environment switches), for `f32` the library's.
+    #[must_use]
+    #[inline]
+    fn sin_cos_model(self) -> (Self, Self) {
+        self.sin_cos()
+    }
 }
 
 impl Real for f64 {
@@ -60,6 +69,11 @@ impl Real for f64 {
     #[inline]
     fn sin_single(self) -> Self {
         <f64 as nalgebra::ComplexField>::sin(self)
+    }
+
+    #[inline]
+    fn sin_cos_model(self) -> (Self, Self) {
+        crate::trig::sin_cos_f64(self)
     }
 }
 

@@ -36,7 +36,7 @@ proptest! {
             }
         }
         prop_assert_eq!(m, m.transpose());
-        prop_assert_eq!(mb.sin_alpha, alpha.sin());
+        prop_assert!((mb.sin_alpha - alpha.sin()).abs() <= f64::EPSILON * alpha.sin().abs());
         let force = Vector4::new(f0, f1, f2, f3);
         for mode in Mode::ALL {
             let fast = mode_dynamics(&p, mode, &mb.m, &[f0, f1, f2, f3], true).unwrap();

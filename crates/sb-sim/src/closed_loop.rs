@@ -48,7 +48,7 @@ pub struct LoopSettings {
     pub duration: f64,
     /// Control period \[s\] (default 0.01).
     pub h: f64,
-    /// Integrator tolerances (default rtol 1e-9, atol 1e-12).
+    /// Integrator tolerances (default [`simulation_tolerances`]: rtol 1e-8, atol 1e-11).
     pub tolerances: Tolerances,
     /// Ideal or modelled sensors.
     pub sensing: Sensing,
@@ -71,7 +71,7 @@ impl Default for LoopSettings {
         Self {
             duration: 10.0,
             h: sb_control::design::SAMPLE_TIME,
-            tolerances: Tolerances::default(),
+            tolerances: simulation_tolerances(),
             sensing: Sensing::Ideal,
             limits: FallLimits::default(),
             max_events_per_step: 200,
@@ -79,6 +79,18 @@ impl Default for LoopSettings {
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
         }
     }
+}
+
+/// The closed loop's integrator tolerances: rtol 1e-8, atol 1e-11 (the integrator's own default
+/// is 1e-9, 1e-12). Chosen from the work–precision diagram (`examples/work_precision.rs`, in the
+/// README): with the step capped by the 10 ms control period, the balance run at these settings
+/// stays within 2.6e-10 rad of a reference at rtol 1e-12 over 10 s with the same mode switches,
+/// its energy balance closes to 6e-10 J (the climb's to 1.4e-9 J, against the 1e-8 J the tests
+/// require; at 1e-7 the climb's is 1.9e-8 J), at 61 % of the right-hand-side evaluations of
+/// rtol 1e-9.
+#[must_use]
+pub fn simulation_tolerances() -> Tolerances {
+    Tolerances { rtol: 1e-8, atol: 1e-11, ..Tolerances::default() }
 }
 
 /// The watchdogs' driven thresholds at tread angle α: twice the stiction bound of each contact in
@@ -214,7 +226,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
             None => (x_true, None, false, None),
             Some(chain) => {
                 let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
-                let a = chassis_acceleration(&plant.params, &q, &qd, &qdd);
+                let a = chassis_acceleration(plant.params(), &q, &qd, &qdd);
                 let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))
@@ -257,8 +269,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         let advanced = match sensors.as_mut() {
             Some(chain) => {
                 let dt = chain.settings().edge_sample_dt;
-                let mut sample = |ts: f64, q: &Coords<f64>| chain.sample(ts, q);
-                hybrid.advance_sampled(&cmd.u, t_next, settings.max_events_per_step, Some((dt, &mut sample)))
+                hybrid.advance_sampled(&cmd.u, t_next, settings.max_events_per_step, Some((dt, chain)))
             }
             None => hybrid.advance(&cmd.u, t_next, settings.max_events_per_step),
         };
@@ -299,7 +310,7 @@ fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimit
         return Some(EndReason::OutOfDomain { t, alpha });
     }
     let w = q[0];
-    let len = plant.params.tread_length();
+    let len = plant.params().tread_length();
     if w < -limits.tread_margin || w > len + limits.tread_margin {
         return Some(EndReason::LeftTread { t, w });
     }

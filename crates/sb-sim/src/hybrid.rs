@@ -82,8 +82,10 @@ impl<'a> Hybrid<'a> {
         self.advance_sampled(u, t_stop, max_events, None)
     }
 
-    /// [`Hybrid::advance`], also calling `sampler.1(t, q)` at every multiple of `sampler.0`
-    /// seconds in (t, t_stop], evaluated on the integrator's dense output (no restarts).
+    /// [`Hybrid::advance`], also calling `sampler.1.sample(t, q)` at every multiple of
+    /// `sampler.0` seconds in (t, t_stop], evaluated on the integrator's dense output (no
+    /// restarts). In a step where [`Sampler::quiet`] holds, only the step's last grid point is
+    /// sampled.
     ///
     /// # Errors
     /// As [`Hybrid::advance`].
@@ -92,7 +94,7 @@ impl<'a> Hybrid<'a> {
         u: &Input<f64>,
         t_stop: f64,
         max_events: usize,
-        mut sampler: Option<(f64, &mut dyn FnMut(f64, &Coords<f64>))>,
+        mut sampler: Option<(f64, &mut dyn Sampler)>,
     ) -> Result<usize, AdvanceError> {
         let plant = self.plant;
         let mut count = 0;
@@ -155,11 +157,24 @@ impl<'a> Hybrid<'a> {
     }
 }
 
+/// What [`Hybrid::advance_sampled`] feeds the true trajectory to (the encoder model).
+pub trait Sampler {
+    /// The configuration q at grid time t (called in time order).
+    fn sample(&mut self, t: f64, q: &Coords<f64>);
+
+    /// Whether samples anywhere in a step would be ignored except the last: true only if no
+    /// sample in the step can change anything but the sampler's memory of the last one.
+    /// `range(c)` gives conservative bounds [lo, hi] of c·q over the step. Default: never.
+    fn quiet(&self, _range: &dyn Fn(&Coords<f64>) -> (f64, f64)) -> bool {
+        false
+    }
+}
+
 /// A segment's event functions plus a sampler of the trajectory on a fixed time grid.
 struct Sampled<'s, 'p> {
     segment: Segment<'p>,
     dt: f64,
-    sampler: &'s mut dyn FnMut(f64, &Coords<f64>),
+    sampler: &'s mut dyn Sampler,
 }
 
 impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
@@ -170,12 +185,24 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
     fn on_step(&mut self, dense: &DenseOutput<DIM>, t_from: f64, t_to: f64) {
         // Grid points k·dt in (t_from, t_to].
         let mut k = (t_from / self.dt).floor() + 1.0;
+        if k * self.dt > t_to {
+            return;
+        }
+        if self.sampler.quiet(&|c| dense.bound(c)) {
+            // Only the last grid point matters: find it as the loop below would.
+            while (k + 1.0) * self.dt <= t_to {
+                k += 1.0;
+            }
+            let t = k * self.dt;
+            self.sampler.sample(t, &dense.eval_head::<4>(t));
+            return;
+        }
         loop {
             let t = k * self.dt;
             if t > t_to {
                 break;
             }
-            (self.sampler)(t, &dense.eval_head::<4>(t));
+            self.sampler.sample(t, &dense.eval_head::<4>(t));
             k += 1.0;
         }
     }

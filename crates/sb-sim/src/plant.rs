@@ -22,7 +22,7 @@
 use nalgebra::SVector;
 use sb_model::constraints::{Mode, impact};
 use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
-use sb_model::mode_dynamics::{MassAndBias, mode_dynamics};
+use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mode_dynamics};
 use sb_model::{Coords, Input, Params, kinetic_energy, potential_energy};
 
 use crate::integrator::{EventFunctions, Ode};
@@ -89,15 +89,21 @@ pub struct Evaluation {
 /// The plant: parameters and the hybrid dynamics in any contact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plant {
-    /// Robot parameters.
-    pub params: Params<f64>,
+    params: Params<f64>,
+    constants: ModelConstants<f64>,
 }
 
 impl Plant {
     /// A plant with these parameters.
     #[must_use]
     pub fn new(params: Params<f64>) -> Self {
-        Self { params }
+        Self { params, constants: ModelConstants::new(&params) }
+    }
+
+    /// Robot parameters.
+    #[must_use]
+    pub fn params(&self) -> &Params<f64> {
+        &self.params
     }
 
     /// Kinetic friction bound of the treads at tread angle α [N·m].
@@ -133,7 +139,7 @@ impl Plant {
         let p = &self.params;
         // One sin/cos pair per angle for M, F and the friction bound (sb-model's mode_dynamics;
         // the reference projected_dynamics_from gives the same to rounding).
-        let mb = MassAndBias::new(p, q, qd);
+        let mb = MassAndBias::with(&self.constants, q, qd);
         // B σ u and −B Z(q̇) (eqs 4–5): B = [0 0; −1 0; 0 −1; 1 1].
         let (tau_s, tau_t) = (p.sigma_s() * u[0], p.sigma_t() * u[1]);
         let emf_s = -p.zeta_s() * (qd[3] - qd[1]);

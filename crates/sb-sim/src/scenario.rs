@@ -116,9 +116,9 @@ pub struct Scenario {
     pub tread_encoder_fails_at: Option<f64>,
     /// Encoder watchdog window \[control periods\] (default 20).
     pub watchdog_steps: u32,
-    /// Integrator relative tolerance.
+    /// Integrator relative tolerance (default 1e-8, [`crate::closed_loop::simulation_tolerances`]).
     pub rtol: f64,
-    /// Integrator absolute tolerance.
+    /// Integrator absolute tolerance (default 1e-11).
     pub atol: f64,
 }
 
@@ -149,8 +149,8 @@ impl Scenario {
             seed: 1,
             tread_encoder_fails_at: None,
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
-            rtol: 1e-9,
-            atol: 1e-12,
+            rtol: crate::closed_loop::simulation_tolerances().rtol,
+            atol: crate::closed_loop::simulation_tolerances().atol,
         };
         match kind {
             Kind::Balance => base,

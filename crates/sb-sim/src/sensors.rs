@@ -238,3 +238,25 @@ impl SensorChain {
         Sensed { x, fused, measurement, readings: SensorReadings { imu, tread_shaft, tread_motor } }
     }
 }
+
+/// Margin added to the integrator's bounds of the shaft angles before the quiet test \[rad\]: it
+/// covers the rounding between the bound and the sampled angles (both ~1e-14 rad).
+const QUIET_MARGIN: f64 = 1e-9;
+
+impl crate::hybrid::Sampler for SensorChain {
+    fn sample(&mut self, t: f64, q: &Coords<f64>) {
+        SensorChain::sample(self, t, q);
+    }
+
+    /// Quiet when neither shaft can reach an edge boundary in the step: then the samples in
+    /// between produce nothing and the last one alone leaves the generators as all of them would.
+    fn quiet(&self, range: &dyn Fn(&Coords<f64>) -> (f64, f64)) -> bool {
+        let (a, b) = range(&Coords::new(0.0, 1.0, -1.0, 0.0));
+        let tread = (a - self.rel0[0] - QUIET_MARGIN, b - self.rel0[0] + QUIET_MARGIN);
+        let (a, b) = range(&Coords::new(0.0, 0.0, 1.0, -1.0));
+        let g = self.settings.fusion.gamma_t;
+        let (m0, m1) = (g * (a - self.rel0[1]), g * (b - self.rel0[1]));
+        let margin = QUIET_MARGIN * g.abs().max(1.0);
+        self.tread_gen.quiet_over(tread.0, tread.1) && self.motor_gen.quiet_over(m0.min(m1) - margin, m0.max(m1) + margin)
+    }
+}

@@ -135,6 +135,15 @@ impl EdgeGenerator {
         self.levels_at(angle)
     }
 
+    /// Whether every shaft angle in [lo, hi] \[rad\] lies between the same two boundaries as the
+    /// last sample, so that samples there would produce no edge (lo ≤ hi; false before
+    /// [`EdgeGenerator::start`]).
+    #[must_use]
+    pub fn quiet_over(&self, lo: f64, hi: f64) -> bool {
+        let scale = self.cpr / core::f64::consts::TAU;
+        self.last.is_some() && self.quiet.0 <= lo * scale && hi * scale < self.quiet.1
+    }
+
     /// The boundaries around cycle position u: the largest at or below it and the smallest above
     /// it, computed as `advance` computes them (n + offset, n = ⌊u⌋). NaN beyond 2^52 cycles.
     fn bracket(&self, u: f64) -> (f64, f64) {
@@ -157,15 +166,22 @@ impl EdgeGenerator {
     /// Advances to time `t` \[s\] (≥ the previous sample's) and angle `angle` \[rad\], calling `sink`
     /// with every edge crossed since the previous sample, in time order. The first call without
     /// [`Self::start`] only starts. Angles beyond 2⁵² cycles, or not finite, give no edges.
-    pub fn advance(&mut self, t: f64, angle: f64, mut sink: impl FnMut(Edge)) {
+    #[inline]
+    pub fn advance(&mut self, t: f64, angle: f64, sink: impl FnMut(Edge)) {
         let u1 = angle * self.cpr / core::f64::consts::TAU;
         let Some((t0, u0)) = self.last.replace((t, u1)) else {
             return;
         };
-        // The common case at a fine sampling: no boundary in between.
+        // The common case at a fine sampling: no boundary in between (inlined; the rest is not).
         if self.quiet.0 <= u1 && u1 < self.quiet.1 {
             return;
         }
+        self.cross(t0, u0, t, u1, sink);
+    }
+
+    /// The edges between samples (t0, u0) and (t, u1) in cycle units, after the quiet test failed.
+    #[inline(never)]
+    fn cross(&mut self, t0: f64, u0: f64, t: f64, u1: f64, mut sink: impl FnMut(Edge)) {
         self.quiet = self.bracket(u1);
         // Beyond 2^52 cycles f64 can no longer step by one cycle, so the loops below could not
         // advance; such angles (or a non-finite one) produce no edges.

@@ -100,6 +100,23 @@ impl<const N: usize> DenseOutput<N> {
         self.t_new
     }
 
+    /// Bounds [lo, hi] of the linear functional c·y(t) over the whole step, from the
+    /// interpolant's form: c·y = ρ₁ + θρ₂ + θ(1−θ)(ρ₃ + θρ₄ + θ(1−θ)ρ₅) with ρᵢ = c·rᵢ, so it stays
+    /// within (|ρ₃| + |ρ₄| + |ρ₅|/4)/4 of the chord from ρ₁ to ρ₁ + ρ₂. Conservative; `c` acts on
+    /// the first `R` components.
+    #[must_use]
+    #[inline]
+    pub fn bound<const R: usize>(&self, c: &SVector<f64, R>) -> (f64, f64) {
+        let dot = |r: &SVector<f64, N>| (0..R).map(|i| c[i] * r[i]).sum::<f64>();
+        let [r1, r2, r3, r4, r5] = &self.r;
+        let (y0, dy) = (dot(r1), dot(r2));
+        if self.h == 0.0 {
+            return (y0, y0);
+        }
+        let bulge = (dot(r3).abs() + dot(r4).abs() + 0.25 * dot(r5).abs()) * 0.25;
+        ((y0 + dy).min(y0) - bulge, (y0 + dy).max(y0) + bulge)
+    }
+
     /// The first `R` components of [`DenseOutput::eval`] (the same arithmetic, row by row), for
     /// a caller that needs only part of the state.
     #[must_use]

@@ -58,7 +58,7 @@ impl Plant for SimPlant {
     fn imu_acceleration(&self) -> (f64, f64) {
         let (q, qd) = self.hybrid.state();
         let qdd = self.plant.evaluate(&self.hybrid.contacts, &q, &qd, &self.u).map_or(sb_model::Coords::zeros(), |e| e.qdd);
-        let a = sb_model::kinematics::chassis_acceleration(&self.plant.params, &q, &qd, &qdd);
+        let a = sb_model::kinematics::chassis_acceleration(self.plant.params(), &q, &qd, &qdd);
         (a.x, a.y)
     }
 
