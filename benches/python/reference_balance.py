@@ -449,7 +449,8 @@ def run_rust(out_path):
 
 def time_rust_cli(repeat):
     """Wall time of the release CLI process (`--quiet`, no log), best of `repeat`."""
-    exe = os.path.join(ROOT, "target", "release", "switchblade")
+    target = os.environ.get("CARGO_TARGET_DIR") or os.path.join(ROOT, "target")
+    exe = os.path.join(target, "release", "switchblade")
     best = math.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
