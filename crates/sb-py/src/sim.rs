@@ -8,7 +8,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use sb_estim::EstimatorKind;
 use sb_model::Mode;
-use sb_sim::scenario::{Kind, Scenario, simulate as run_scenario};
+use sb_sim::scenario::{Kind, Recording, Scenario, simulate_recorded};
+use sb_sim::trace::Retention;
 use sb_sim::sensors::StateEstimator;
 
 use crate::errors::{type_error, value};
@@ -159,7 +160,11 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// velocity_estimator, plant_params (a dict {paper name: value} on top of `params`, or a Params:
 /// the simulated robot differs from the designed one), encoder_errors, seed, rtol, atol;
 /// `params` a Params (what the controller and the observer are designed with); `out` a path to
-/// write the MCAP log to.
+/// write the MCAP log to, written while the run goes (a run killed at any moment leaves every
+/// finished chunk, which `read_log` recovers); `keep_in_memory` (default True): False keeps only
+/// the latest instant, for runs too long for memory (it needs `out`; the arrays then hold the
+/// final instant only, the summaries still cover the whole run). A kept run longer than about 7
+/// simulated hours (1 GiB of trace) is refused with ValueError before it starts.
 ///
 /// Returns a dict: arrays "t" (n,), "q", "qd" (n, 4), "mode" (n,) codes into "mode_names",
 /// "x_hat", "x_ref" (n, 6), "u", "u_feedback", "u_friction", "u_ref" (n, 2), "fault" (n,),
@@ -172,12 +177,13 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
 /// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".
 #[pyfunction]
-#[pyo3(signature = (scenario, *, params = None, out = None, **settings))]
+#[pyo3(signature = (scenario, *, params = None, out = None, keep_in_memory = true, **settings))]
 fn simulate<'py>(
     py: Python<'py>,
     scenario: &str,
     params: Option<&Bound<'py, PyParams>>,
     out: Option<PathBuf>,
+    keep_in_memory: bool,
     settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = Kind::parse(scenario).map_err(value)?;
@@ -186,16 +192,15 @@ fn simulate<'py>(
         s.params = p.get().inner.to_builder();
     }
     apply(&mut s, settings)?;
-    let outcome = py.detach(move || run_scenario(&s)).map_err(value)?;
-    let mut log = None;
-    if let Some(path) = out {
-        let end = outcome.run.end.to_string();
-        let meta = outcome.metadata();
-        let run = &outcome.run;
-        py.detach(|| sb_sim::log::write_run(&path, run, &end, &meta))
-            .map_err(|e| value(format!("cannot write {}: {e}", path.display())))?;
-        log = Some(path);
+    if !keep_in_memory && out.is_none() {
+        return Err(value("keep_in_memory=False needs out=PATH: the run is kept only in its log".to_string()));
     }
+    let retention = if keep_in_memory { Retention::All } else { Retention::Latest };
+    let log_path = out.clone();
+    let outcome = py
+        .detach(move || simulate_recorded(&s, &mut |_| {}, Recording { log: log_path.as_deref(), retention }))
+        .map_err(value)?;
+    let log = out;
     let tr = &outcome.run.trace;
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_slice(py, &tr.t))?;

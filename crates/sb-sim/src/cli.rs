@@ -13,7 +13,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use sb_estim::EstimatorKind;
-use crate::scenario::{Kind, Scenario, simulate_with_progress};
+use crate::scenario::{Kind, Recording, Scenario, simulate_recorded};
+use crate::trace::Retention;
 
 /// Help text of the scenario commands.
 pub const HELP: &str = "\
@@ -232,7 +233,13 @@ pub fn main(args: &[String]) -> ExitCode {
             let _ = std::io::stderr().flush();
         }
     };
-    let outcome = match simulate_with_progress(&scenario, &mut progress) {
+    // The log is written while the run goes (a killed run keeps every finished chunk); the
+    // trace is kept in memory only for the plots, so a long run with --out alone stays small.
+    let recording = Recording {
+        log: out.as_deref(),
+        retention: if plots.is_some() { Retention::All } else { Retention::Latest },
+    };
+    let outcome = match simulate_recorded(&scenario, &mut progress, recording) {
         Ok(o) => o,
         Err(e) => {
             if !quiet {
@@ -246,17 +253,8 @@ pub fn main(args: &[String]) -> ExitCode {
         eprintln!();
     }
     print!("{}", outcome.summary());
-    if let Some(path) = out {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            let _ = std::fs::create_dir_all(parent);
-        }
-        match crate::log::write_run(&path, &outcome.run, &outcome.run.end.to_string(), &outcome.metadata()) {
-            Ok(n) => println!("log                 {} ({n} messages)", path.display()),
-            Err(e) => {
-                eprintln!("switchblade: cannot write {}: {e}", path.display());
-                return ExitCode::from(2);
-            }
-        }
+    if let (Some(path), Some(n)) = (&out, outcome.logged) {
+        println!("log                 {} ({n} messages)", path.display());
     }
     if let Some(dir) = plots {
         match crate::plot::write_plots(&dir, scenario.kind.name(), &outcome.run.trace) {

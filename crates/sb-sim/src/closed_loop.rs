@@ -12,7 +12,7 @@ use crate::hybrid::{AdvanceError, Hybrid};
 use crate::integrator::{Stats, Tolerances};
 use crate::plant::{Contacts, Plant};
 use crate::sensors::{SensorChain, SensorError, SensorSettings, StateEstimator};
-use crate::trace::{EndReason, Trace};
+use crate::trace::{EndReason, Retention, StepSink, Trace};
 
 /// How the controller sees the plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,6 +64,9 @@ pub struct LoopSettings {
     /// Periods of encoder silence while driven after which a watchdog trips (default
     /// sb-estim's `DEFAULT_SILENT_STEPS`, 0.2 s).
     pub watchdog_steps: u32,
+    /// Which instants the run's trace keeps (default all; [`Retention::Latest`] with a
+    /// [`StepSink`] that writes them out keeps memory bounded).
+    pub retention: Retention,
 }
 
 impl Default for LoopSettings {
@@ -77,6 +80,7 @@ impl Default for LoopSettings {
             max_events_per_step: 200,
             driven_threshold: driven_thresholds(&sb_model::Params::switchblade(), core::f64::consts::FRAC_PI_2),
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
+            retention: Retention::All,
         }
     }
 }
@@ -155,12 +159,13 @@ pub fn run<const N: usize>(
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
 ) -> Result<Run, LoopError> {
-    run_with_progress::<N, 1>(plant, q0, qd0, contacts, controller, None, reference, settings, &mut |_| {})
+    run_with_progress::<N, 1>(plant, q0, qd0, contacts, controller, None, reference, settings, &mut |_| {}, None)
 }
 
 /// [`run`] with the observer (used when the sensing is modelled and its state estimator is
-/// [`StateEstimator::Kalman`]; without one the paper's chain is used) and a progress callback,
-/// called with the fraction done (0..=1) every control step.
+/// [`StateEstimator::Kalman`]; without one the paper's chain is used), a progress callback,
+/// called with the fraction done (0..=1) every control step, and a sink that receives every
+/// instant as it is recorded (a log written during the run).
 ///
 /// Each step with modelled sensors: sense at t_k; the observer corrects with that measurement
 /// (or the paper's chain fuses it); the controller computes u_k, or the safe command u = 0 when
@@ -180,6 +185,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
     progress: &mut dyn FnMut(f64),
+    mut sink: Option<&mut dyn StepSink>,
 ) -> Result<Run, LoopError> {
     if !(settings.duration.is_finite() && settings.duration >= 0.0) {
         return Err(LoopError::Setting("duration must be finite and non-negative"));
@@ -202,7 +208,10 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         observer = None;
     }
     let steps = (settings.duration / settings.h).round() as usize;
-    let mut trace = Trace::with_capacity(steps + 1);
+    let mut trace = match settings.retention {
+        Retention::All => Trace::with_capacity(steps.saturating_add(1)),
+        Retention::Latest => Trace::latest_only(),
+    };
     trace.energy0 = plant.energy(q0, qd0);
     let mut u_prev: Input<f64> = Input::zeros();
     let mut u_star_prev: Input<f64> = Input::zeros();
@@ -253,6 +262,12 @@ pub fn run_with_progress<const N: usize, const M: usize>(
             trace.stuck.push(e.stuck);
             trace.friction_hat.push(e.friction);
             trace.watchdog.push(e.watchdog);
+        }
+        if let Some(sink) = sink.as_deref_mut() {
+            if let Err(message) = sink.instant(&trace, &hybrid.events) {
+                end = EndReason::LogFailed { t, message };
+                break 'control;
+            }
         }
         u_star_prev = r.u;
         if let Some(reason) = fallen(plant, &q, &r, &settings.limits, t) {

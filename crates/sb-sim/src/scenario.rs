@@ -24,6 +24,7 @@ use sb_model::equilibrium::equilibrium_at_w;
 use sb_model::{Coords, Params, ParamsBuilder, horizontal_equilibrium};
 
 use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
+use crate::trace::Retention;
 use crate::plant::{Contacts, Plant};
 use crate::sensors::{SensorSettings, StateEstimator};
 
@@ -283,6 +284,38 @@ pub struct Outcome {
     /// the linear output-feedback loop plant + observer + controller (both must be < 1). Empty
     /// when the Kalman filter is not in the loop (ideal sensors or the paper's chain).
     pub observer_radius: Vec<(f64, f64, f64)>,
+    /// Messages written to the log streamed during the run ([`Recording::log`]), if any.
+    pub logged: Option<usize>,
+}
+
+/// How a run is recorded: kept in memory (the trace's arrays), streamed to an MCAP log while it
+/// runs, or both.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Recording<'a> {
+    /// Write the log here during the run ([`crate::log::LogStream`]): a run killed at any
+    /// moment leaves every finished chunk in the file.
+    pub log: Option<&'a std::path::Path>,
+    /// Which instants the trace keeps: [`Retention::Latest`] (with a log) keeps memory bounded
+    /// whatever the duration; [`Retention::All`] is refused above [`MAX_TRACE_BYTES`].
+    pub retention: Retention,
+}
+
+/// Most memory a kept-in-memory trace may take \[bytes\] (1 GiB, about 2.6 million control
+/// instants, 7 simulated hours): longer runs must stream to a log with [`Retention::Latest`].
+pub const MAX_TRACE_BYTES: usize = 1 << 30;
+
+/// Bytes one control instant takes in a kept trace (all its columns, modelled sensors).
+#[must_use]
+pub fn bytes_per_instant() -> usize {
+    use std::mem::size_of;
+    size_of::<f64>() * 2
+        + size_of::<[f64; 4]>() * 2
+        + size_of::<sb_model::Mode>()
+        + size_of::<[f64; 6]>() * 2
+        + size_of::<[f64; 2]>() * 5
+        + size_of::<bool>() * 2
+        + size_of::<crate::sensors::SensorReadings>()
+        + size_of::<[bool; 2]>()
 }
 
 /// Runs a scenario.
@@ -299,7 +332,30 @@ pub fn simulate(s: &Scenario) -> Result<Outcome, String> {
 /// # Errors
 /// As [`simulate`].
 pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Result<Outcome, String> {
+    simulate_recorded(s, progress, Recording::default())
+}
+
+/// [`simulate_with_progress`], recorded as `recording` says: with a log, the log is written
+/// during the run and finished (end event, metadata, summary) after it.
+///
+/// # Errors
+/// As [`simulate`]; also a log that cannot be created or finished, and a kept-in-memory run
+/// whose trace would exceed [`MAX_TRACE_BYTES`] (refused before it starts).
+pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording: Recording<'_>) -> Result<Outcome, String> {
     s.validate()?;
+    if recording.retention == Retention::All {
+        let instants = (s.duration / sb_control::design::SAMPLE_TIME).round() + 1.0;
+        let bytes = instants * bytes_per_instant() as f64;
+        if bytes > MAX_TRACE_BYTES as f64 {
+            return Err(format!(
+                "a {} s run would keep {instants:.0} control instants (~{:.1} GiB) in memory, above the bound of {} GiB: \
+                 stream it to a log instead (Python: simulate(..., out=PATH, keep_in_memory=False); CLI: --out without --plots)",
+                s.duration,
+                bytes / (1u64 << 30) as f64,
+                MAX_TRACE_BYTES >> 30
+            ));
+        }
+    }
     let p = s.build_params()?;
     let plant = Plant::new(s.build_plant_params()?);
     let settings = DesignSettings::<f64>::default();
@@ -364,7 +420,12 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
         sensing,
         watchdog_steps: s.watchdog_steps,
         driven_threshold: crate::closed_loop::driven_thresholds(&p, s.alpha),
+        retention: recording.retention,
         ..LoopSettings::default()
+    };
+    let mut stream = match recording.log {
+        Some(path) => Some(crate::log::LogStream::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?),
+        None => None,
     };
     let run = run_with_progress(
         &plant,
@@ -376,9 +437,18 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
         &mut *reference,
         &loop_settings,
         progress,
+        stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink),
     )
     .map_err(|e| e.to_string())?;
-    Ok(Outcome { scenario: *s, run, margins, schedule: table, observer_radius })
+    let mut outcome = Outcome { scenario: *s, run, margins, schedule: table, observer_radius, logged: None };
+    if let (Some(stream), Some(path)) = (stream, recording.log) {
+        let end = outcome.run.end.to_string();
+        let n = stream
+            .finish(&outcome.run.trace, &outcome.run.trace.events, &end, &outcome.metadata())
+            .map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
+        outcome.logged = Some(n);
+    }
+    Ok(outcome)
 }
 
 /// The observer scheduled at K's design points, and its check at each: (φ*, the estimator's
@@ -422,7 +492,7 @@ impl Outcome {
         let mut s = String::new();
         let _ = writeln!(s, "scenario            {}", self.scenario.kind.name());
         let _ = writeln!(s, "result              {}", self.run.end);
-        let _ = writeln!(s, "simulated           {:.2} s, {} control steps", tr.t.last().copied().unwrap_or(0.0), tr.t.len());
+        let _ = writeln!(s, "simulated           {:.2} s, {} control steps", tr.t.last().copied().unwrap_or(0.0), tr.instants());
         let _ = writeln!(s, "RMS (phi-alpha) err {:.4} rad", t2.rms_tread_error);
         let _ = writeln!(s, "RMS tread rate      {:.4} rad/s", t2.rms_tread_rate);
         let _ = writeln!(s, "RMS u1              {:.4}", t2.rms_u1);

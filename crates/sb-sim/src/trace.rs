@@ -47,6 +47,14 @@ pub enum EndReason {
         /// When \[s\].
         t: f64,
     },
+    /// The log being written while the run went could not be written; the file keeps every
+    /// chunk finished before.
+    LogFailed {
+        /// When \[s\].
+        t: f64,
+        /// The writer's error.
+        message: String,
+    },
     /// The integrator failed.
     IntegrationFailed {
         /// When \[s\].
@@ -81,6 +89,7 @@ impl core::fmt::Display for EndReason {
             ),
             Self::Chattering { t } => write!(f, "mode chattering at t = {t:.3} s"),
             Self::IntegrationFailed { t, error } => write!(f, "integration failed at t = {t:.3} s: {error}"),
+            Self::LogFailed { t, message } => write!(f, "the log could not be written at t = {t:.3} s: {message}"),
         }
     }
 }
@@ -119,9 +128,46 @@ pub struct EventRecord {
     pub mode: Mode,
 }
 
+/// Receives each control instant as the closed loop records it (a log written while the run
+/// goes: [`crate::log::LogStream`]).
+pub trait StepSink {
+    /// Called after each instant is pushed: it is the last element of `trace`'s arrays;
+    /// `events` are the mode events so far. An error ends the run
+    /// ([`EndReason::LogFailed`]).
+    ///
+    /// # Errors
+    /// The sink's own (e.g. a full disk), as text.
+    fn instant(&mut self, trace: &Trace, events: &[EventRecord]) -> Result<(), String>;
+}
+
+/// Which control instants a [`Trace`] keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Retention {
+    /// Every instant (the default): the arrays of `simulate`.
+    #[default]
+    All,
+    /// Only the latest instant, for runs streamed to a log (`crate::log::LogStream`): memory
+    /// stays bounded whatever the duration. The summaries ([`Trace::table_two`],
+    /// [`Trace::peak_u`], [`Trace::instants`]) cover every instant either way.
+    Latest,
+}
+
+/// Running sums over every recorded instant, for the summaries under either [`Retention`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Sums {
+    instants: usize,
+    tread_error_sq: f64,
+    tread_rate_sq: f64,
+    u1_sq: f64,
+    peak_u: [f64; 2],
+}
+
 /// Time series at the control instants, plus events and energy bookkeeping.
 #[derive(Clone, Debug, Default)]
 pub struct Trace {
+    /// Which instants the arrays keep.
+    pub retention: Retention,
+    sums: Sums,
     /// Control instants \[s\].
     pub t: Vec<f64>,
     /// True q = (w, φ, α, θ).
@@ -190,7 +236,21 @@ impl Trace {
         }
     }
 
-    /// Records one control instant.
+    /// An empty trace that keeps only the latest instant ([`Retention::Latest`]).
+    #[must_use]
+    pub fn latest_only() -> Self {
+        Self { retention: Retention::Latest, ..Self::default() }
+    }
+
+    /// Instants recorded so far (all of them, whatever the retention).
+    #[must_use]
+    pub fn instants(&self) -> usize {
+        self.sums.instants
+    }
+
+    /// Records one control instant. Under [`Retention::Latest`] the arrays are first emptied, so
+    /// that they hold this instant only (with whatever the caller pushes to `stuck`,
+    /// `friction_hat` and `watchdog` after it).
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
@@ -203,6 +263,15 @@ impl Trace {
         energy: f64,
         sensors: Option<&SensorReadings>,
     ) {
+        if self.retention == Retention::Latest {
+            self.clear_instants();
+        }
+        let sums = &mut self.sums;
+        sums.instants += 1;
+        sums.tread_error_sq += ((y[1] - y[2]) - (r.x[0] - r.x[1])).powi(2);
+        sums.tread_rate_sq += (y[5] - y[6]).powi(2);
+        sums.u1_sq += cmd.u[0].powi(2);
+        sums.peak_u = [sums.peak_u[0].max(cmd.u[0].abs()), sums.peak_u[1].max(cmd.u[1].abs())];
         self.t.push(t);
         self.q.push([y[0], y[1], y[2], y[3]]);
         self.qd.push([y[4], y[5], y[6], y[7]]);
@@ -218,6 +287,25 @@ impl Trace {
         if let Some(s) = sensors {
             self.sensors.push(*s);
         }
+    }
+
+    fn clear_instants(&mut self) {
+        self.t.clear();
+        self.q.clear();
+        self.qd.clear();
+        self.mode.clear();
+        self.x_hat.clear();
+        self.x_ref.clear();
+        self.u_ref.clear();
+        self.u.clear();
+        self.u_feedback.clear();
+        self.u_friction.clear();
+        self.fault.clear();
+        self.energy.clear();
+        self.sensors.clear();
+        self.stuck.clear();
+        self.friction_hat.clear();
+        self.watchdog.clear();
     }
 
     /// Number of mode changes.
@@ -236,24 +324,18 @@ impl Trace {
     /// The Table II statistics of this run.
     #[must_use]
     pub fn table_two(&self) -> TableTwo {
-        let n = self.t.len().max(1) as f64;
-        let rms = |f: &dyn Fn(usize) -> f64| ((0..self.t.len()).map(|i| f(i).powi(2)).sum::<f64>() / n).sqrt();
+        let n = self.sums.instants.max(1) as f64;
         TableTwo {
-            rms_tread_error: rms(&|i| (self.q[i][1] - self.q[i][2]) - (self.x_ref[i][0] - self.x_ref[i][1])),
-            rms_tread_rate: rms(&|i| self.qd[i][1] - self.qd[i][2]),
-            rms_u1: rms(&|i| self.u[i][0]),
+            rms_tread_error: (self.sums.tread_error_sq / n).sqrt(),
+            rms_tread_rate: (self.sums.tread_rate_sq / n).sqrt(),
+            rms_u1: (self.sums.u1_sq / n).sqrt(),
         }
     }
 
     /// Largest |uᵢ| over the run.
     #[must_use]
     pub fn peak_u(&self) -> [f64; 2] {
-        let mut p = [0.0f64; 2];
-        for u in &self.u {
-            p[0] = p[0].max(u[0].abs());
-            p[1] = p[1].max(u[1].abs());
-        }
-        p
+        self.sums.peak_u
     }
 }
 

@@ -598,6 +598,7 @@ def simulate(
     *,
     params: Optional[Params] = None,
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    keep_in_memory: bool = True,
     duration: float = ...,
     move_time: float = ...,
     alpha: float = ...,
@@ -628,4 +629,7 @@ def simulate(
     (modelled sensors) "stuck", "friction_hat", "watchdog", "observer_radius",
     and "events", "end", "completed", "table2", "peak_u", "mode_time", "switches",
     "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log".
+    ``out`` is written while the run goes (a killed run leaves every finished chunk);
+    ``keep_in_memory=False`` (needs ``out``) keeps only the final instant in the arrays, for
+    runs too long for memory; a kept run above ~7 simulated hours is refused (ValueError).
     ValueError for bad settings, TypeError for unknown settings or wrong types."""
