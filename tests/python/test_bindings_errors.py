@@ -54,17 +54,17 @@ def test_wrong_types_are_type_errors():
         sb.c2d(np.eye(6), np.zeros((8, 2)), np.eye(8), np.eye(2), 0.01)
 
 
-def test_dlqr_unsupported_shapes_name_the_supported_ones():
-    with pytest.raises(TypeError, match=r"dlqr supports 8 or 6 states with 2 inputs: A must have shape \(8, 8\) or \(6, 6\), got \(5, 5\)"):
-        sb.dlqr(np.eye(5), np.zeros((5, 2)), np.eye(5), np.eye(2))
-    with pytest.raises(TypeError, match=r"B must have shape \(6, 2\), got \(6, 3\)"):
+def test_dlqr_shape_errors_name_the_shape():
+    with pytest.raises(TypeError, match=r"A must have shape \(5, 5\), got \(5, 4\)"):
+        sb.dlqr(np.eye(5, 4), np.zeros((5, 2)), np.eye(5), np.eye(2))
+    with pytest.raises(TypeError, match=r"R must have shape \(3, 3\), got \(2, 2\)"):
         sb.dlqr(np.eye(6), np.zeros((6, 3)), np.eye(6), np.eye(2))
     with pytest.raises(TypeError, match=r"N must have shape \(8, 2\)"):
         sb.dlqr(np.eye(8), np.zeros((8, 2)), np.eye(8), np.eye(2), np.zeros((6, 2)))
 
 
 def test_design_errors_are_value_errors_with_the_rust_message():
-    with pytest.raises(sb.DesignError, match=r"^singular matrix or non-finite result in the design$"):
+    with pytest.raises(sb.DesignError, match=r"^R must be symmetric positive definite$"):
         sb.dlqr(np.eye(8), np.ones((8, 2)), np.eye(8), -np.eye(2))
     with pytest.raises(ValueError, match=r"^invalid design setting: sample time h must be positive and finite$"):
         sb.design(P, equilibrium=sb.horizontal_equilibrium(P), h=-0.01)

@@ -79,8 +79,8 @@ def test_bad_input_raises():
     a, g, c, qn, rn = observer_like_problem()
     with pytest.raises(TypeError):
         sb.dlqe(a, g, c[:, :5], qn, rn)  # C with the wrong number of columns
-    with pytest.raises(TypeError):
-        sb.dlqe(np.eye(9), np.eye(9), np.eye(9), np.eye(9), np.eye(9))  # more than 8 states
+    with pytest.raises(ValueError, match="method 'recursion' is available up to 8 states"):
+        sb.dlqe(np.eye(9) * 0.5, np.eye(9), np.eye(9), np.eye(9), np.eye(9), method="recursion")
     with pytest.raises(ValueError):
         sb.dlqe(a, g, c, qn, np.zeros((4, 4)))  # singular measurement noise
     with pytest.raises(ValueError):

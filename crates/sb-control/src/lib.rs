@@ -35,10 +35,15 @@
 #![no_std]
 #![warn(missing_docs)]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 pub mod augment;
 pub mod bryson;
 pub mod c2d;
 pub mod controller;
+#[cfg(feature = "alloc")]
+pub mod dense;
 pub mod design;
 pub mod error;
 pub mod expm;

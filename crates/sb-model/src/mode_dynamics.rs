@@ -80,7 +80,7 @@ impl<T: Real> SymMass<T> {
 pub struct MassAndBias<T: Real> {
     /// Mass matrix M(q) (eq 1), its distinct entries.
     pub m: SymMass<T>,
-    /// Bias F(q, q̇): Coriolis, centrifugal and gravity terms, as [`crate::bias_vector`] \[N, N·m\].
+    /// Bias F(q, q̇): Coriolis, centrifugal and gravity terms, as [`crate::bias_vector()`] \[N, N·m\].
     pub bias: [T; 4],
     /// sin α.
     pub sin_alpha: T,
@@ -89,7 +89,7 @@ pub struct MassAndBias<T: Real> {
 }
 
 /// The parameter combinations M(q) and F(q, q̇) use, computed once per robot (eq 1's
-/// coefficients; see [`crate::mass_matrix`] and [`crate::bias_vector`] for the terms).
+/// coefficients; see [`crate::mass_matrix()`] and [`crate::bias_vector()`] for the terms).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelConstants<T: Real> {
     /// m = m_S + m_T + m_C \[kg\].
@@ -136,8 +136,8 @@ impl<T: Real> ModelConstants<T> {
 }
 
 impl<T: Real> MassAndBias<T> {
-    /// M(q) and F(q, q̇) from one `sin_cos_model` of α and one of θ (equal to [`crate::mass_matrix`]
-    /// and [`crate::bias_vector`] to rounding).
+    /// M(q) and F(q, q̇) from one `sin_cos_model` of α and one of θ (equal to [`crate::mass_matrix()`]
+    /// and [`crate::bias_vector()`] to rounding).
     #[must_use]
     #[inline]
     pub fn new(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>) -> Self {

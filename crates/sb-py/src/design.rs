@@ -4,7 +4,7 @@
 //! Sign conventions: [`dlqr`] returns python-control's triple (K, S, E) for u = −K x; a
 //! [`PyDesign`]'s `K` is the paper's gain for ũ = K x̄ (the negative), `K_lqr` python-control's.
 
-use crate::arrays::{MatrixPair, array, expect_shape, matrix, matrix_from, shape_of, shape_str, to_matrix, vector};
+use crate::arrays::{MatrixPair, array, expect_shape, matrix, matrix_from, shape_str, to_matrix, vector};
 use crate::errors::{self, type_error, value};
 use crate::model::PyEquilibrium;
 use crate::params::PyParams;
@@ -202,7 +202,10 @@ where
 
 /// Discrete LQR with cross term by Riccati iteration, python-control's convention:
 /// returns (K, S, E) with u = −K x, S the stabilizing DARE solution, E the eigenvalues of
-/// A − B K. Two inputs; 6 or 8 states.
+/// A − B K. Any number of states and inputs (6 or 8 states with 2 inputs on the design path's
+/// fixed-size solver, where `method="recursion"` is also available). TypeError for a wrong
+/// shape; DesignError naming the cause: a non-finite entry, R not positive definite, Q − N R⁻¹ Nᵀ
+/// not positive semidefinite, (A, B) not stabilizable, (Q, A) not detectable, no convergence.
 #[pyfunction]
 #[pyo3(signature = (A, B, Q, R, N = None, *, method = "doubling", tol = 1e-12, max_iterations = 200_000))]
 #[allow(non_snake_case, clippy::too_many_arguments)]
@@ -218,17 +221,42 @@ fn dlqr<'py>(
     max_iterations: usize,
 ) -> PyResult<Triple<'py>> {
     let settings = riccati_settings(method, tol, max_iterations)?;
-    let (f, g, q, r) = (array(A, "A")?, array(B, "B")?, array(Q, "Q")?, array(R, "R")?);
-    let n = N.map(|n| array(n, "N")).transpose()?;
-    let shape = shape_of(&f);
-    match shape.as_slice() {
-        [8, 8] => dlqr_n::<8>(py, [&f, &g, &q, &r], n.as_ref(), &settings),
-        [6, 6] => dlqr_n::<6>(py, [&f, &g, &q, &r], n.as_ref(), &settings),
-        _ => Err(type_error(format!(
-            "dlqr supports 8 or 6 states with 2 inputs: A must have shape (8, 8) or (6, 6), got {}",
-            shape_str(&shape)
-        ))),
+    // Any size: every check of sb-control's dense design first, so the error names the cause.
+    let (a, b, q_d, r_d) = (
+        crate::riccati::dmatrix(A, "A")?,
+        crate::riccati::dmatrix(B, "B")?,
+        crate::riccati::dmatrix(Q, "Q")?,
+        crate::riccati::dmatrix(R, "R")?,
+    );
+    let n_d = N.map(|n| crate::riccati::dmatrix(n, "N")).transpose()?;
+    if let Some(n) = &n_d {
+        if n.shape() != b.shape() {
+            return Err(type_error(format!("N must have shape {}, got {}", shape_str(&[b.nrows(), b.ncols()]), shape_str(&[n.nrows(), n.ncols()]))));
+        }
     }
+    sb_control::dense::check(&a, &b, &q_d, &r_d, n_d.as_ref()).map_err(crate::riccati::error)?;
+    // 6 or 8 states with 2 inputs: the fixed-size solver of the design path (doubling or
+    // recursion, bit for bit what `design` uses); any other size: the dense doubling.
+    if matches!(a.shape(), (8, 8) | (6, 6)) && b.ncols() == 2 {
+        let (f, g, q, r) = (array(A, "A")?, array(B, "B")?, array(Q, "Q")?, array(R, "R")?);
+        let n = N.map(|n| array(n, "N")).transpose()?;
+        return if a.nrows() == 8 {
+            dlqr_n::<8>(py, [&f, &g, &q, &r], n.as_ref(), &settings)
+        } else {
+            dlqr_n::<6>(py, [&f, &g, &q, &r], n.as_ref(), &settings)
+        };
+    }
+    if method != "doubling" {
+        return Err(errors::DesignError::new_err(format!(
+            "method '{method}' is available for 6 or 8 states with 2 inputs; at {} states and {} inputs dlqr uses doubling",
+            a.nrows(),
+            b.ncols()
+        )));
+    }
+    let (k, x, e) = py
+        .detach(move || sb_control::dense::dlqr(&a, &b, &q_d, &r_d, n_d.as_ref()))
+        .map_err(crate::riccati::error)?;
+    Ok((crate::riccati::to_py(py, &k), crate::riccati::to_py(py, &x), crate::riccati::to_py_complex(py, &e)))
 }
 
 /// Bryson's rule (§III-D): (Q_C (8, 8), R_C (2, 2)) from the largest acceptable excursions

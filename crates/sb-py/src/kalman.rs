@@ -1,40 +1,30 @@
 //! `dlqe(A, G, C, QN, RN)`: the steady-state Kalman filter, python-control's convention, on
 //! sb-control's Riccati code (the dual of `dlqr`).
 //!
-//! Any n ≤ 8 states, any number of noise inputs, ny ≤ 8 measurements: the problem is embedded
-//! in the 8-state, 8-output one sb-control is compiled for, with the extra states at
-//! A = 0 (stable, unseen, no noise) and the extra outputs at C = 0, RN = 1. Both decouple
-//! exactly: the padded P, L are zero outside the n×n and n×ny blocks.
+//! Every size is checked by sb-control's `dense` module first (the error names the cause). Up to
+//! 8 states and 8 measurements the problem is embedded in the 8-state, 8-output one the
+//! fixed-size solver is compiled for, with the extra states at A = 0 (stable, unseen, no noise)
+//! and the extra outputs at C = 0, RN = 1 (both decouple exactly: the padded P, L are zero
+//! outside the n×n and n×ny blocks); larger problems go to the dense doubling.
 
 use nalgebra::{DMatrix, SMatrix};
-use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray2};
+use numpy::ndarray::Array1;
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 
-use crate::arrays::{array, shape_of, shape_str};
 use crate::design::Triple;
-use crate::errors::{self, type_error};
+use crate::errors;
 
 const MAX: usize = 8;
 
-fn dmatrix(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DMatrix<f64>> {
-    let a = array(obj, name)?;
-    let shape = shape_of(&a);
-    let view = a.as_array();
-    match shape.as_slice() {
-        [r, c] => Ok(DMatrix::from_fn(*r, *c, |i, j| view[[i, j]])),
-        _ => Err(type_error(format!("{name} must be a 2-D array, got shape {}", shape_str(&shape)))),
-    }
-}
-
-fn to_py<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
-}
+use crate::riccati::{dmatrix, to_py};
 
 /// Steady-state Kalman filter, python-control's `dlqe`: for x[k+1] = A x[k] + B u[k] + G w[k],
 /// y[k] = C x[k] + v[k], E{w wᵀ} = QN, E{v vᵀ} = RN, returns (L, P, E): the predictor gain L of
 /// x̂[k+1] = A x̂[k] + B u[k] + L (y[k] − C x̂[k]), the a-priori error covariance P, and the
-/// eigenvalues E of A − L C. n ≤ 8 states, ny ≤ 8 measurements.
+/// eigenvalues E of A − L C. Any size. TypeError for a wrong shape; DesignError naming the
+/// cause: non-finite, QN or RN not symmetric, RN not positive definite, (C, A) not detectable,
+/// (A, G) not stabilizable by the noise, no convergence.
 #[pyfunction]
 #[pyo3(signature = (A, G, C, QN, RN, *, method = "doubling", tol = 1e-12, max_iterations = 200_000))]
 #[allow(non_snake_case, clippy::too_many_arguments)]
@@ -51,26 +41,21 @@ fn dlqe<'py>(
 ) -> PyResult<Triple<'py>> {
     let settings = crate::design::riccati_settings(method, tol, max_iterations)?;
     let (a, g, c, qn, rn) = (dmatrix(A, "A")?, dmatrix(G, "G")?, dmatrix(C, "C")?, dmatrix(QN, "QN")?, dmatrix(RN, "RN")?);
+    // Every check of sb-control's dense design first, so the error names the cause.
+    sb_control::dense::check_dlqe(&a, &g, &c, &qn, &rn).map_err(crate::riccati::error)?;
     let n = a.nrows();
     let ny = c.nrows();
-    let nw = g.ncols();
-    let want = |m: &DMatrix<f64>, name: &str, r: usize, cols: usize| {
-        if m.shape() == (r, cols) {
-            Ok(())
-        } else {
-            Err(type_error(format!("{name} must have shape {}, got {}", shape_str(&[r, cols]), shape_str(&[m.nrows(), m.ncols()]))))
+    if n > MAX || ny > MAX {
+        if method != "doubling" {
+            return Err(errors::DesignError::new_err(format!(
+                "method '{method}' is available up to {MAX} states and {MAX} measurements; dlqe uses doubling at {n} and {ny}"
+            )));
         }
-    };
-    if !(1..=MAX).contains(&n) || a.ncols() != n {
-        return Err(type_error(format!("A must be square with 1 to {MAX} states, got {}", shape_str(&[a.nrows(), a.ncols()]))));
+        let (l, p, e) = py
+            .detach(move || sb_control::dense::dlqe(&a, &g, &c, &qn, &rn))
+            .map_err(crate::riccati::error)?;
+        return Ok((to_py(py, &l), to_py(py, &p), crate::riccati::to_py_complex(py, &e)));
     }
-    if !(1..=MAX).contains(&ny) {
-        return Err(type_error(format!("C must have 1 to {MAX} rows, got {ny}")));
-    }
-    want(&g, "G", n, nw)?;
-    want(&c, "C", ny, n)?;
-    want(&qn, "QN", nw, nw)?;
-    want(&rn, "RN", ny, ny)?;
     let w = &g * &qn * g.transpose();
     let mut ap = SMatrix::<f64, MAX, MAX>::zeros();
     let mut wp = SMatrix::<f64, MAX, MAX>::zeros();

@@ -21,6 +21,7 @@ mod estim;
 mod kalman;
 mod model;
 mod params;
+mod riccati;
 mod sim;
 mod trajectory;
 
@@ -36,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     design::register(m)?;
     kalman::register(m)?;
+    riccati::register(m)?;
     trajectory::register(m)?;
     compensator::register(m)?;
     estim::register(m)?;

@@ -57,6 +57,7 @@ __all__ = [
     "schedule",
     "integral_output",
     "dlqe",
+    "dare",
     "climb_reference",
     "climb_phi_range",
     "FrictionCompensator",
@@ -321,8 +322,11 @@ def dlqr(
     tol: float = 1e-12,
     max_iterations: int = 200000,
 ) -> Tuple[_FloatArray, _FloatArray, npt.NDArray[np.complex128]]:
-    """(K (2, n), S (n, n), E (n,) complex) as python-control's dlqr: u = -K x, S the DARE
-    solution, E the eigenvalues of A - B K. n = 6 or 8, two inputs (else TypeError)."""
+    """(K (m, n), S (n, n), E (n,) complex) as python-control's dlqr: u = -K x, S the DARE
+    solution, E the eigenvalues of A - B K. Any size; ``method="recursion"`` only for 6 or 8
+    states with 2 inputs. TypeError for a wrong shape; DesignError (a ValueError) naming the
+    cause: non-finite, R not positive definite, Q - N R^-1 N^T not positive semidefinite, (A, B)
+    not stabilizable, (Q, A) not detectable, no convergence."""
 
 def dlqe(
     A: _ArrayLike,
@@ -337,7 +341,22 @@ def dlqe(
 ) -> Tuple[_FloatArray, _FloatArray, npt.NDArray[np.complex128]]:
     """(L (n, ny), P (n, n), E (n,) complex) as python-control's dlqe: L the predictor gain of
     x[k+1] = A x[k] + B u[k] + L (y[k] - C x[k]), P the a-priori error covariance, E the
-    eigenvalues of A - L C. n <= 8 states, ny <= 8 measurements (else TypeError)."""
+    eigenvalues of A - L C. Any size (``method="recursion"`` up to 8 states and 8 measurements).
+    TypeError for a wrong shape; DesignError naming the cause ((C, A) not detectable, the noise
+    not exciting an unstable mode, RN not positive definite, ...)."""
+
+def dare(
+    A: _ArrayLike,
+    B: _ArrayLike,
+    Q: _ArrayLike,
+    R: _ArrayLike,
+    S: Optional[_ArrayLike] = None,
+    E: Optional[_ArrayLike] = None,
+) -> Tuple[_FloatArray, npt.NDArray[np.complex128], _FloatArray]:
+    """(X (n, n), L (n,) complex, G (m, n)) as python-control's dare: X the stabilizing solution
+    of X = A^T X A - (A^T X B + S)(B^T X B + R)^-1 (B^T X A + S^T) + Q, L the eigenvalues of
+    A - B G, G = (B^T X B + R)^-1 (B^T X A + S^T). Any size; E must be None or the identity.
+    TypeError for a wrong shape; DesignError naming the cause, as dlqr."""
 
 def bryson_weights(
     state_excursions: Optional[_ArrayLike] = None, input_excursions: Optional[_ArrayLike] = None
