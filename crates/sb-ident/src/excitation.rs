@@ -366,6 +366,7 @@ pub fn run_supported(p: &Params<f64>, s: &ExciteSettings) -> Result<Run, String>
         end: EndReason::Completed,
         stats: integrator.stats(),
         edge_errors,
+        scene: None,
     })
 }
 

@@ -67,6 +67,9 @@ pub struct LoopSettings {
     /// Which instants the run's trace keeps (default all; [`Retention::Latest`] with a
     /// [`StepSink`] that writes them out keeps memory bounded).
     pub retention: Retention,
+    /// The picture of the run for its log (`/scene`, `/tf`), copied into [`Run::scene`]
+    /// (default none).
+    pub scene: Option<crate::scene::Scene>,
 }
 
 impl Default for LoopSettings {
@@ -81,6 +84,7 @@ impl Default for LoopSettings {
             driven_threshold: driven_thresholds(&sb_model::Params::switchblade(), core::f64::consts::FRAC_PI_2),
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
             retention: Retention::All,
+            scene: None,
         }
     }
 }
@@ -142,6 +146,8 @@ pub struct Run {
     pub stats: Stats,
     /// Edges rejected by the estimators (0 expected).
     pub edge_errors: u64,
+    /// The picture of the run for its log, from [`LoopSettings::scene`].
+    pub scene: Option<crate::scene::Scene>,
 }
 
 /// Runs the closed loop from rest-or-motion state (q0, q̇0) in contact state `contacts`, with
@@ -307,7 +313,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
     trace.mode_time = hybrid.mode_time;
     let stats = hybrid.stats();
     trace.events = hybrid.events;
-    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()) })
+    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()), scene: settings.scene })
 }
 
 /// What a modelled-sensor step records besides the trace's common columns.

@@ -30,6 +30,7 @@ pub mod params_file;
 pub mod plant;
 pub mod plot;
 pub mod scenario;
+pub mod scene;
 pub mod sensors;
 pub mod study;
 pub mod trace;

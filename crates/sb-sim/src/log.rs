@@ -12,6 +12,8 @@
 //! | `/command` | `t`, `u`, `u_feedback`, `u_friction`, `x_ref`, `u_ref` | every control instant |
 //! | `/mode` | `t`, `mode` | at the start and at every mode change |
 //! | `/events` | `t`, `kind` ("breakaway", "stick", "reversal", "end"), `mode`, `detail` | at every event and at the end |
+//! | `/scene` | `foxglove.SceneUpdate`: the step and the bodies in their frames ([`crate::scene`]) | once, at t = 0 (scenario runs) |
+//! | `/tf` | `foxglove.FrameTransforms`: the frames `tread_assembly`, `chassis`, `com` in `world` | every control instant (scenario runs) |
 //!
 //! [`write_messages`] gives any other topic among the messages its own channel (schema
 //! `{"type":"object"}`): sb-ident's excitation logs add `/setup` this way.
@@ -36,13 +38,25 @@ use std::path::Path;
 use sb_model::Mode;
 
 use crate::closed_loop::Run;
+use crate::scene::{SCENE_SCHEMA, SCENE_TOPIC, Scene, TF_SCHEMA, TF_TOPIC};
 use crate::trace::{EventRecord, Trace};
 
 /// The channels, in the order they are registered.
-pub const TOPICS: [&str; 6] = ["/state", "/sensors", "/estimate", "/command", "/mode", "/events"];
+pub const TOPICS: [&str; 8] = ["/state", "/sensors", "/estimate", "/command", "/mode", "/events", SCENE_TOPIC, TF_TOPIC];
+
+/// A channel's schema name: Foxglove's for the scene channels, else the topic without its slash.
+fn schema_name(topic: &str) -> &str {
+    match topic {
+        SCENE_TOPIC => "foxglove.SceneUpdate",
+        TF_TOPIC => "foxglove.FrameTransforms",
+        other => other.trim_start_matches('/'),
+    }
+}
 
 fn schema(topic: &str) -> &'static str {
     match topic {
+        SCENE_TOPIC => SCENE_SCHEMA,
+        TF_TOPIC => TF_SCHEMA,
         "/state" => r#"{"type":"object","properties":{"t":{"type":"number"},"q":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"qd":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"mode":{"type":"string","enum":["NS","T","C","TC"]},"energy":{"type":"number"}},"required":["t","q","qd","mode","energy"]}"#,
         "/sensors" => r#"{"type":"object","properties":{"t":{"type":"number"},"gyro":{"type":"number"},"accel":{"type":"array","items":{"type":"number"}},"tread_counts":{"type":"integer"},"tread_velocity":{"type":"number"},"motor_counts":{"type":"integer"},"motor_velocity":{"type":"number"},"tread_edges":{"type":"integer"},"motor_edges":{"type":"integer"}},"required":["t"]}"#,
         "/estimate" => r#"{"type":"object","properties":{"t":{"type":"number"},"x":{"type":"array","items":{"type":["number","null"]},"minItems":6,"maxItems":6},"fault":{"type":"boolean"}},"required":["t","x","fault"]}"#,
@@ -138,9 +152,12 @@ fn push(out: &mut Vec<Message>, topic: &str, t: f64, data: String) {
     out.push(Message { topic: topic.to_owned(), log_time: ns(t), data });
 }
 
-/// The `/mode` message that opens a log: the mode at t = 0.
-fn start_messages(mode: Mode, out: &mut Vec<Message>) {
+/// The messages that open a log: the `/mode` at t = 0 and, with a scene, the `/scene`.
+fn start_messages(mode: Mode, scene: Option<&Scene>, out: &mut Vec<Message>) {
     push(out, "/mode", 0.0, format!(r#"{{"t":0.0,"mode":"{}"}}"#, mode.name()));
+    if let Some(scene) = scene {
+        push(out, SCENE_TOPIC, 0.0, scene.scene_update());
+    }
 }
 
 /// An event's `/events` and `/mode` messages.
@@ -153,8 +170,8 @@ fn event_messages(e: &EventRecord, out: &mut Vec<Message>) {
 }
 
 /// Instant `i` of the trace's arrays: `/state`, `/sensors` (modelled sensors), `/estimate`,
-/// `/command`.
-fn instant_messages(tr: &Trace, i: usize, out: &mut Vec<Message>) {
+/// `/command`, and with a scene `/tf`.
+fn instant_messages(tr: &Trace, i: usize, scene: Option<&Scene>, out: &mut Vec<Message>) {
     let t = tr.t[i];
     let mut s = String::from(r#"{"t":"#);
     num(&mut s, t);
@@ -194,6 +211,9 @@ fn instant_messages(tr: &Trace, i: usize, out: &mut Vec<Message>) {
     }
     s.push('}');
     push(out, "/command", t, s);
+    if let Some(scene) = scene {
+        push(out, TF_TOPIC, t, scene.frame_transforms(t, &tr.q[i]));
+    }
 }
 
 /// The closing `/events` message: kind "end" with the run's end reason.
@@ -213,15 +233,16 @@ pub fn messages(run: &Run, end_detail: &str) -> Vec<Message> {
     let tr = &run.trace;
     let mut out = Vec::with_capacity(tr.t.len() * 4 + tr.events.len() * 2 + 4);
     let mut events = tr.events.iter().peekable();
+    let scene = run.scene.as_ref();
     if let Some(m) = tr.mode.first() {
-        start_messages(*m, &mut out);
+        start_messages(*m, scene, &mut out);
     }
     for i in 0..tr.t.len() {
         // Events strictly before this instant come first.
         while let Some(e) = events.next_if(|e| e.t < tr.t[i]) {
             event_messages(e, &mut out);
         }
-        instant_messages(tr, i, &mut out);
+        instant_messages(tr, i, scene, &mut out);
     }
     for e in events {
         event_messages(e, &mut out);
@@ -244,7 +265,7 @@ pub const CHUNK_BYTES: u64 = 768 * 1024;
 fn add_channels<W: Write + Seek>(writer: &mut mcap::Writer<W>) -> Result<BTreeMap<String, u16>, LogError> {
     let mut ids = BTreeMap::new();
     for topic in TOPICS {
-        let schema_id = writer.add_schema(&topic[1..], "jsonschema", schema(topic).as_bytes())?;
+        let schema_id = writer.add_schema(schema_name(topic), "jsonschema", schema(topic).as_bytes())?;
         let channel = writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?;
         ids.insert(topic.to_owned(), channel);
     }
@@ -259,6 +280,7 @@ fn add_channels<W: Write + Seek>(writer: &mut mcap::Writer<W>) -> Result<BTreeMa
 /// [`write_run`] writes after the run.
 pub struct LogStream {
     writer: mcap::Writer<File>,
+    scene: Option<Scene>,
     ids: BTreeMap<String, u16>,
     sequence: u32,
     events_written: usize,
@@ -268,17 +290,19 @@ pub struct LogStream {
 }
 
 impl LogStream {
-    /// Creates the file (and its parent directories) and writes the header and the channels.
+    /// Creates the file (and its parent directories) and writes the header and the channels;
+    /// with a scene, the run is drawn on `/scene` and `/tf` (the run's [`Run::scene`] must be the
+    /// same for [`write_run`] to write the same file).
     ///
     /// # Errors
     /// [`LogError`] when the file cannot be created or written.
-    pub fn create(path: &Path) -> Result<Self, LogError> {
+    pub fn create(path: &Path, scene: Option<Scene>) -> Result<Self, LogError> {
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent)?;
         }
         let mut writer = writer_options().create(File::create(path)?)?;
         let ids = add_channels(&mut writer)?;
-        Ok(Self { writer, ids, sequence: 0, events_written: 0, started: false, buffer: Vec::new(), written: 0 })
+        Ok(Self { writer, scene, ids, sequence: 0, events_written: 0, started: false, buffer: Vec::new(), written: 0 })
     }
 
     fn flush_buffer(&mut self) -> Result<(), LogError> {
@@ -299,14 +323,14 @@ impl LogStream {
     pub fn write_instant(&mut self, trace: &Trace, events: &[EventRecord]) -> Result<(), LogError> {
         let (Some(&t), Some(&mode)) = (trace.t.last(), trace.mode.last()) else { return Ok(()) };
         if !self.started {
-            start_messages(mode, &mut self.buffer);
+            start_messages(mode, self.scene.as_ref(), &mut self.buffer);
             self.started = true;
         }
         for e in events[self.events_written.min(events.len())..].iter().take_while(|e| e.t < t) {
             event_messages(e, &mut self.buffer);
             self.events_written += 1;
         }
-        instant_messages(trace, trace.t.len() - 1, &mut self.buffer);
+        instant_messages(trace, trace.t.len() - 1, self.scene.as_ref(), &mut self.buffer);
         self.flush_buffer()
     }
 
@@ -318,7 +342,7 @@ impl LogStream {
     pub fn finish(mut self, trace: &Trace, events: &[EventRecord], end_detail: &str, metadata: &BTreeMap<String, String>) -> Result<usize, LogError> {
         if !self.started {
             if let Some(&m) = trace.mode.first() {
-                start_messages(m, &mut self.buffer);
+                start_messages(m, self.scene.as_ref(), &mut self.buffer);
             }
         }
         for e in &events[self.events_written.min(events.len())..] {

@@ -421,10 +421,13 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         watchdog_steps: s.watchdog_steps,
         driven_threshold: crate::closed_loop::driven_thresholds(&p, s.alpha),
         retention: recording.retention,
+        scene: Some(crate::scene::Scene::new(*plant.params(), s.rise)),
         ..LoopSettings::default()
     };
     let mut stream = match recording.log {
-        Some(path) => Some(crate::log::LogStream::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?),
+        Some(path) => Some(
+            crate::log::LogStream::create(path, loop_settings.scene).map_err(|e| format!("cannot write {}: {e}", path.display()))?,
+        ),
         None => None,
     };
     let run = run_with_progress(

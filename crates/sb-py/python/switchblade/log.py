@@ -124,14 +124,17 @@ def read_log(path: Union[str, "PathLike[str]"]) -> Dict[str, Dict[str, Any]]:
 
 
 def _column(values: List[Any]) -> np.ndarray:
-    """A numeric array where the values are numbers or lists of numbers (None → NaN), else an
-    object/str array."""
+    """A numeric array where the values are numbers or equal-length lists of numbers (None → NaN),
+    else an object/str array (e.g. the Foxglove messages' lists of dicts)."""
     present = [v for v in values if v is not None]
     if present and all(isinstance(v, bool) for v in present):
         return np.asarray(values, dtype=bool)
     if present and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in present):
         return np.asarray([np.nan if v is None else v for v in values], dtype=float)
-    if present and all(isinstance(v, list) for v in present):
+    def numeric(x: Any) -> bool:
+        return x is None or (isinstance(x, (int, float)) and not isinstance(x, bool))
+
+    if present and all(isinstance(v, list) and all(numeric(x) for x in v) for v in present):
         width = len(present[0])
         if all(len(v) == width for v in present):
             return np.asarray(
