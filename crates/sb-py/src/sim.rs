@@ -186,12 +186,7 @@ fn simulate<'py>(
     keep_in_memory: bool,
     settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let kind = Kind::parse(scenario).map_err(value)?;
-    let mut s = Scenario::preset(kind);
-    if let Some(p) = params {
-        s.params = p.get().inner.to_builder();
-    }
-    apply(&mut s, settings)?;
+    let s = scenario_from(scenario, params, settings)?;
     if !keep_in_memory && out.is_none() {
         return Err(value("keep_in_memory=False needs out=PATH: the run is kept only in its log".to_string()));
     }
@@ -255,9 +250,92 @@ fn simulate<'py>(
     Ok(d)
 }
 
+/// The scenario of `simulate`'s arguments: the preset, `params`, then the settings.
+fn scenario_from(scenario: &str, params: Option<&Bound<'_, PyParams>>, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Scenario> {
+    let kind = Kind::parse(scenario).map_err(value)?;
+    let mut s = Scenario::preset(kind);
+    if let Some(p) = params {
+        s.params = p.get().inner.to_builder();
+    }
+    apply(&mut s, settings)?;
+    Ok(s)
+}
+
+/// The summary of one sweep point as the dict `switchblade.sweep` makes its rows from.
+fn summary_dict<'py>(py: Python<'py>, r: &sb_sim::sweep::Summary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("completed", r.completed)?;
+    d.set_item("end", &r.end)?;
+    d.set_item("t_end", r.t_end)?;
+    d.set_item("rms_tread_error", r.rms_tread_error)?;
+    d.set_item("rms_tread_rate", r.rms_tread_rate)?;
+    d.set_item("rms_u1", r.rms_u1)?;
+    d.set_item("peak_u1", r.peak_u[0])?;
+    d.set_item("peak_u2", r.peak_u[1])?;
+    d.set_item("switches", r.switches)?;
+    d.set_item("energy_residual", r.energy_residual)?;
+    d.set_item("steps", r.steps)?;
+    d.set_item("rhs_evals", r.rhs_evals)?;
+    Ok(d)
+}
+
+/// One sweep point run here: `simulate`'s arguments (the settings as a dict), its summary as a
+/// dict (`completed`, `end`, `t_end`, `rms_tread_error`, `rms_tread_rate`, `rms_u1`, `peak_u1`,
+/// `peak_u2`, `switches`, `energy_residual`, `steps`, `rhs_evals`). What `switchblade.sweep`
+/// runs on an executor's workers. ValueError/TypeError for bad settings, as `simulate`.
+#[pyfunction]
+#[pyo3(name = "_summarize", signature = (scenario, params = None, settings = None))]
+fn summarize<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    params: Option<&Bound<'py, PyParams>>,
+    settings: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = scenario_from(scenario, params, settings)?;
+    let r = py.detach(move || sb_sim::sweep::summarize(&s)).map_err(value)?;
+    summary_dict(py, &r)
+}
+
+/// Many sweep points on sb-sim's rayon pool (`threads`, default one per core), the GIL released:
+/// `points` is a list of (scenario, params or None, settings dict or None). Returns one entry a
+/// point, in order: its summary dict, or the error message (str) of a point whose settings are
+/// invalid; the other points still run.
+#[pyfunction]
+#[pyo3(name = "_sweep_rayon", signature = (points, threads = None))]
+fn sweep_rayon<'py>(
+    py: Python<'py>,
+    points: Vec<(String, Option<Bound<'py, PyParams>>, Option<Bound<'py, PyDict>>)>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
+    // Settings are read here (under the GIL); only the valid points run.
+    let mut scenarios = Vec::with_capacity(points.len());
+    let mut entries: Vec<Result<usize, String>> = Vec::with_capacity(points.len());
+    for (scenario, params, settings) in &points {
+        match scenario_from(scenario, params.as_ref(), settings.as_ref()) {
+            Ok(s) => {
+                entries.push(Ok(scenarios.len()));
+                scenarios.push(s);
+            }
+            Err(e) => entries.push(Err(e.value(py).to_string())),
+        }
+    }
+    let results = py.detach(move || sb_sim::sweep::run(&scenarios, threads)).map_err(value)?;
+    let out = PyList::empty(py);
+    for entry in entries {
+        match entry.map(|i| &results[i]) {
+            Ok(Ok(r)) => out.append(summary_dict(py, r)?)?,
+            Ok(Err(e)) => out.append(e)?,
+            Err(e) => out.append(e)?,
+        }
+    }
+    Ok(out)
+}
+
 /// Adds the simulation functions to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(summarize, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_rayon, m)?)?;
     m.add("MODE_NAMES", MODE_NAMES.to_vec())?;
     Ok(())
 }

@@ -33,4 +33,5 @@ pub mod scenario;
 pub mod scene;
 pub mod sensors;
 pub mod study;
+pub mod sweep;
 pub mod trace;

@@ -74,6 +74,7 @@ from switchblade._core import (
     tread_position,
 )
 from switchblade.log import read_log
+from switchblade.sweep import sweep
 
 __version__: str = _core.__version__
 
@@ -132,6 +133,7 @@ __all__ = [
     "projected_dynamics",
     "reduced_dynamics",
     "read_log",
+    "sweep",
     "schedule",
     "simulate",
     "sin_theta_star",

@@ -68,6 +68,8 @@ __all__ = [
     "generate_edges",
     "encoder_fault_names",
     "simulate",
+    "_summarize",
+    "_sweep_rayon",
     "MODE_NAMES",
 ]
 
@@ -611,6 +613,21 @@ class InertialEstimator:
 
 MODE_NAMES: List[str]
 """Contact-mode names in code order: ``simulate(...)["mode"] == 3`` means "TC"."""
+
+def _summarize(
+    scenario: Literal["balance", "traverse", "climb", "descend"],
+    params: Optional[Params] = None,
+    settings: Optional[Dict[str, Any]] = None,
+) -> Dict[str, Any]:
+    """One sweep point run here: its summary dict ("completed", "end", "t_end",
+    "rms_tread_error", "rms_tread_rate", "rms_u1", "peak_u1", "peak_u2", "switches",
+    "energy_residual", "steps", "rhs_evals"). ValueError/TypeError for bad settings."""
+
+def _sweep_rayon(
+    points: List[Tuple[str, Optional[Params], Optional[Dict[str, Any]]]], threads: Optional[int] = None
+) -> List[Union[Dict[str, Any], str]]:
+    """Many sweep points on sb-sim's rayon pool (the GIL released): per point its summary dict,
+    or the error message of a point whose settings are invalid."""
 
 def simulate(
     scenario: Literal["balance", "traverse", "climb", "descend"],
