@@ -9,8 +9,11 @@
 //!   the firmware step (§III).
 //! - [`estim`] (`sb-estim`, `no_std`): complementary filter, encoder velocity, fusion (§IV-C).
 //! - [`sim`] (`sb-sim`): the hybrid simulator, scenarios, MCAP logs, CLI (§III-G, §IV-D).
+//! - [`ident`] (`sb-ident`): parameter identification from logs.
+#![warn(missing_docs)]
 
 pub use sb_control as control;
 pub use sb_estim as estim;
+pub use sb_ident as ident;
 pub use sb_model as model;
 pub use sb_sim as sim;

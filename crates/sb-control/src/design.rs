@@ -78,6 +78,28 @@ impl<T: Real> Design<T> {
 /// # Errors
 /// [`DesignError::InvalidSetting`] for bad weights or h; [`DesignError::Singular`] if the model
 /// cannot be linearized there; the Riccati errors of [`dlqr`].
+///
+/// # Example
+/// The paper's design at the horizontal equilibrium, and the 100 Hz step that uses it: a
+/// pitched chassis gets a bounded command, a NaN estimate the safe zero command.
+/// ```
+/// use sb_control::{Controller, ControllerSettings, DesignSettings, GainSchedule, Reference, design};
+/// use sb_model::{Input, Params, State, horizontal_equilibrium};
+/// let p = Params::<f64>::switchblade();
+/// let e = horizontal_equilibrium(&p).unwrap();
+/// let d = design(&p, &e, &DesignSettings::default()).unwrap();
+/// assert!(d.spectral_radius < 1.0); // the closed loop of the linear model is stable
+/// let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings::default());
+/// let r = Reference::from(e);
+/// let mut x = r.x;
+/// x[2] += 0.05; // the chassis pitched 0.05 rad
+/// for _ in 0..10 {
+///     let cmd = controller.step(&x, &r);
+///     assert!(cmd.u.amax() <= 1.0 && !cmd.faults.safe_stop());
+/// }
+/// let cmd = controller.step(&State::repeat(f64::NAN), &r);
+/// assert!(cmd.faults.safe_stop() && cmd.u == Input::zeros());
+/// ```
 pub fn design<T: Real>(p: &Params<T>, eq: &Equilibrium<T>, settings: &DesignSettings<T>) -> Result<Design<T>, DesignError> {
     if !settings.weights.is_valid() {
         return Err(DesignError::InvalidSetting { what: "Bryson excursions must be positive and finite" });

@@ -163,6 +163,23 @@ impl<T: Real> SensorFusion<T> {
 
     /// One control step: this step's IMU sample and encoder readings (the sprocket motor is
     /// optional unless it is the φ source).
+    ///
+    /// # Example
+    /// The robot at rest with the chassis upright (θ = π/2: the accelerometer reads g along x),
+    /// the encoders still: after the inertial estimator's start-up the fused θ and α are π/2.
+    /// ```
+    /// use sb_estim::{EncoderFaults, EncoderReading, FusionConfig, FusionFaults, ImuSample, SensorFusion};
+    /// let mut fusion = SensorFusion::<f32>::new(FusionConfig::default()).unwrap();
+    /// let still = EncoderReading { counts: 0, angle: 0.0, velocity: 0.0, edges: 0, faults: EncoderFaults::EMPTY };
+    /// let imu = ImuSample { gyro: 0.0, accel_x: 9.81, accel_y: 0.0 };
+    /// let mut fused = fusion.update(imu, &still, &still, None);
+    /// for _ in 0..200 {
+    ///     fused = fusion.update(imu, &still, &still, None);
+    /// }
+    /// assert!(fused.faults.is_empty());
+    /// let half_pi = core::f32::consts::FRAC_PI_2;
+    /// assert!((fused.x[2] - half_pi).abs() < 1e-3 && (fused.x[1] - half_pi).abs() < 1e-3);
+    /// ```
     pub fn update(
         &mut self,
         imu: ImuSample<T>,

@@ -248,6 +248,20 @@ pub struct ProjectedDynamics<T: Real> {
 ///
 /// Returns `None` only when the reduced mass matrix is not positive definite, which happens for
 /// non-finite inputs.
+///
+/// # Example
+/// At the horizontal equilibrium (α* = θ* = π/2) with its feed-forward u*, the robot is at rest
+/// in every contact mode:
+/// ```
+/// use nalgebra::Vector4;
+/// use sb_model::{FrictionLaw, Mode, Params, horizontal_equilibrium, projected_dynamics};
+/// let p = Params::<f64>::switchblade();
+/// let e = horizontal_equilibrium(&p).unwrap();
+/// for mode in Mode::ALL {
+///     let d = projected_dynamics(&p, mode, &e.coords(), &Vector4::zeros(), &e.u, FrictionLaw::Coulomb).unwrap();
+///     assert!(d.qdd.amax() < 1e-12, "{}", mode.name());
+/// }
+/// ```
 #[must_use]
 pub fn projected_dynamics<T: Real>(
     p: &Params<T>,

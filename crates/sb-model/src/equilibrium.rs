@@ -118,6 +118,17 @@ pub fn equilibrium_at_w<T: Real>(p: &Params<T>, w: T, alpha: T) -> Result<Equili
 ///
 /// # Errors
 /// As [`equilibrium_at_w`].
+///
+/// # Example
+/// The climb's tread angle, α* = 150°, with the contact at φ* = 0: the centre of mass sits over
+/// the contact point (eq 17) and the feed-forward needs 76 % of the sprocket motor:
+/// ```
+/// use sb_model::{Params, equilibrium, equilibrium::com_offset};
+/// let p = Params::<f64>::switchblade();
+/// let e = equilibrium(&p, 0.0, 150f64.to_radians()).unwrap();
+/// assert!(com_offset(&p, &e.coords()).abs() < 1e-12);
+/// assert!((e.u[0].abs() - 0.758).abs() < 1e-3);
+/// ```
 pub fn equilibrium<T: Real>(p: &Params<T>, phi: T, alpha: T) -> Result<Equilibrium<T>, EquilibriumError> {
     if !(phi.finite() && alpha.finite()) {
         return Err(EquilibriumError::NotFinite);

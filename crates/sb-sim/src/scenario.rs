@@ -323,6 +323,19 @@ pub fn bytes_per_instant() -> usize {
 /// # Errors
 /// A message for invalid settings or an infeasible design (the run itself reports falls in its
 /// end reason).
+///
+/// # Example
+/// One second of the paper's balance (Table I, modelled sensors, the Kalman filter):
+/// ```
+/// use sb_sim::scenario::{Kind, Scenario, simulate};
+/// let mut s = Scenario::preset(Kind::Balance);
+/// s.duration = 1.0;
+/// let o = simulate(&s).unwrap();
+/// assert!(o.run.end.completed());
+/// assert_eq!(o.run.trace.t.len(), 101);
+/// assert!(o.run.trace.energy_residual().abs() < 1e-8); // ΔE = work − losses
+/// print!("{}", o.summary());
+/// ```
 pub fn simulate(s: &Scenario) -> Result<Outcome, String> {
     simulate_with_progress(s, &mut |_| {})
 }
@@ -341,6 +354,22 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
 /// # Errors
 /// As [`simulate`]; also a log that cannot be created or finished, and a kept-in-memory run
 /// whose trace would exceed [`MAX_TRACE_BYTES`] (refused before it starts).
+///
+/// # Example
+/// A run streamed to its log, keeping nothing else, then read back:
+/// ```
+/// use sb_sim::log::read_messages;
+/// use sb_sim::scenario::{Kind, Recording, Scenario, simulate_recorded};
+/// use sb_sim::trace::Retention;
+/// let path = std::env::temp_dir().join(format!("sb-doc-{}.mcap", std::process::id()));
+/// let mut s = Scenario::preset(Kind::Balance);
+/// s.duration = 0.5;
+/// let o = simulate_recorded(&s, &mut |_| {}, Recording { log: Some(&path), retention: Retention::Latest }).unwrap();
+/// let messages = read_messages(&path).unwrap();
+/// assert_eq!(Some(messages.len()), o.logged);
+/// assert_eq!(messages.iter().filter(|m| m.topic == "/state").count(), 51);
+/// std::fs::remove_file(&path).unwrap();
+/// ```
 pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording: Recording<'_>) -> Result<Outcome, String> {
     s.validate()?;
     if recording.retention == Retention::All {

@@ -63,6 +63,25 @@ pub fn summarize(s: &Scenario) -> Result<Summary, String> {
 ///
 /// # Errors
 /// The pool could not be built (per-point errors are in the results).
+///
+/// # Example
+/// Four seeds on two threads, one point with an invalid mass:
+/// ```
+/// use sb_sim::scenario::{Kind, Scenario};
+/// let points: Vec<Scenario> = (1..=4)
+///     .map(|seed| {
+///         let mut s = Scenario::preset(Kind::Balance);
+///         s.duration = 0.5;
+///         s.seed = seed;
+///         if seed == 3 {
+///             s.params.m_c = -1.0;
+///         }
+///         s
+///     })
+///     .collect();
+/// let results = sb_sim::sweep::run(&points, Some(2)).unwrap();
+/// assert!(results[2].is_err() && results.iter().filter(|r| r.is_ok()).count() == 3);
+/// ```
 pub fn run(scenarios: &[Scenario], threads: Option<usize>) -> Result<Vec<Result<Summary, String>>, String> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
