@@ -154,7 +154,7 @@ impl Identification {
         let mut text = sb_sim::params_file::format(&self.builder(), header);
         text.push_str("\n# unbounded least squares, asymptotic 2-sigma (not read as parameters)\n[two_sigma]\n");
         for u in Unknown::ALL {
-            let _ = writeln!(text, "{} = {:?}", u.name(), 2.0 * self.sigma[u.index()]);
+            let _ = writeln!(text, "{} = {}", u.name(), sb_sim::params_file::toml_float(2.0 * self.sigma[u.index()]));
         }
         text
     }

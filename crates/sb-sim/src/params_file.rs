@@ -9,16 +9,20 @@
 //! normal_force = "paper"   # or "static"
 //! ```
 //!
-//! Keys are the paper's names ([`sb_model::ParamsBuilder::NAMES`]); values are numbers, except
-//! `normal_force`. Missing keys keep their defaults (Table I); an unknown key, a repeated key or a
-//! value that is not a number is an error naming the line. Tables (`[params]`, `[stderr]`, ...)
-//! are accepted; only keys outside a table or in `[params]` set parameters, so a file can carry
-//! other sections (e.g. confidence intervals) beside them.
+//! Keys are the paper's names ([`sb_model::ParamsBuilder::NAMES`]); values are numbers
+//! (integers accepted), except `normal_force`. Missing keys keep their defaults (Table I); an
+//! unknown key or a value that is not a number is an error naming the line. The file is TOML,
+//! read by the `toml` crate (its syntax errors, a repeated key among them, name line and
+//! column); only keys outside a table or in `[params]` set parameters, so a file can carry other
+//! sections (e.g. confidence intervals) beside them.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
 use sb_model::{NormalForce, ParamsBuilder};
+use serde::Deserialize;
+use toml::{Spanned, Value};
 
 /// Reads `path` on top of `base`.
 ///
@@ -29,49 +33,55 @@ pub fn read(path: &Path, base: ParamsBuilder) -> Result<ParamsBuilder, String> {
     parse(&text, base).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// The `[params]` table, each value with where it stands in the file.
+#[derive(Deserialize)]
+struct Sections {
+    #[serde(default)]
+    params: BTreeMap<String, Spanned<Value>>,
+}
+
 /// Parses parameter-file text on top of `base`.
 ///
 /// # Errors
 /// A message naming the line.
 pub fn parse(text: &str, base: ParamsBuilder) -> Result<ParamsBuilder, String> {
+    let syntax = |e: toml::de::Error| e.to_string().trim_end().replace('\n', "\n  ");
+    let top: BTreeMap<String, Spanned<Value>> = toml::from_str(text).map_err(syntax)?;
+    let sections: Sections = toml::from_str(text).map_err(syntax)?;
+    let line = |at: usize| text[..at.min(text.len())].matches('\n').count() + 1;
     let mut b = base;
-    let mut section = String::new();
-    let mut seen = std::collections::BTreeSet::new();
-    for (n, raw) in text.lines().enumerate() {
-        let line = strip_comment(raw).trim();
-        if line.is_empty() {
-            continue;
-        }
-        if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
-            section = name.trim().to_owned();
-            continue;
-        }
-        if !(section.is_empty() || section == "params") {
-            continue;
-        }
-        let (key, value) = line.split_once('=').ok_or_else(|| format!("line {}: expected key = value", n + 1))?;
-        let (key, value) = (key.trim(), value.trim());
-        if !seen.insert(key.to_owned()) {
-            return Err(format!("line {}: '{key}' appears twice", n + 1));
-        }
+    // Keys outside any table, then [params]: both set parameters.
+    let keys = top.into_iter().filter(|(_, v)| !v.get_ref().is_table()).chain(sections.params);
+    for (key, value) in keys {
+        let n = line(value.span().start);
+        let value = value.into_inner();
         if key == "normal_force" {
-            b.normal_force = match value.trim_matches('"') {
-                "paper" => NormalForce::Paper,
-                "static" => NormalForce::Static,
-                other => return Err(format!("line {}: normal_force must be \"paper\" or \"static\", got {other}", n + 1)),
+            b.normal_force = match value.as_str() {
+                Some("paper") => NormalForce::Paper,
+                Some("static") => NormalForce::Static,
+                _ => return Err(format!("line {n}: normal_force must be \"paper\" or \"static\", got {value}")),
             };
             continue;
         }
-        let v: f64 = value.parse().map_err(|_| format!("line {}: '{value}' is not a number", n + 1))?;
-        b.set(key, v).map_err(|_| format!("line {}: unknown parameter '{key}'", n + 1))?;
+        let v = match value {
+            Value::Float(v) => v,
+            Value::Integer(v) => v as f64,
+            other => return Err(format!("line {n}: '{other}' is not a number")),
+        };
+        b.set(&key, v).map_err(|_| format!("line {n}: unknown parameter '{key}'"))?;
     }
     Ok(b)
 }
 
-fn strip_comment(line: &str) -> &str {
-    match line.find('#') {
-        Some(i) if !line[..i].contains('"') || line[..i].matches('"').count() % 2 == 0 => &line[..i],
-        _ => line,
+/// A number as TOML writes it (`nan` and `inf` where Rust would print `NaN`, `inf`).
+#[must_use]
+pub fn toml_float(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{v:?}")
     }
 }
 
@@ -85,7 +95,7 @@ pub fn format(b: &ParamsBuilder, header: &str) -> String {
     s.push_str("[params]\n");
     for name in ParamsBuilder::NAMES {
         if let Some(v) = b.get(name) {
-            let _ = writeln!(s, "{name} = {v:?}");
+            let _ = writeln!(s, "{name} = {}", toml_float(v));
         }
     }
     let nf = match b.normal_force {
@@ -112,7 +122,12 @@ mod tests {
         assert_eq!(partial.m_c, ParamsBuilder::default().m_c);
         assert!(parse("m_C = x", b).unwrap_err().contains("line 1"));
         assert!(parse("wheels = 4", b).unwrap_err().contains("unknown parameter"));
-        assert!(parse("m_C = 1\nm_C = 2", b).unwrap_err().contains("twice"));
-        assert!(parse("just words", b).unwrap_err().contains("key = value"));
+        let twice = parse("m_C = 1\nm_C = 2", b).unwrap_err();
+        assert!(twice.contains("line 2") && twice.contains("duplicate key"), "{twice}");
+        assert!(parse("just words", b).unwrap_err().contains("line 1"));
+        assert!(parse("# a\nsigma_S = \"x\"", b).unwrap_err().contains("line 2: '\"x\"' is not a number"));
+        assert!(parse("[params]\n\nwheels = 4", b).unwrap_err().contains("line 3: unknown parameter 'wheels'"));
+        assert_eq!(parse("m_C = 4", b).unwrap().m_c, 4.0); // an integer is a number
+        assert!(parse("normal_force = 3", b).unwrap_err().contains("normal_force must be"));
     }
 }
