@@ -7,7 +7,7 @@ use common::cli;
 #[test]
 fn invalid_settings_are_rejected_with_exit_code_2() {
     for (args, needle) in [
-        (vec!["hover"], "unknown scenario"),
+        (vec!["hover"], "unrecognized subcommand 'hover'"),
         (vec!["balance", "--duration", "-1"], "duration"),
         (vec!["balance", "--duration", "abc"], "not a number"),
         (vec!["balance", "--param", "m_C=-3"], "m_C"),
@@ -15,13 +15,40 @@ fn invalid_settings_are_rejected_with_exit_code_2() {
         (vec!["balance", "--b-s", "0"], "b_S"),
         (vec!["climb", "--rise", "0.5"], "rise"),
         (vec!["traverse", "--w-end", "0.25"], "infeasible"),
-        (vec!["balance", "--frobnicate"], "unknown option"),
+        (vec!["balance", "--frobnicate"], "unexpected argument '--frobnicate'"),
         (vec!["balance", "--estimator", "magic"], "estimator"),
     ] {
         let (code, _, err) = cli(&args);
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(needle), "{args:?}: message '{err}' lacks '{needle}'");
     }
+}
+
+#[test]
+fn help_usage_and_completions_come_from_clap() {
+    let (code, out, _) = cli(&["--help"]);
+    assert_eq!(code, 0);
+    for command in ["balance", "traverse", "climb", "descend", "estimator-table", "excite", "ident", "completions"] {
+        assert!(out.contains(command), "--help lacks {command}: {out}");
+    }
+    let (code, out, _) = cli(&["climb", "--help"]);
+    assert_eq!(code, 0);
+    for option in ["--out", "--rise", "--param", "--plant-param", "--estimator", "--rtol", "Robot (Table I defaults)"] {
+        assert!(out.contains(option), "climb --help lacks {option}");
+    }
+    // No command: the help, and exit code 2 (bad usage).
+    let (code, _, err) = cli(&[]);
+    assert_eq!(code, 2);
+    assert!(err.contains("Usage: switchblade <COMMAND>"), "{err}");
+    let (code, out, _) = cli(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("switchblade") && out.contains("climb") && out.contains("--plant-param"));
+    let (code, _, err) = cli(&["completions", "tcsh"]);
+    assert_eq!(code, 2, "{err}");
+    // The identification commands keep their own options and help.
+    let (code, out, _) = cli(&["excite", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("usage: switchblade excite"), "{out}");
 }
 
 #[test]

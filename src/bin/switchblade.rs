@@ -1,19 +1,72 @@
-//! The `switchblade` command line: run a scenario, write its MCAP log and plots; record an
-//! excitation run and identify the robot's parameters from logs.
+//! The `switchblade` command line (clap): run a scenario, write its MCAP log and plots; the
+//! estimator study; record an excitation run and identify the robot's parameters from logs;
+//! shell completions.
 //!
-//! `switchblade balance|traverse|climb|descend [options]` (sb-sim) and
-//! `switchblade excite|ident [options]` (sb-ident); see `switchblade --help`.
+//! `switchblade balance|traverse|climb|descend [options]` and `switchblade estimator-table`
+//! (sb-sim), `switchblade excite|ident [options]` (sb-ident); `switchblade --help`,
+//! `switchblade <command> --help`.
 
 use std::process::ExitCode;
 
+use clap::{CommandFactory, Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "switchblade",
+    version,
+    about = "Stair climbing via successive perching (Morozovsky & Bewley): closed-loop simulations, the estimator study, identification",
+    arg_required_else_help = true,
+    after_help = sb_ident::cli::SUMMARY
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Top,
+}
+
+#[derive(Subcommand, Debug)]
+enum Top {
+    #[command(flatten)]
+    Sim(switchblade::sim::cli::Command),
+    /// Record an excitation run for identification (`switchblade excite --help` for its options)
+    #[command(disable_help_flag = true)]
+    Excite {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
+    /// Identify the robot's parameters from logs (`switchblade ident --help` for its options)
+    #[command(disable_help_flag = true)]
+    Ident {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell)
+    Completions {
+        /// The shell
+        shell: clap_complete::Shell,
+    },
+}
+
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if let Some(code) = sb_ident::cli::main(&args) {
-        return code;
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
+    match cli.command {
+        Top::Sim(command) => switchblade::sim::cli::run(command),
+        Top::Excite { args } => forward("excite", args),
+        Top::Ident { args } => forward("ident", args),
+        Top::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "switchblade", &mut std::io::stdout());
+            ExitCode::SUCCESS
+        }
     }
-    if matches!(args.first().map(String::as_str), None | Some("--help" | "-h")) {
-        print!("{}\n{}", switchblade::sim::cli::HELP, sb_ident::cli::SUMMARY);
-        return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };
-    }
-    switchblade::sim::cli::main(&args)
+}
+
+/// The identification commands keep their own parser (sb-ident's `cli`).
+fn forward(name: &str, args: Vec<String>) -> ExitCode {
+    let all: Vec<String> = std::iter::once(name.to_string()).chain(args).collect();
+    sb_ident::cli::main(&all).unwrap_or(ExitCode::from(2))
 }

@@ -1,224 +1,333 @@
-//! The scenario commands of the `switchblade` CLI (the binary lives in the root package, which
-//! adds the identification commands):
+//! The scenario commands of the `switchblade` CLI, parsed by clap (the binary lives in the root
+//! package, which adds the identification commands):
 //!
 //! ```text
 //! switchblade balance|traverse|climb|descend [options]
+//! switchblade estimator-table [--seeds N] [--draws N] [--spread X]
 //! ```
-//! `switchblade --help` lists the options. Exit code 0: the run completed; 1: the robot fell or
-//! the reference became infeasible; 2: invalid settings.
+//! `switchblade <command> --help` lists the options. Exit code 0: the run completed; 1: the
+//! robot fell or the reference became infeasible; 2: invalid settings or usage (clap's own
+//! errors included).
+//!
+//! Options apply in a fixed order, whatever their order on the command line: the preset, then
+//! `--params FILE`, then each `--param` in turn, then `--rho` and `--static-normal-force`, then
+//! the scenario, compensator (`--no-compensator` last: a_S = a_T = 0), sensor and integrator
+//! options, then `--plant-param` on top of the designed robot.
 
-use crate::sensors::StateEstimator;
 use std::io::{IsTerminal as _, Write as _};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::{Args, Parser, Subcommand};
 use sb_estim::EstimatorKind;
+
 use crate::scenario::{Kind, Recording, Scenario, simulate_recorded};
+use crate::sensors::StateEstimator;
 use crate::trace::Retention;
 
-/// Help text of the scenario commands.
-pub const HELP: &str = "\
-usage: switchblade <balance|traverse|climb|descend> [options]
-
-Runs a closed-loop simulation of the Switchblade perching robot (Morozovsky & Bewley) and prints
-a summary table. Exit code 0 when the run completes, 1 when the robot falls, 2 for bad settings.
-
-output:
-  --out FILE.mcap          write the MCAP log (state, sensors, estimate, command, mode, events)
-  --plots DIR              write state.svg and command.svg into DIR
-  --quiet                  no progress bar
-scenario:
-  --duration S             simulated time [s]
-  --move-time S            time to traverse the path [s] (traverse, climb, descend)
-  --alpha-deg DEG          tread angle alpha* [deg]
-  --w-start M, --w-end M   path along the tread [m] (traverse; climb uses --w-start and --rise)
-  --rise M                 step rise [m] (climb, descend); default: the whole tread
-  --pitch RAD              initial chassis pitch from the equilibrium [rad]
-  --start-sliding          start in mode NS instead of TC
-robot (Table I defaults):
-  --params FILE.toml       parameters from a file (as written by `switchblade ident`)
-  --param NAME=VALUE       any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...)
-  --plant-param NAME=VALUE the simulated robot differs from the designed one (repeatable;
-                           applied on top of --param/--params): robustness runs
-  --rho M                  step-edge radius [m] (same as --param rho=M)
-  --static-normal-force    tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
-controller:
-  --a-s X --b-s X --a-t X --b-t X   friction compensator (eq 20)
-  --no-compensator         a_S = a_T = 0
-  --phi-gain-scale X       factor on the phi gain (paper hardware: 0.6)
-  --constant-gain-norm     scale R_C along the schedule to keep |K|_F constant
-sensors:
-  --ideal-sensors          the controller sees the true state
-  --estimator NAME         kalman (default: the gain-scheduled Kalman filter with friction states and
-                           stiction detection) or paper (the paper's chain, SS IV-C); the velocity
-                           estimator names below also select the paper's chain with that estimator
-  --velocity-estimator NAME  the paper chain's encoder velocity: like-edge (default), any-edge,
-                           counts-per-step, mt, pll
-  --encoder-errors         10% duty-cycle and 10 deg phase error on the encoders
-  --seed N                 IMU noise seed
-integrator:
-  --rtol X --atol X        Dormand-Prince tolerances
-
-estimator study (issue 12):
-  switchblade estimator-table [--seeds 20] [--draws 100] [--spread 0.1]
-                           completion, RMS tracking and peak u1 of ideal sensors, the paper's chain
-                           and the Kalman filter over seeds x encoder errors, and over drawn plants
-";
-
-/// Parses the scenario command line (scenario name first).
-///
-/// # Errors
-/// A message for an unknown scenario or option, or a bad value.
-pub fn parse_args(args: &[String]) -> Result<(Scenario, Option<PathBuf>, Option<PathBuf>, bool), String> {
-    let mut it = args.iter();
-    let kind = match it.next().map(String::as_str) {
-        None => return Err("missing scenario: balance, traverse, climb or descend".into()),
-        Some(k) => Kind::parse(k)?,
-    };
-    let mut s = Scenario::preset(kind);
-    let (mut out, mut plots, mut quiet) = (None, None, false);
-    let mut plant_overrides: Vec<(String, f64)> = Vec::new();
-    let velocity = |name: Option<&str>| -> Option<EstimatorKind> {
-        match name {
-            Some("like-edge") => Some(EstimatorKind::LikeEdge),
-            Some("any-edge") => Some(EstimatorKind::AnyEdge),
-            Some("counts-per-step") => Some(EstimatorKind::CountsPerStep),
-            Some("mt") => Some(EstimatorKind::MtMethod),
-            Some("pll") => Some(EstimatorKind::Pll),
-            _ => None,
-        }
-    };
-    let key_value = |flag: &str, kv: Option<&String>| -> Result<(String, f64), String> {
-        let kv = kv.ok_or_else(|| format!("{flag} needs NAME=VALUE"))?;
-        let (k, v) = kv.split_once('=').ok_or_else(|| format!("{flag} '{kv}': expected NAME=VALUE"))?;
-        let v: f64 = v.parse().map_err(|_| format!("{flag} {k}: '{v}' is not a number"))?;
-        if !sb_model::ParamsBuilder::NAMES.contains(&k) {
-            return Err(format!("{flag}: unknown parameter '{k}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", ")));
-        }
-        Ok((k.to_string(), v))
-    };
-    let num = |flag: &str, v: Option<&String>| -> Result<f64, String> {
-        let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
-        v.parse::<f64>().map_err(|_| format!("{flag}: '{v}' is not a number"))
-    };
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
-            "--plots" => plots = Some(PathBuf::from(it.next().ok_or("--plots needs a directory")?)),
-            "--quiet" => quiet = true,
-            "--duration" => s.duration = num(a, it.next())?,
-            "--move-time" => s.move_time = num(a, it.next())?,
-            "--alpha-deg" => s.alpha = num(a, it.next())?.to_radians(),
-            "--w-start" => s.w_start = num(a, it.next())?,
-            "--w-end" => s.w_end = num(a, it.next())?,
-            "--rise" => s.rise = Some(num(a, it.next())?),
-            "--pitch" => s.pitch0 = num(a, it.next())?,
-            "--start-sliding" => s.start_stuck = false,
-            "--rho" => s.params.rho = num(a, it.next())?,
-            "--params" => {
-                let path = it.next().ok_or("--params needs a file")?;
-                s.params = crate::params_file::read(std::path::Path::new(path), s.params)?;
-            }
-            "--static-normal-force" => s.params.normal_force = sb_model::NormalForce::Static,
-            "--param" => {
-                let (k, v) = key_value(a, it.next())?;
-                s.params.set(&k, v).map_err(|e| format!("--param {k}: {e}"))?;
-            }
-            "--plant-param" => plant_overrides.push(key_value(a, it.next())?),
-            "--a-s" => s.compensator.0 = num(a, it.next())?,
-            "--b-s" => s.compensator.1 = num(a, it.next())?,
-            "--a-t" => s.compensator.2 = num(a, it.next())?,
-            "--b-t" => s.compensator.3 = num(a, it.next())?,
-            "--no-compensator" => {
-                s.compensator.0 = 0.0;
-                s.compensator.2 = 0.0;
-            }
-            "--phi-gain-scale" => s.phi_gain_scale = num(a, it.next())?,
-            "--constant-gain-norm" => s.constant_gain_norm = true,
-            "--ideal-sensors" => s.ideal_sensors = true,
-            "--estimator" => {
-                let name = it.next().map(String::as_str);
-                if let Some(v) = velocity(name) {
-                    s.state_estimator = StateEstimator::Paper;
-                    s.estimator = v;
-                } else {
-                    s.state_estimator = StateEstimator::parse(name.unwrap_or(""))
-                        .map_err(|_| format!("--estimator: unknown '{}' (kalman, paper, or a velocity estimator)", name.unwrap_or("")))?;
-                }
-            }
-            "--velocity-estimator" => {
-                let name = it.next().map(String::as_str);
-                s.estimator = velocity(name).ok_or_else(|| format!("--velocity-estimator: unknown '{}'", name.unwrap_or("")))?;
-            }
-            "--encoder-errors" => s.encoder_errors = true,
-            "--seed" => {
-                let v = it.next().ok_or("--seed needs a value")?;
-                s.seed = v.parse().map_err(|_| format!("--seed: '{v}' is not a non-negative integer"))?;
-            }
-            "--rtol" => s.rtol = num(a, it.next())?,
-            "--atol" => s.atol = num(a, it.next())?,
-            other => return Err(format!("unknown option '{other}' (see --help)")),
-        }
+/// A finite number.
+fn number(v: &str) -> Result<f64, String> {
+    match v.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(format!("'{v}' is not a number")),
     }
-    if !plant_overrides.is_empty() {
-        let mut plant = s.params;
-        for (k, v) in &plant_overrides {
-            plant.set(k, *v).map_err(|e| format!("--plant-param {k}: {e}"))?;
-        }
-        s.plant_params = Some(plant);
-    }
-    if kind != Kind::Balance && s.duration < s.move_time {
-        s.duration = s.move_time;
-    }
-    Ok((s, out, plots, quiet))
 }
 
-/// `switchblade estimator-table [--seeds N] [--draws N] [--spread X]`: the estimator study of
-/// [`crate::study`] as a markdown table on stdout.
-fn estimator_table(args: &[String]) -> ExitCode {
-    let (mut seeds, mut draws, mut spread) = (20u64, 100u64, 0.1f64);
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let v = it.next();
-        let parsed = match (a.as_str(), v) {
-            ("--seeds", Some(v)) => v.parse().map(|n| seeds = n).map_err(|_| format!("--seeds: '{v}' is not a count")),
-            ("--draws", Some(v)) => v.parse().map(|n| draws = n).map_err(|_| format!("--draws: '{v}' is not a count")),
-            ("--spread", Some(v)) => match v.parse::<f64>() {
-                Ok(x) if x.is_finite() && (0.0..1.0).contains(&x) => {
-                    spread = x;
-                    Ok(())
-                }
-                _ => Err(format!("--spread: '{v}' must be a fraction in [0, 1)")),
-            },
-            (flag, None) if flag.starts_with("--") => Err(format!("{flag} needs a value")),
-            (other, _) => Err(format!("estimator-table: unknown option '{other}'")),
+/// NAME=VALUE with a paper parameter name.
+fn key_value(kv: &str) -> Result<(String, f64), String> {
+    let (k, v) = kv.split_once('=').ok_or_else(|| format!("'{kv}': expected NAME=VALUE"))?;
+    let v = number(v)?;
+    if !sb_model::ParamsBuilder::NAMES.contains(&k) {
+        return Err(format!("unknown parameter '{k}' (known: {})", sb_model::ParamsBuilder::NAMES.join(", ")));
+    }
+    Ok((k.to_string(), v))
+}
+
+fn velocity(name: &str) -> Option<EstimatorKind> {
+    match name {
+        "like-edge" => Some(EstimatorKind::LikeEdge),
+        "any-edge" => Some(EstimatorKind::AnyEdge),
+        "counts-per-step" => Some(EstimatorKind::CountsPerStep),
+        "mt" => Some(EstimatorKind::MtMethod),
+        "pll" => Some(EstimatorKind::Pll),
+        _ => None,
+    }
+}
+
+/// `--estimator`: the state estimator, or a velocity estimator's name (the paper's chain with it).
+fn estimator(name: &str) -> Result<(StateEstimator, Option<EstimatorKind>), String> {
+    if let Some(v) = velocity(name) {
+        return Ok((StateEstimator::Paper, Some(v)));
+    }
+    StateEstimator::parse(name)
+        .map(|s| (s, None))
+        .map_err(|_| format!("unknown estimator '{name}' (kalman, paper, or a velocity estimator: like-edge, any-edge, counts-per-step, mt, pll)"))
+}
+
+fn velocity_estimator(name: &str) -> Result<EstimatorKind, String> {
+    velocity(name).ok_or_else(|| format!("unknown velocity estimator '{name}' (like-edge, any-edge, counts-per-step, mt, pll)"))
+}
+
+fn fraction(v: &str) -> Result<f64, String> {
+    match v.parse::<f64>() {
+        Ok(x) if x.is_finite() && (0.0..1.0).contains(&x) => Ok(x),
+        _ => Err(format!("'{v}' must be a fraction in [0, 1)")),
+    }
+}
+
+/// The options of a scenario command.
+#[derive(Args, Clone, Debug, Default)]
+#[command(allow_negative_numbers = true)]
+pub struct ScenarioArgs {
+    /// Write the MCAP log (state, sensors, estimate, command, mode, events, the Foxglove scene),
+    /// during the run
+    #[arg(long, value_name = "FILE.mcap", help_heading = "Output")]
+    pub out: Option<PathBuf>,
+    /// Write state.svg and command.svg into DIR (keeps the whole trace in memory)
+    #[arg(long, value_name = "DIR", help_heading = "Output")]
+    pub plots: Option<PathBuf>,
+    /// No progress bar
+    #[arg(long, help_heading = "Output")]
+    pub quiet: bool,
+
+    /// Simulated time (s)
+    #[arg(long, value_name = "S", value_parser = number, help_heading = "Scenario")]
+    pub duration: Option<f64>,
+    /// Time to traverse the path (s) (traverse, climb, descend)
+    #[arg(long, value_name = "S", value_parser = number, help_heading = "Scenario")]
+    pub move_time: Option<f64>,
+    /// Tread angle alpha* (deg)
+    #[arg(long, value_name = "DEG", value_parser = number, help_heading = "Scenario")]
+    pub alpha_deg: Option<f64>,
+    /// Start of the path along the tread (m) (traverse; climb uses it with --rise)
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Scenario")]
+    pub w_start: Option<f64>,
+    /// End of the path along the tread (m) (traverse)
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Scenario")]
+    pub w_end: Option<f64>,
+    /// Step rise (m) (climb, descend); default: the whole tread
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Scenario")]
+    pub rise: Option<f64>,
+    /// Initial chassis pitch from the equilibrium (rad)
+    #[arg(long, value_name = "RAD", value_parser = number, help_heading = "Scenario")]
+    pub pitch: Option<f64>,
+    /// Start in mode NS instead of TC
+    #[arg(long, help_heading = "Scenario")]
+    pub start_sliding: bool,
+
+    /// Parameters from a file (as written by `switchblade ident`)
+    #[arg(long, value_name = "FILE.toml", help_heading = "Robot (Table I defaults)")]
+    pub params: Option<PathBuf>,
+    /// Any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...); repeatable
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = key_value, help_heading = "Robot (Table I defaults)")]
+    pub param: Vec<(String, f64)>,
+    /// The simulated robot differs from the designed one (repeatable; on top of --param/--params)
+    #[arg(long = "plant-param", value_name = "NAME=VALUE", value_parser = key_value, help_heading = "Robot (Table I defaults)")]
+    pub plant_param: Vec<(String, f64)>,
+    /// Step-edge radius (m) (same as --param rho=M)
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Robot (Table I defaults)")]
+    pub rho: Option<f64>,
+    /// Tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
+    #[arg(long, help_heading = "Robot (Table I defaults)")]
+    pub static_normal_force: bool,
+
+    /// Friction compensator a_S (eq 20)
+    #[arg(long = "a-s", value_name = "X", value_parser = number, help_heading = "Controller")]
+    pub a_s: Option<f64>,
+    /// Friction compensator b_S (eq 20)
+    #[arg(long = "b-s", value_name = "X", value_parser = number, help_heading = "Controller")]
+    pub b_s: Option<f64>,
+    /// Friction compensator a_T (eq 20)
+    #[arg(long = "a-t", value_name = "X", value_parser = number, help_heading = "Controller")]
+    pub a_t: Option<f64>,
+    /// Friction compensator b_T (eq 20)
+    #[arg(long = "b-t", value_name = "X", value_parser = number, help_heading = "Controller")]
+    pub b_t: Option<f64>,
+    /// a_S = a_T = 0
+    #[arg(long, help_heading = "Controller")]
+    pub no_compensator: bool,
+    /// Factor on the phi gain (the paper's hardware: 0.6)
+    #[arg(long, value_name = "X", value_parser = number, help_heading = "Controller")]
+    pub phi_gain_scale: Option<f64>,
+    /// Scale R_C along the schedule to keep |K|_F constant
+    #[arg(long, help_heading = "Controller")]
+    pub constant_gain_norm: bool,
+
+    /// The controller sees the true state
+    #[arg(long, help_heading = "Sensors")]
+    pub ideal_sensors: bool,
+    /// kalman (default: the gain-scheduled Kalman filter with friction states and stiction
+    /// detection) or paper (the paper's chain, SS IV-C); a velocity estimator's name selects the
+    /// paper's chain with it
+    #[arg(long, value_name = "NAME", value_parser = estimator, help_heading = "Sensors")]
+    pub estimator: Option<(StateEstimator, Option<EstimatorKind>)>,
+    /// The paper chain's encoder velocity: like-edge (default), any-edge, counts-per-step, mt, pll
+    #[arg(long, value_name = "NAME", value_parser = velocity_estimator, help_heading = "Sensors")]
+    pub velocity_estimator: Option<EstimatorKind>,
+    /// 10% duty-cycle and 10 deg phase error on the encoders
+    #[arg(long, help_heading = "Sensors")]
+    pub encoder_errors: bool,
+    /// IMU noise seed
+    #[arg(long, value_name = "N", help_heading = "Sensors")]
+    pub seed: Option<u64>,
+
+    /// Dormand-Prince relative tolerance (default 1e-8)
+    #[arg(long, value_name = "X", value_parser = number, help_heading = "Integrator")]
+    pub rtol: Option<f64>,
+    /// Dormand-Prince absolute tolerance (default 1e-11)
+    #[arg(long, value_name = "X", value_parser = number, help_heading = "Integrator")]
+    pub atol: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// The scenario these options give for `kind` (see the module docs for the order).
+    ///
+    /// # Errors
+    /// A message for a bad parameter file or parameter.
+    pub fn scenario(&self, kind: Kind) -> Result<Scenario, String> {
+        let mut s = Scenario::preset(kind);
+        if let Some(path) = &self.params {
+            s.params = crate::params_file::read(path, s.params)?;
+        }
+        for (k, v) in &self.param {
+            s.params.set(k, *v).map_err(|e| format!("--param {k}: {e}"))?;
+        }
+        if let Some(rho) = self.rho {
+            s.params.rho = rho;
+        }
+        if self.static_normal_force {
+            s.params.normal_force = sb_model::NormalForce::Static;
+        }
+        let set = |target: &mut f64, v: Option<f64>| {
+            if let Some(v) = v {
+                *target = v;
+            }
         };
-        if let Err(e) = parsed {
-            eprintln!("switchblade: {e}");
-            return ExitCode::from(2);
+        set(&mut s.duration, self.duration);
+        set(&mut s.move_time, self.move_time);
+        if let Some(deg) = self.alpha_deg {
+            s.alpha = deg.to_radians();
         }
+        set(&mut s.w_start, self.w_start);
+        set(&mut s.w_end, self.w_end);
+        if self.rise.is_some() {
+            s.rise = self.rise;
+        }
+        set(&mut s.pitch0, self.pitch);
+        if self.start_sliding {
+            s.start_stuck = false;
+        }
+        set(&mut s.compensator.0, self.a_s);
+        set(&mut s.compensator.1, self.b_s);
+        set(&mut s.compensator.2, self.a_t);
+        set(&mut s.compensator.3, self.b_t);
+        if self.no_compensator {
+            s.compensator.0 = 0.0;
+            s.compensator.2 = 0.0;
+        }
+        set(&mut s.phi_gain_scale, self.phi_gain_scale);
+        s.constant_gain_norm |= self.constant_gain_norm;
+        s.ideal_sensors |= self.ideal_sensors;
+        if let Some((state, velocity)) = self.estimator {
+            s.state_estimator = state;
+            if let Some(v) = velocity {
+                s.estimator = v;
+            }
+        }
+        if let Some(v) = self.velocity_estimator {
+            s.estimator = v;
+        }
+        s.encoder_errors |= self.encoder_errors;
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        set(&mut s.rtol, self.rtol);
+        set(&mut s.atol, self.atol);
+        if !self.plant_param.is_empty() {
+            let mut plant = s.params;
+            for (k, v) in &self.plant_param {
+                plant.set(k, *v).map_err(|e| format!("--plant-param {k}: {e}"))?;
+            }
+            s.plant_params = Some(plant);
+        }
+        if kind != Kind::Balance && s.duration < s.move_time {
+            s.duration = s.move_time;
+        }
+        Ok(s)
     }
-    print!("{}", crate::study::estimator_table(seeds, draws, spread));
-    ExitCode::SUCCESS
 }
 
-/// Runs a scenario command (`args` without the program name) and returns the exit code.
+/// The options of `estimator-table`.
+#[derive(Args, Clone, Debug)]
+pub struct StudyArgs {
+    /// Noise seeds per cell
+    #[arg(long, default_value_t = 20)]
+    pub seeds: u64,
+    /// Plant draws per robustness row
+    #[arg(long, default_value_t = 100)]
+    pub draws: u64,
+    /// Relative spread of the plant draws, a fraction in [0, 1)
+    #[arg(long, default_value_t = 0.1, value_parser = fraction)]
+    pub spread: f64,
+}
+
+/// The scenario commands and the estimator study.
+#[derive(Subcommand, Clone, Debug)]
+pub enum Command {
+    /// Balance at the horizontal equilibrium, alpha* = theta* = pi/2 (Table II)
+    Balance(ScenarioArgs),
+    /// Move along the tread at a constant alpha* (default 100 deg)
+    Traverse(ScenarioArgs),
+    /// Climb a step edge at alpha* = 150 deg (section IV-D)
+    Climb(ScenarioArgs),
+    /// The climb backwards
+    Descend(ScenarioArgs),
+    /// Completion, RMS tracking and peak u1 of ideal sensors, the paper's chain and the Kalman
+    /// filter, over seeds x encoder errors and over drawn plants (issue 12)
+    EstimatorTable(StudyArgs),
+}
+
+/// The scenario commands on their own (what `main` parses; the binary adds identification).
+#[derive(Parser, Debug)]
+#[command(name = "switchblade", about = "Closed-loop simulations of the Switchblade perching robot (Morozovsky & Bewley)", arg_required_else_help = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Parses `args` (without the program name) as a scenario command and runs it.
 #[must_use]
 pub fn main(args: &[String]) -> ExitCode {
-    if args.first().map(String::as_str) == Some("estimator-table") {
-        return estimator_table(&args[1..]);
+    match Cli::try_parse_from(std::iter::once("switchblade".to_string()).chain(args.iter().cloned())) {
+        Ok(cli) => run(cli.command),
+        Err(e) => {
+            let _ = e.print();
+            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))
+        }
     }
-    if args.is_empty() || args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return if args.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS };
-    }
-    let (scenario, out, plots, quiet) = match parse_args(args) {
-        Ok(v) => v,
+}
+
+/// Runs a parsed command and returns the exit code.
+#[must_use]
+pub fn run(command: Command) -> ExitCode {
+    let (kind, args) = match command {
+        Command::Balance(a) => (Kind::Balance, a),
+        Command::Traverse(a) => (Kind::Traverse, a),
+        Command::Climb(a) => (Kind::Climb, a),
+        Command::Descend(a) => (Kind::Descend, a),
+        Command::EstimatorTable(a) => {
+            print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
+            return ExitCode::SUCCESS;
+        }
+    };
+    let scenario = match args.scenario(kind) {
+        Ok(s) => s,
         Err(e) => {
             eprintln!("switchblade: {e}");
             return ExitCode::from(2);
         }
     };
+    let (out, plots, quiet) = (args.out, args.plots, args.quiet);
     let quiet = quiet || !std::io::stderr().is_terminal();
     let mut last = -1i64;
     let mut progress = |f: f64| {
