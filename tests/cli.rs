@@ -45,10 +45,13 @@ fn help_usage_and_completions_come_from_clap() {
     assert!(out.contains("switchblade") && out.contains("climb") && out.contains("--plant-param"));
     let (code, _, err) = cli(&["completions", "tcsh"]);
     assert_eq!(code, 2, "{err}");
-    // The identification commands keep their own options and help.
+    // The identification commands too.
     let (code, out, _) = cli(&["excite", "--help"]);
     assert_eq!(code, 0);
-    assert!(out.contains("usage: switchblade excite"), "{out}");
+    assert!(out.contains("Usage: switchblade excite") && out.contains("--supported-duration"), "{out}");
+    let (code, out, _) = cli(&["ident", "--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("Usage: switchblade ident") && out.contains("--differentiator"), "{out}");
 }
 
 #[test]

@@ -27,18 +27,12 @@ struct Cli {
 enum Top {
     #[command(flatten)]
     Sim(switchblade::sim::cli::Command),
-    /// Record an excitation run for identification (`switchblade excite --help` for its options)
-    #[command(disable_help_flag = true)]
-    Excite {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
-        args: Vec<String>,
-    },
-    /// Identify the robot's parameters from logs (`switchblade ident --help` for its options)
-    #[command(disable_help_flag = true)]
-    Ident {
-        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
-        args: Vec<String>,
-    },
+    /// Record an excitation run for identification: the robot on a fixture, then on the edge,
+    /// driven by multisines
+    Excite(sb_ident::cli::ExciteArgs),
+    /// Identify sigma, zeta, J, mu_k and c_T from logged runs (least squares and bounded least
+    /// squares) and write a parameter file
+    Ident(sb_ident::cli::IdentArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell)
     Completions {
         /// The shell
@@ -56,17 +50,11 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Top::Sim(command) => switchblade::sim::cli::run(command),
-        Top::Excite { args } => forward("excite", args),
-        Top::Ident { args } => forward("ident", args),
+        Top::Excite(args) => sb_ident::cli::excite_main(&args),
+        Top::Ident(args) => sb_ident::cli::ident_main(&args),
         Top::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "switchblade", &mut std::io::stdout());
             ExitCode::SUCCESS
         }
     }
-}
-
-/// The identification commands keep their own parser (sb-ident's `cli`).
-fn forward(name: &str, args: Vec<String>) -> ExitCode {
-    let all: Vec<String> = std::iter::once(name.to_string()).chain(args).collect();
-    sb_ident::cli::main(&all).unwrap_or(ExitCode::from(2))
 }

@@ -8,10 +8,14 @@
 //! reads one or more logs, prints the identified table with ±2σ and writes a parameter file that
 //! every command reads with `--params`. Exit codes: 0 success; 1 too little excitation (the
 //! message names the parameters) or a run that failed; 2 invalid arguments or unreadable files.
+//!
+//! The arguments are clap's ([`ExciteArgs`], [`IdentArgs`]); the binary puts them under its
+//! `excite` and `ident` subcommands. `--params FILE` applies before each `--param`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::Args;
 use sb_model::ParamsBuilder;
 
 use crate::excitation::{ExciteSettings, Signal, excite};
@@ -28,73 +32,154 @@ identification (paper §IV-A):
   (switchblade excite --help, switchblade ident --help for their options)
 ";
 
-/// Help of `excite`.
-pub const EXCITE_HELP: &str = "\
-usage: switchblade excite --out RUN.mcap [options]
-
-Simulates an excitation run for in-situ identification and writes its MCAP log: first the robot
-on a fixture (tread assemblies clamped horizontal, treads off the ground, chassis swinging on the
-pivot) driven open loop by multisines, then the robot balancing on a step edge with multisines
-added to the controller's feedforward. The log has /state, /sensors, /estimate, /command and a
-/setup channel that marks the two parts.
-
-  --out FILE.mcap          the log (required)
-  --ideal-sensors          /estimate is the true state (default: encoder and IMU models)
-  --seed N                 sensor noise seed (default 1)
-  --supported-duration S   fixture part [s] (default 6; 0 skips it)
-  --edge-duration S        edge part [s] (default 10; 0 skips it)
-  --amplitude X            scale every multisine amplitude by X (default 1)
-  --constant U1,U2         constant commands on the fixture instead of multisines (too little
-                           excitation, for checks; the edge part is skipped)
-  --params FILE.toml       the simulated robot (default Table I)
-  --param NAME=VALUE       any parameter by its paper name
-";
-
-/// Help of `ident`.
-pub const IDENT_HELP: &str = "\
-usage: switchblade ident RUN.mcap [RUN.mcap ...] --out params.toml [options]
-
-Identifies sigma_S, zeta_S, sigma_T, zeta_T, J_SM, J_TM, J_C, J_T, J_S, mu_k and c_T from logged
-runs by least squares (faer QR) and bounded least squares (clarabel), given the measured masses and
-lengths. Prints the table with asymptotic ±2σ intervals and the regressor's condition number, and
-writes a parameter file for --params (the bounded estimates). Exit code 1 when the runs do not
-excite every parameter (the message names them).
-
-  --out FILE.toml          the parameter file to write
-  --params FILE.toml       measured masses, lengths, rho, g (default Table I)
-  --param NAME=VALUE       override one of them
-  --source estimate|state  /estimate (what a robot logs; default) or /state (simulator truth)
-  --setup edge|supported:ALPHA   setup of logs without a /setup channel (default edge)
-  --window K               half-width of the integration window [control steps] (default 4)
-  --differentiator logged|sg:M   velocities for the small terms: logged (default) or
-                           Savitzky-Golay slopes over 2M+1 samples
-  --fix NAME               hold a parameter at its --params value (repeatable)
-  --rank-tol X             relative singular value below which a direction is unidentifiable (1e-6)
-  --truth FILE.toml        also print the error against these parameters (simulated runs)
-";
-
-fn params_arg(b: &mut ParamsBuilder, flag: &str, value: Option<&String>) -> Result<(), String> {
-    let v = value.ok_or_else(|| format!("{flag} needs a value"))?;
-    match flag {
-        "--params" => *b = sb_sim::params_file::read(Path::new(v), *b)?,
-        _ => {
-            let (k, x) = v
-                .split_once('=')
-                .ok_or_else(|| format!("--param '{v}': expected NAME=VALUE"))?;
-            let x: f64 = x
-                .parse()
-                .map_err(|_| format!("--param {k}: '{x}' is not a number"))?;
-            b.set(k, x)
-                .map_err(|_| format!("--param: unknown parameter '{k}'"))?;
-        }
+/// A finite number.
+fn number(v: &str) -> Result<f64, String> {
+    match v.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(format!("'{v}' is not a number")),
     }
-    Ok(())
 }
 
-fn number(flag: &str, v: Option<&String>) -> Result<f64, String> {
-    let v = v.ok_or_else(|| format!("{flag} needs a value"))?;
-    v.parse::<f64>()
-        .map_err(|_| format!("{flag}: '{v}' is not a number"))
+/// NAME=VALUE with a paper parameter name.
+fn key_value(kv: &str) -> Result<(String, f64), String> {
+    let (k, v) = kv.split_once('=').ok_or_else(|| format!("'{kv}': expected NAME=VALUE"))?;
+    let v = number(v)?;
+    if !ParamsBuilder::NAMES.contains(&k) {
+        return Err(format!("unknown parameter '{k}'"));
+    }
+    Ok((k.to_string(), v))
+}
+
+/// U1,U2.
+fn pair(v: &str) -> Result<(f64, f64), String> {
+    let (a, b) = v.split_once(',').ok_or_else(|| format!("'{v}': expected U1,U2"))?;
+    Ok((number(a.trim())?, number(b.trim())?))
+}
+
+fn source(v: &str) -> Result<Source, String> {
+    match v {
+        "estimate" => Ok(Source::Estimate),
+        "state" => Ok(Source::State),
+        _ => Err(format!("expected estimate or state, got '{v}'")),
+    }
+}
+
+fn setup(v: &str) -> Result<Setup, String> {
+    match v.split_once(':') {
+        None if v == "edge" => Ok(Setup::Edge),
+        Some(("supported", x)) => Ok(Setup::Supported { alpha: number(x).map_err(|_| format!("supported:ALPHA: '{x}' is not a number"))? }),
+        _ => Err(format!("expected edge or supported:ALPHA, got '{v}'")),
+    }
+}
+
+fn positive(v: &str) -> Result<usize, String> {
+    v.parse().ok().filter(|&k: &usize| k >= 1).ok_or_else(|| format!("'{v}' is not a positive integer"))
+}
+
+fn differentiator(v: &str) -> Result<Differentiator, String> {
+    match v.split_once(':') {
+        None if v == "logged" => Ok(Differentiator::Logged),
+        Some(("sg", m)) => Ok(Differentiator::SavitzkyGolay { half_width: positive(m).map_err(|e| format!("sg:M: {e}"))? }),
+        _ => Err(format!("expected logged or sg:M, got '{v}'")),
+    }
+}
+
+fn unknown(v: &str) -> Result<Unknown, String> {
+    Unknown::parse(v).ok_or_else(|| format!("'{v}' is not an identified parameter ({})", Unknown::ALL.map(Unknown::name).join(", ")))
+}
+
+/// The robot: `--params FILE` then each `--param`.
+fn robot(params: Option<&PathBuf>, param: &[(String, f64)], base: ParamsBuilder) -> Result<ParamsBuilder, String> {
+    let mut b = base;
+    if let Some(path) = params {
+        b = sb_sim::params_file::read(path, b)?;
+    }
+    for (k, v) in param {
+        b.set(k, *v).map_err(|e| format!("--param {k}: {e}"))?;
+    }
+    Ok(b)
+}
+
+/// `switchblade excite`: simulates an excitation run for in-situ identification and writes its
+/// MCAP log: first the robot on a fixture (tread assemblies clamped horizontal, treads off the
+/// ground, chassis swinging on the pivot) driven open loop by multisines, then the robot balancing
+/// on a step edge with multisines added to the controller's feedforward. The log has /state,
+/// /sensors, /estimate, /command and a /setup channel that marks the two parts.
+#[derive(Args, Clone, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct ExciteArgs {
+    /// The log (required)
+    #[arg(long, value_name = "FILE.mcap", required = true)]
+    pub out: Option<PathBuf>,
+    /// /estimate is the true state (default: encoder and IMU models)
+    #[arg(long)]
+    pub ideal_sensors: bool,
+    /// Sensor noise seed
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Fixture part, s (default 6; 0 skips it)
+    #[arg(long, value_name = "S", value_parser = number)]
+    pub supported_duration: Option<f64>,
+    /// Edge part, s (default 10; 0 skips it)
+    #[arg(long, value_name = "S", value_parser = number)]
+    pub edge_duration: Option<f64>,
+    /// Scale every multisine amplitude by X
+    #[arg(long, value_name = "X", value_parser = number)]
+    pub amplitude: Option<f64>,
+    /// Constant commands on the fixture instead of multisines (too little excitation, for
+    /// checks; the edge part is skipped)
+    #[arg(long, value_name = "U1,U2", value_parser = pair)]
+    pub constant: Option<(f64, f64)>,
+    /// The simulated robot (default Table I)
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Any parameter by its paper name (repeatable)
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = key_value)]
+    pub param: Vec<(String, f64)>,
+}
+
+/// `switchblade ident`: identifies sigma_S, zeta_S, sigma_T, zeta_T, J_SM, J_TM, J_C, J_T, J_S,
+/// mu_k and c_T from logged runs by least squares (faer QR) and bounded least squares
+/// (clarabel), given the measured masses and lengths. Prints the table with asymptotic ±2σ
+/// intervals and the regressor's condition number, and writes a parameter file for --params
+/// (the bounded estimates). Exit code 1 when the runs do not excite every parameter (the message
+/// names them).
+#[derive(Args, Clone, Debug)]
+pub struct IdentArgs {
+    /// The logs
+    #[arg(value_name = "RUN.mcap")]
+    pub files: Vec<PathBuf>,
+    /// The parameter file to write
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: Option<PathBuf>,
+    /// Measured masses, lengths, rho, g (default Table I)
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Override one of them (repeatable)
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = key_value)]
+    pub param: Vec<(String, f64)>,
+    /// /estimate (what a robot logs; default) or /state (simulator truth)
+    #[arg(long, value_name = "estimate|state", value_parser = source, default_value = "estimate")]
+    pub source: Source,
+    /// Setup of logs without a /setup channel
+    #[arg(long, value_name = "edge|supported:ALPHA", value_parser = setup, default_value = "edge")]
+    pub setup: Setup,
+    /// Half-width of the integration window, control steps (default 4)
+    #[arg(long, value_name = "K", value_parser = positive)]
+    pub window: Option<usize>,
+    /// Velocities for the small terms: logged (default) or Savitzky-Golay slopes over 2M+1
+    /// samples (sg:M)
+    #[arg(long, value_name = "logged|sg:M", value_parser = differentiator)]
+    pub differentiator: Option<Differentiator>,
+    /// Hold a parameter at its --params value (repeatable)
+    #[arg(long, value_name = "NAME", value_parser = unknown)]
+    pub fix: Vec<Unknown>,
+    /// Relative singular value below which a direction is unidentifiable
+    #[arg(long, value_name = "X", value_parser = number, default_value_t = 1e-6)]
+    pub rank_tol: f64,
+    /// Also print the error against these parameters (simulated runs)
+    #[arg(long, value_name = "FILE.toml")]
+    pub truth: Option<PathBuf>,
 }
 
 fn scale(sig: Signal, x: f64) -> Signal {
@@ -114,62 +199,29 @@ fn scale(sig: Signal, x: f64) -> Signal {
     }
 }
 
-/// `switchblade excite` (args after the command name).
+/// `switchblade excite`.
 #[must_use]
-pub fn excite_main(args: &[String]) -> ExitCode {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{EXCITE_HELP}");
-        return ExitCode::SUCCESS;
-    }
+pub fn excite_main(args: &ExciteArgs) -> ExitCode {
     let parsed = (|| -> Result<(ExciteSettings, PathBuf), String> {
         let mut s = ExciteSettings::default();
-        let mut out = None;
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            match a.as_str() {
-                "--out" => out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
-                "--ideal-sensors" => s.ideal_sensors = true,
-                "--seed" => {
-                    let v = it.next().ok_or("--seed needs a value")?;
-                    s.seed = v
-                        .parse()
-                        .map_err(|_| format!("--seed: '{v}' is not a non-negative integer"))?;
-                }
-                "--supported-duration" => s.supported_duration = number(a, it.next())?,
-                "--edge-duration" => s.edge_duration = number(a, it.next())?,
-                "--amplitude" => {
-                    let x = number(a, it.next())?;
-                    s.rig_u = s.rig_u.map(|g| scale(g, x));
-                    s.edge_u = s.edge_u.map(|g| scale(g, x));
-                }
-                "--constant" => {
-                    let v = it.next().ok_or("--constant needs U1,U2")?;
-                    let (a1, a2) = v
-                        .split_once(',')
-                        .ok_or_else(|| format!("--constant '{v}': expected U1,U2"))?;
-                    let u1: f64 = a1
-                        .trim()
-                        .parse()
-                        .map_err(|_| format!("--constant: '{a1}' is not a number"))?;
-                    let u2: f64 = a2
-                        .trim()
-                        .parse()
-                        .map_err(|_| format!("--constant: '{a2}' is not a number"))?;
-                    s.rig_u = [Signal::Constant(u1), Signal::Constant(u2)];
-                    s.edge_duration = 0.0;
-                }
-                "--params" | "--param" => params_arg(&mut s.params, a, it.next())?,
-                other => {
-                    return Err(format!(
-                        "unknown option '{other}' (see switchblade excite --help)"
-                    ));
-                }
-            }
+        s.ideal_sensors = args.ideal_sensors;
+        s.seed = args.seed;
+        if let Some(d) = args.supported_duration {
+            s.supported_duration = d;
         }
-        for (d, what) in [
-            (s.supported_duration, "--supported-duration"),
-            (s.edge_duration, "--edge-duration"),
-        ] {
+        if let Some(d) = args.edge_duration {
+            s.edge_duration = d;
+        }
+        if let Some(x) = args.amplitude {
+            s.rig_u = s.rig_u.map(|g| scale(g, x));
+            s.edge_u = s.edge_u.map(|g| scale(g, x));
+        }
+        if let Some((u1, u2)) = args.constant {
+            s.rig_u = [Signal::Constant(u1), Signal::Constant(u2)];
+            s.edge_duration = 0.0;
+        }
+        s.params = robot(args.params.as_ref(), &args.param, s.params)?;
+        for (d, what) in [(s.supported_duration, "--supported-duration"), (s.edge_duration, "--edge-duration")] {
             if !(d.is_finite() && d >= 0.0) {
                 return Err(format!("{what} must be finite and non-negative, got {d}"));
             }
@@ -178,7 +230,7 @@ pub fn excite_main(args: &[String]) -> ExitCode {
             return Err("nothing to record: both durations are 0".into());
         }
         s.params.build::<f64>().map_err(|e| e.to_string())?;
-        Ok((s, out.ok_or("--out FILE.mcap is required")?))
+        Ok((s, args.out.clone().ok_or("--out FILE.mcap is required")?))
     })();
     let (settings, out) = match parsed {
         Ok(v) => v,
@@ -223,138 +275,47 @@ pub fn excite_main(args: &[String]) -> ExitCode {
     }
 }
 
-struct IdentArgs {
-    files: Vec<PathBuf>,
-    out: Option<PathBuf>,
+/// What `ident` runs with, from its arguments.
+struct IdentRun {
     base: ParamsBuilder,
     truth: Option<ParamsBuilder>,
-    source: Source,
-    setup: Setup,
     settings: IdentSettings,
 }
 
-fn parse_ident(args: &[String]) -> Result<IdentArgs, String> {
-    let mut a = IdentArgs {
-        files: Vec::new(),
-        out: None,
-        base: ParamsBuilder::default(),
-        truth: None,
-        source: Source::Estimate,
-        setup: Setup::Edge,
-        settings: IdentSettings::default(),
-    };
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--out" => a.out = Some(PathBuf::from(it.next().ok_or("--out needs a file")?)),
-            "--params" | "--param" => params_arg(&mut a.base, arg, it.next())?,
-            "--truth" => {
-                let v = it.next().ok_or("--truth needs a file")?;
-                a.truth = Some(sb_sim::params_file::read(
-                    Path::new(v),
-                    ParamsBuilder::default(),
-                )?);
-            }
-            "--source" => {
-                a.source = match it.next().map(String::as_str) {
-                    Some("estimate") => Source::Estimate,
-                    Some("state") => Source::State,
-                    other => {
-                        return Err(format!(
-                            "--source: expected estimate or state, got '{}'",
-                            other.unwrap_or("")
-                        ));
-                    }
-                }
-            }
-            "--setup" => {
-                let v = it.next().ok_or("--setup needs edge or supported:ALPHA")?;
-                a.setup = match v.split_once(':') {
-                    None if v == "edge" => Setup::Edge,
-                    Some(("supported", x)) => Setup::Supported {
-                        alpha: x.parse().map_err(|_| {
-                            format!("--setup supported:ALPHA: '{x}' is not a number")
-                        })?,
-                    },
-                    _ => {
-                        return Err(format!(
-                            "--setup: expected edge or supported:ALPHA, got '{v}'"
-                        ));
-                    }
-                }
-            }
-            "--window" => {
-                let v = it.next().ok_or("--window needs a value")?;
-                a.settings.regressor.window = v
-                    .parse()
-                    .ok()
-                    .filter(|&k: &usize| k >= 1)
-                    .ok_or_else(|| format!("--window: '{v}' is not a positive integer"))?;
-            }
-            "--differentiator" => {
-                let v = it.next().ok_or("--differentiator needs logged or sg:M")?;
-                a.settings.regressor.differentiator = match v.split_once(':') {
-                    None if v == "logged" => Differentiator::Logged,
-                    Some(("sg", m)) => Differentiator::SavitzkyGolay {
-                        half_width: m.parse().ok().filter(|&m: &usize| m >= 1).ok_or_else(
-                            || format!("--differentiator sg:M: '{m}' is not a positive integer"),
-                        )?,
-                    },
-                    _ => {
-                        return Err(format!(
-                            "--differentiator: expected logged or sg:M, got '{v}'"
-                        ));
-                    }
-                }
-            }
-            "--fix" => {
-                let v = it.next().ok_or("--fix needs a parameter name")?;
-                let u = Unknown::parse(v).ok_or_else(|| {
-                    format!(
-                        "--fix: '{v}' is not an identified parameter ({})",
-                        Unknown::ALL.map(Unknown::name).join(", ")
-                    )
-                })?;
-                a.settings.fixed.push(u);
-            }
-            "--rank-tol" => a.settings.rank_tol = number(arg, it.next())?,
-            other if other.starts_with("--") => {
-                return Err(format!(
-                    "unknown option '{other}' (see switchblade ident --help)"
-                ));
-            }
-            file => a.files.push(PathBuf::from(file)),
-        }
-    }
+fn ident_run(a: &IdentArgs) -> Result<IdentRun, String> {
     if a.files.is_empty() {
         return Err("no log given: switchblade ident RUN.mcap [...] --out params.toml".into());
     }
-    if !(a.settings.rank_tol.is_finite() && a.settings.rank_tol > 0.0 && a.settings.rank_tol < 1.0)
-    {
-        return Err(format!(
-            "--rank-tol must be in (0, 1), got {}",
-            a.settings.rank_tol
-        ));
+    if !(a.rank_tol > 0.0 && a.rank_tol < 1.0) {
+        return Err(format!("--rank-tol must be in (0, 1), got {}", a.rank_tol));
     }
-    a.base.build::<f64>().map_err(|e| e.to_string())?;
-    Ok(a)
+    let base = robot(a.params.as_ref(), &a.param, ParamsBuilder::default())?;
+    base.build::<f64>().map_err(|e| e.to_string())?;
+    let truth = a.truth.as_ref().map(|t| sb_sim::params_file::read(t, ParamsBuilder::default())).transpose()?;
+    let mut settings = IdentSettings::default();
+    if let Some(k) = a.window {
+        settings.regressor.window = k;
+    }
+    if let Some(d) = a.differentiator {
+        settings.regressor.differentiator = d;
+    }
+    settings.fixed.extend(a.fix.iter().copied());
+    settings.rank_tol = a.rank_tol;
+    Ok(IdentRun { base, truth, settings })
 }
 
-/// `switchblade ident` (args after the command name).
+/// `switchblade ident`.
 #[must_use]
-pub fn ident_main(args: &[String]) -> ExitCode {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{IDENT_HELP}");
-        return ExitCode::SUCCESS;
-    }
-    let a = match parse_ident(args) {
-        Ok(a) => a,
+pub fn ident_main(args: &IdentArgs) -> ExitCode {
+    let run = match ident_run(args) {
+        Ok(r) => r,
         Err(e) => {
             eprintln!("switchblade ident: {e}");
             return ExitCode::from(2);
         }
     };
-    let p = match a.base.build::<f64>() {
+    let a = args;
+    let p = match run.base.build::<f64>() {
         Ok(p) => p,
         Err(e) => {
             eprintln!("switchblade ident: {e}");
@@ -371,7 +332,7 @@ pub fn ident_main(args: &[String]) -> ExitCode {
             }
         }
     }
-    let id = match identify(&segments, &a.base, &a.settings) {
+    let id = match identify(&segments, &run.base, &run.settings) {
         Ok(id) => id,
         Err(e) => {
             eprintln!("switchblade ident: {e}");
@@ -381,7 +342,7 @@ pub fn ident_main(args: &[String]) -> ExitCode {
             });
         }
     };
-    print!("{}", id.table(a.truth.as_ref()));
+    print!("{}", id.table(run.truth.as_ref()));
     if let Some(out) = &a.out {
         let names: Vec<String> = a.files.iter().map(|f| f.display().to_string()).collect();
         let header = format!(
@@ -399,14 +360,4 @@ pub fn ident_main(args: &[String]) -> ExitCode {
         println!("parameters written to {}", out.display());
     }
     ExitCode::SUCCESS
-}
-
-/// Dispatches `excite` or `ident` (`args[0]` is the command); `None` for any other command.
-#[must_use]
-pub fn main(args: &[String]) -> Option<ExitCode> {
-    match args.first().map(String::as_str) {
-        Some("excite") => Some(excite_main(&args[1..])),
-        Some("ident") => Some(ident_main(&args[1..])),
-        _ => None,
-    }
 }

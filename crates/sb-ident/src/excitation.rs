@@ -422,13 +422,13 @@ fn setup_message(t: f64, data: String) -> Message {
     }
 }
 
-/// Shifts a message (log time and its leading `"t"` field) by `dt` seconds.
+/// Shifts a message (log time and its `"t"` field) by `dt` seconds (serde_json, key order kept).
 fn shifted(m: &Message, dt: f64) -> Message {
     let mut data = m.data.clone();
-    if let Some(rest) = m.data.strip_prefix("{\"t\":") {
-        let end = rest.find([',', '}']).unwrap_or(rest.len());
-        if let Ok(t) = rest[..end].parse::<f64>() {
-            data = format!("{{\"t\":{:?}{}", t + dt, &rest[end..]);
+    if let Ok(serde_json::Value::Object(mut fields)) = serde_json::from_str::<serde_json::Value>(&m.data) {
+        if let Some(t) = fields.get("t").and_then(serde_json::Value::as_f64) {
+            fields.insert("t".into(), serde_json::json!(t + dt));
+            data = serde_json::Value::Object(fields).to_string();
         }
     }
     Message {
@@ -454,19 +454,13 @@ impl Excitation {
         if let Some(r) = &self.supported {
             out.push(setup_message(
                 0.0,
-                format!(
-                    "{{\"t\":0.0,\"setup\":\"supported\",\"alpha\":{:?}}}",
-                    self.settings.rig_alpha
-                ),
+                serde_json::json!({"t": 0.0, "setup": "supported", "alpha": self.settings.rig_alpha}).to_string(),
             ));
             out.extend(sb_sim::log::messages(r, "completed"));
         }
         if let Some(r) = &self.edge {
             let dt = self.edge_offset();
-            out.push(setup_message(
-                dt,
-                format!("{{\"t\":{dt:?},\"setup\":\"edge\"}}"),
-            ));
+            out.push(setup_message(dt, serde_json::json!({"t": dt, "setup": "edge"}).to_string()));
             out.extend(
                 sb_sim::log::messages(r, &r.end.to_string())
                     .iter()

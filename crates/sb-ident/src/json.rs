@@ -1,60 +1,61 @@
-//! Just enough JSON to read the flat messages of sb-sim's logs (`{"t":0.01,"q":[...],...}`):
-//! a number, an array of numbers (with `null` for non-finite values) or a string under a key.
-//! No nesting, no escapes inside the values read; that is all the channels use.
+//! The messages of sb-sim's logs that identification reads, by serde_json: the fields it needs
+//! of `/setup`, `/sensors`, `/command`, `/state` and `/estimate` (other fields are ignored;
+//! `null`, a non-finite number in the log, reads as NaN).
 
-/// The raw text right after `"key":`, if the key is present.
-fn value_start<'a>(json: &'a str, key: &str) -> Option<&'a str> {
-    let pat = format!("\"{key}\":");
-    let i = json.find(&pat)?;
-    Some(json[i + pat.len()..].trim_start())
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
+
+/// `/setup`: which rig the next samples come from.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub struct SetupMessage {
+    /// "supported" (the fixture) or "edge".
+    pub setup: String,
+    /// The fixture's tread angle \[rad\] (supported only).
+    #[serde(default)]
+    pub alpha: Option<f64>,
 }
 
-fn parse_number(s: &str) -> Option<f64> {
-    let s = s.trim();
-    if s == "null" {
-        return Some(f64::NAN);
-    }
-    s.parse().ok()
+/// `/sensors`: the gyro rate \[rad/s\].
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub struct SensorsMessage {
+    /// Gyro rate (None when null or absent).
+    #[serde(default)]
+    pub gyro: Option<f64>,
 }
 
-/// The number under `key` (`null` → NaN).
+/// `/command`: the command sent.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub struct CommandMessage {
+    /// u = (u₁, u₂).
+    pub u: Vec<Option<f64>>,
+}
+
+/// `/state` or `/estimate`: the time and the configuration (state) or the estimate.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub struct MotionMessage {
+    /// Time \[s\].
+    pub t: f64,
+    /// q (`/state`).
+    #[serde(default)]
+    pub q: Option<Vec<Option<f64>>>,
+    /// q̇ (`/state`).
+    #[serde(default)]
+    pub qd: Option<Vec<Option<f64>>>,
+    /// x̂ (`/estimate`).
+    #[serde(default)]
+    pub x: Option<Vec<Option<f64>>>,
+}
+
+/// The message, or `None` when it is not JSON of that shape.
 #[must_use]
-pub fn number(json: &str, key: &str) -> Option<f64> {
-    let rest = value_start(json, key)?;
-    let end = rest.find([',', '}']).unwrap_or(rest.len());
-    parse_number(&rest[..end])
+pub fn parse<T: DeserializeOwned>(json: &str) -> Option<T> {
+    serde_json::from_str(json).ok()
 }
 
-/// The array of numbers under `key` (`null` entries → NaN).
+/// Numbers with `null` as NaN.
 #[must_use]
-pub fn numbers(json: &str, key: &str) -> Option<Vec<f64>> {
-    let rest = value_start(json, key)?.strip_prefix('[')?;
-    let end = rest.find(']')?;
-    let body = rest[..end].trim();
-    if body.is_empty() {
-        return Some(Vec::new());
-    }
-    body.split(',').map(parse_number).collect()
-}
-
-/// The string under `key`.
-#[must_use]
-pub fn string<'a>(json: &'a str, key: &str) -> Option<&'a str> {
-    let rest = value_start(json, key)?.strip_prefix('"')?;
-    Some(&rest[..rest.find('"')?])
-}
-
-/// The boolean under `key`.
-#[must_use]
-pub fn boolean(json: &str, key: &str) -> Option<bool> {
-    let rest = value_start(json, key)?;
-    if rest.starts_with("true") {
-        Some(true)
-    } else if rest.starts_with("false") {
-        Some(false)
-    } else {
-        None
-    }
+pub fn with_nan(v: &[Option<f64>]) -> Vec<f64> {
+    v.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
 }
 
 #[cfg(test)]
@@ -63,14 +64,18 @@ mod tests {
 
     #[test]
     fn reads_the_log_messages() {
-        let m = r#"{"t":0.01,"q":[0.1,-2e-3,null,4],"mode":"NS","u":[0.5,-0.25],"u_feedback":[9.0,9.0],"fault":false}"#;
-        assert_eq!(number(m, "t"), Some(0.01));
-        let q = numbers(m, "q").unwrap();
+        let m = r#"{"t":0.01,"q":[0.1,-2e-3,null,4],"qd":[0,0,0,0],"mode":"NS","energy":1.5}"#;
+        let s: MotionMessage = parse(m).unwrap();
+        assert_eq!(s.t, 0.01);
+        let q = with_nan(s.q.as_deref().unwrap());
         assert_eq!(q.len(), 4);
-        assert!(q[2].is_nan() && q[1] == -2e-3);
-        assert_eq!(numbers(m, "u").unwrap(), vec![0.5, -0.25]);
-        assert_eq!(string(m, "mode"), Some("NS"));
-        assert_eq!(boolean(m, "fault"), Some(false));
-        assert_eq!(number(m, "energy"), None);
+        assert!(q[2].is_nan() && q[1] == -2e-3 && q[3] == 4.0);
+        assert!(s.x.is_none());
+        let c: CommandMessage = parse(r#"{"t":0.0,"u":[0.5,-0.25],"u_feedback":[9.0,9.0]}"#).unwrap();
+        assert_eq!(with_nan(&c.u), vec![0.5, -0.25]);
+        let g: SensorsMessage = parse(r#"{"t":0.0,"gyro":null}"#).unwrap();
+        assert_eq!(g.gyro, None);
+        assert!(parse::<MotionMessage>(r#"{"q":[1]}"#).is_none()); // no t
+        assert!(parse::<MotionMessage>("not json").is_none());
     }
 }

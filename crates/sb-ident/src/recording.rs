@@ -147,37 +147,36 @@ pub fn from_messages(
     for m in msgs {
         match m.topic.as_str() {
             "/setup" => {
-                let setup = match json::string(&m.data, "setup") {
-                    Some("supported") => {
-                        json::number(&m.data, "alpha").map(|alpha| Setup::Supported { alpha })
-                    }
-                    Some("edge") => Some(Setup::Edge),
+                let setup = json::parse::<json::SetupMessage>(&m.data).and_then(|s| match s.setup.as_str() {
+                    "supported" => s.alpha.map(|alpha| Setup::Supported { alpha }),
+                    "edge" => Some(Setup::Edge),
                     _ => None,
-                };
+                });
                 if let Some(s) = setup {
                     setups.push((m.log_time, s));
                 }
             }
             "/sensors" => {
-                if let Some(g) = json::number(&m.data, "gyro") {
+                if let Some(json::SensorsMessage { gyro: Some(g) }) = json::parse(&m.data) {
                     gyro.insert(m.log_time, g);
                 }
             }
             "/command" => {
-                if let Some(u) = json::numbers(&m.data, "u").filter(|u| u.len() == 2) {
+                if let Some(c) = json::parse::<json::CommandMessage>(&m.data).filter(|c| c.u.len() == 2) {
+                    let u = json::with_nan(&c.u);
                     commands.insert(m.log_time, [u[0], u[1]]);
                 }
             }
             t if t == motion_topic => {
-                let Some(time) = json::number(&m.data, "t") else {
+                let Some(msg) = json::parse::<json::MotionMessage>(&m.data) else {
                     continue;
                 };
                 let entry = match source {
-                    Source::State => json::numbers(&m.data, "q").zip(json::numbers(&m.data, "qd")),
-                    Source::Estimate => json::numbers(&m.data, "x").map(|x| (x, Vec::new())),
+                    Source::State => msg.q.as_deref().zip(msg.qd.as_deref()).map(|(q, qd)| (json::with_nan(q), json::with_nan(qd))),
+                    Source::Estimate => msg.x.as_deref().map(|x| (json::with_nan(x), Vec::new())),
                 };
                 if let Some((a, b)) = entry {
-                    motion.insert(m.log_time, (time, a, b));
+                    motion.insert(m.log_time, (msg.t, a, b));
                 }
             }
             _ => {}
