@@ -17,6 +17,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 use sb_model::ParamsBuilder;
+use sb_sim::cli::{key_value, number};
 
 use crate::excitation::{ExciteSettings, Signal, excite};
 use crate::recording::{Setup, Source, read};
@@ -31,24 +32,6 @@ identification (paper §IV-A):
   switchblade ident RUN.mcap [...] --out params.toml      identify sigma, zeta, J, mu_k, c_T
   (switchblade excite --help, switchblade ident --help for their options)
 ";
-
-/// A finite number.
-fn number(v: &str) -> Result<f64, String> {
-    match v.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(format!("'{v}' is not a number")),
-    }
-}
-
-/// NAME=VALUE with a paper parameter name.
-fn key_value(kv: &str) -> Result<(String, f64), String> {
-    let (k, v) = kv.split_once('=').ok_or_else(|| format!("'{kv}': expected NAME=VALUE"))?;
-    let v = number(v)?;
-    if !ParamsBuilder::NAMES.contains(&k) {
-        return Err(format!("unknown parameter '{k}'"));
-    }
-    Ok((k.to_string(), v))
-}
 
 /// U1,U2.
 fn pair(v: &str) -> Result<(f64, f64), String> {

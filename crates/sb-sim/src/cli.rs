@@ -25,16 +25,22 @@ use crate::scenario::{Kind, Recording, Scenario, simulate_recorded};
 use crate::sensors::StateEstimator;
 use crate::trace::Retention;
 
-/// A finite number.
-fn number(v: &str) -> Result<f64, String> {
+/// A finite number (a clap value parser; sb-ident's commands use it too).
+///
+/// # Errors
+/// `'v' is not a number`.
+pub fn number(v: &str) -> Result<f64, String> {
     match v.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
         _ => Err(format!("'{v}' is not a number")),
     }
 }
 
-/// NAME=VALUE with a paper parameter name.
-fn key_value(kv: &str) -> Result<(String, f64), String> {
+/// NAME=VALUE with a paper parameter name (a clap value parser; sb-ident's commands use it too).
+///
+/// # Errors
+/// A message for a missing `=`, a value that is not a number, or an unknown name.
+pub fn key_value(kv: &str) -> Result<(String, f64), String> {
     let (k, v) = kv.split_once('=').ok_or_else(|| format!("'{kv}': expected NAME=VALUE"))?;
     let v = number(v)?;
     if !sb_model::ParamsBuilder::NAMES.contains(&k) {
