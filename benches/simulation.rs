@@ -1,31 +1,28 @@
 //! Simulation: the 10 s `balance` scenario closed loop (target: 10 s simulated in under 1 ms,
 //! i.e. faster than 10 000× real time), with the sensor models and with ideal sensors, and a
-//! Monte Carlo sweep of 1 000 runs over noise seeds and parameters on rayon pools of one thread
-//! and of every core (at least two).
+//! Monte Carlo sweep of 1 000 runs over noise seeds and parameters on sb-sim's rayon sweep with
+//! one thread and with every core (at least two).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rayon::prelude::*;
 use std::hint::black_box;
 use switchblade::sim::scenario::{Kind, Scenario, simulate};
 
 /// A sweep of `n` balance runs with the sensor models, seeds 1..=n and stall torques spread over
-/// ±10 %, on a rayon pool of `threads` threads (as sb-sim's studies run). Returns how many
+/// ±10 %, on sb-sim's rayon sweep with `threads` threads (what studies run). Returns how many
 /// completed.
 fn sweep(n: usize, threads: usize) -> usize {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
-    pool.install(|| {
-        (0..n)
-            .into_par_iter()
-            .filter(|&i| {
-                let mut s = Scenario::preset(Kind::Balance);
-                s.seed = i as u64 + 1;
-                let k = 0.9 + 0.2 * (i as f64 / n as f64);
-                s.params.sigma_s *= k;
-                s.params.sigma_t /= k;
-                simulate(&s).is_ok_and(|o| o.run.end.completed())
-            })
-            .count()
-    })
+    let points: Vec<Scenario> = (0..n)
+        .map(|i| {
+            let mut s = Scenario::preset(Kind::Balance);
+            s.seed = i as u64 + 1;
+            let k = 0.9 + 0.2 * (i as f64 / n as f64);
+            s.params.sigma_s *= k;
+            s.params.sigma_t /= k;
+            s
+        })
+        .collect();
+    let results = switchblade::sim::sweep::run(&points, Some(threads)).expect("a thread pool");
+    results.iter().filter(|r| r.as_ref().is_ok_and(|s| s.completed)).count()
 }
 
 fn bench(c: &mut Criterion) {

@@ -354,6 +354,20 @@ fn newton_step(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix
     None
 }
 
+/// The cross term of [`dlqr`] has B's shape (named N, as python-control does).
+fn n_shape(a: &DMatrix<f64>, b: &DMatrix<f64>, n: Option<&DMatrix<f64>>) -> Result<(), DareError> {
+    n.map_or(Ok(()), |n| shape("N", n, (a.nrows(), b.ncols())))
+}
+
+/// Runs every check of [`dlqr`] without solving.
+///
+/// # Errors
+/// As [`dlqr`].
+pub fn check_dlqr(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>, n: Option<&DMatrix<f64>>) -> Result<(), DareError> {
+    n_shape(a, b, n)?;
+    check(a, b, q, r, n)
+}
+
 /// Discrete LQR with cross term `n`, as `control.dlqr(A, B, Q, R, N)`: (K, S, E) with u = −K x,
 /// S the Riccati solution, E the closed-loop eigenvalues.
 ///
@@ -366,9 +380,7 @@ pub fn dlqr(
     r: &DMatrix<f64>,
     n: Option<&DMatrix<f64>>,
 ) -> Result<Triple, DareError> {
-    if let Some(n_) = n {
-        shape("N", n_, (a.nrows(), b.ncols()))?;
-    }
+    n_shape(a, b, n)?;
     let d = dare(a, b, q, r, n)?;
     Ok((d.g, d.x, d.eigenvalues))
 }
@@ -426,10 +438,7 @@ pub fn dlqe(
     rn: &DMatrix<f64>,
 ) -> Result<Triple, DareError> {
     let d = dual(a, g, c, qn, rn, true)?.ok_or(DareError::NoConvergence { iterations: 0 })?;
-    let p = d.x;
-    let cpc = symmetric(&(c * &p * c.transpose() + rn));
-    let chol = cpc.cholesky().ok_or(DareError::RNotPositiveDefinite)?;
-    let l = chol.solve(&(c * &p * a.transpose())).transpose();
-    let e = (a - &l * c).complex_eigenvalues().iter().copied().collect();
-    Ok((l, p, e))
+    // The dual's gain is (C P Cᵀ + RN)⁻¹ C P Aᵀ = Lᵀ, and Aᵀ − Cᵀ Lᵀ = (A − L C)ᵀ has the
+    // estimator's eigenvalues.
+    Ok((d.g.transpose(), d.x, d.eigenvalues))
 }

@@ -4,7 +4,7 @@
 //! Sign conventions: [`dlqr`] returns python-control's triple (K, S, E) for u = −K x; a
 //! [`PyDesign`]'s `K` is the paper's gain for ũ = K x̄ (the negative), `K_lqr` python-control's.
 
-use crate::arrays::{MatrixPair, array, expect_shape, matrix, matrix_from, shape_str, to_matrix, vector};
+use crate::arrays::{MatrixPair, array, expect_shape, matrix, matrix_from, to_matrix, vector};
 use crate::errors::{self, type_error, value};
 use crate::model::PyEquilibrium;
 use crate::params::PyParams;
@@ -229,15 +229,11 @@ fn dlqr<'py>(
         crate::riccati::dmatrix(R, "R")?,
     );
     let n_d = N.map(|n| crate::riccati::dmatrix(n, "N")).transpose()?;
-    if let Some(n) = &n_d {
-        if n.shape() != b.shape() {
-            return Err(type_error(format!("N must have shape {}, got {}", shape_str(&[b.nrows(), b.ncols()]), shape_str(&[n.nrows(), n.ncols()]))));
-        }
-    }
-    sb_control::dense::check(&a, &b, &q_d, &r_d, n_d.as_ref()).map_err(crate::riccati::error)?;
     // 6 or 8 states with 2 inputs: the fixed-size solver of the design path (doubling or
-    // recursion, bit for bit what `design` uses); any other size: the dense doubling.
+    // recursion, bit for bit what `design` uses), after the dense module's checks; any other
+    // size: the dense doubling, which checks the same.
     if matches!(a.shape(), (8, 8) | (6, 6)) && b.ncols() == 2 {
+        sb_control::dense::check_dlqr(&a, &b, &q_d, &r_d, n_d.as_ref()).map_err(crate::riccati::error)?;
         let (f, g, q, r) = (array(A, "A")?, array(B, "B")?, array(Q, "Q")?, array(R, "R")?);
         let n = N.map(|n| array(n, "N")).transpose()?;
         return if a.nrows() == 8 {
@@ -247,6 +243,7 @@ fn dlqr<'py>(
         };
     }
     if method != "doubling" {
+        sb_control::dense::check_dlqr(&a, &b, &q_d, &r_d, n_d.as_ref()).map_err(crate::riccati::error)?;
         return Err(errors::DesignError::new_err(format!(
             "method '{method}' is available for 6 or 8 states with 2 inputs; at {} states and {} inputs dlqr uses doubling",
             a.nrows(),

@@ -41,12 +41,12 @@ fn dlqe<'py>(
 ) -> PyResult<Triple<'py>> {
     let settings = crate::design::riccati_settings(method, tol, max_iterations)?;
     let (a, g, c, qn, rn) = (dmatrix(A, "A")?, dmatrix(G, "G")?, dmatrix(C, "C")?, dmatrix(QN, "QN")?, dmatrix(RN, "RN")?);
-    // Every check of sb-control's dense design first, so the error names the cause.
-    sb_control::dense::check_dlqe(&a, &g, &c, &qn, &rn).map_err(crate::riccati::error)?;
     let n = a.nrows();
     let ny = c.nrows();
     if n > MAX || ny > MAX {
+        // The dense dlqe checks what it solves; a method it lacks is named after the checks.
         if method != "doubling" {
+            sb_control::dense::check_dlqe(&a, &g, &c, &qn, &rn).map_err(crate::riccati::error)?;
             return Err(errors::DesignError::new_err(format!(
                 "method '{method}' is available up to {MAX} states and {MAX} measurements; dlqe uses doubling at {n} and {ny}"
             )));
@@ -56,6 +56,8 @@ fn dlqe<'py>(
             .map_err(crate::riccati::error)?;
         return Ok((to_py(py, &l), to_py(py, &p), crate::riccati::to_py_complex(py, &e)));
     }
+    // Every check of sb-control's dense design first, so the error names the cause.
+    sb_control::dense::check_dlqe(&a, &g, &c, &qn, &rn).map_err(crate::riccati::error)?;
     let w = &g * &qn * g.transpose();
     let mut ap = SMatrix::<f64, MAX, MAX>::zeros();
     let mut wp = SMatrix::<f64, MAX, MAX>::zeros();

@@ -98,7 +98,8 @@ impl From<mcap::McapError> for LogError {
     }
 }
 
-fn num(out: &mut String, v: f64) {
+/// A number as the logs write it: the shortest round-trip text, `null` when not finite.
+pub(crate) fn num(out: &mut String, v: f64) {
     if v.is_finite() {
         // Debug formatting of f64 is the shortest string that round-trips.
         let _ = write!(out, "{v:?}");
@@ -144,7 +145,8 @@ pub struct Message {
     pub data: String,
 }
 
-fn ns(t: f64) -> u64 {
+/// Simulated time \[s\] as log time \[ns\].
+pub(crate) fn ns(t: f64) -> u64 {
     (t * 1e9).round().max(0.0) as u64
 }
 
@@ -261,6 +263,28 @@ fn writer_options() -> mcap::WriteOptions {
 /// loses.
 pub const CHUNK_BYTES: u64 = 768 * 1024;
 
+/// Writes `m` on its channel with the next sequence number; `false` (nothing written) when its
+/// topic has no channel.
+fn write_message<W: Write + Seek>(
+    writer: &mut mcap::Writer<W>,
+    ids: &BTreeMap<String, u16>,
+    sequence: &mut u32,
+    m: &Message,
+) -> Result<bool, LogError> {
+    let Some(&channel_id) = ids.get(m.topic.as_str()) else { return Ok(false) };
+    *sequence += 1;
+    let header = mcap::records::MessageHeader { channel_id, sequence: *sequence, log_time: m.log_time, publish_time: m.log_time };
+    writer.write_to_known_channel(&header, m.data.as_bytes())?;
+    Ok(true)
+}
+
+/// The metadata record "switchblade" after the messages, then the summary and the footer.
+fn close<W: Write + Seek>(writer: &mut mcap::Writer<W>, metadata: &BTreeMap<String, String>) -> Result<(), LogError> {
+    writer.write_metadata(&mcap::records::Metadata { name: "switchblade".into(), metadata: metadata.clone() })?;
+    writer.finish()?;
+    Ok(())
+}
+
 /// Registers the channels of [`TOPICS`] and returns their ids.
 fn add_channels<W: Write + Seek>(writer: &mut mcap::Writer<W>) -> Result<BTreeMap<String, u16>, LogError> {
     let mut ids = BTreeMap::new();
@@ -307,11 +331,9 @@ impl LogStream {
 
     fn flush_buffer(&mut self) -> Result<(), LogError> {
         for m in self.buffer.drain(..) {
-            let Some(&channel_id) = self.ids.get(m.topic.as_str()) else { continue };
-            self.sequence += 1;
-            let header = mcap::records::MessageHeader { channel_id, sequence: self.sequence, log_time: m.log_time, publish_time: m.log_time };
-            self.writer.write_to_known_channel(&header, m.data.as_bytes())?;
-            self.written += 1;
+            if write_message(&mut self.writer, &self.ids, &mut self.sequence, &m)? {
+                self.written += 1;
+            }
         }
         Ok(())
     }
@@ -350,8 +372,7 @@ impl LogStream {
         }
         end_messages(trace.t.last().copied().unwrap_or(0.0), end_detail, &mut self.buffer);
         self.flush_buffer()?;
-        self.writer.write_metadata(&mcap::records::Metadata { name: "switchblade".into(), metadata: metadata.clone() })?;
-        self.writer.finish()?;
+        close(&mut self.writer, metadata)?;
         self.writer.into_inner().sync_all()?;
         Ok(self.written)
     }
@@ -381,13 +402,9 @@ pub fn write_messages<W: Write + Seek>(w: W, msgs: &[Message], metadata: &BTreeM
     }
     let mut sequence = 0u32;
     for m in msgs {
-        let Some(&channel_id) = ids.get(m.topic.as_str()) else { continue };
-        sequence += 1;
-        let header = mcap::records::MessageHeader { channel_id, sequence, log_time: m.log_time, publish_time: m.log_time };
-        writer.write_to_known_channel(&header, m.data.as_bytes())?;
+        write_message(&mut writer, &ids, &mut sequence, m)?;
     }
-    writer.write_metadata(&mcap::records::Metadata { name: "switchblade".into(), metadata: metadata.clone() })?;
-    writer.finish()?;
+    close(&mut writer, metadata)?;
     Ok(writer.into_inner())
 }
 

@@ -27,6 +27,8 @@ use std::fmt::Write as _;
 use sb_model::kinematics::pose;
 use sb_model::{Coords, Params};
 
+use crate::log::{num, ns};
+
 /// Topic of the scene.
 pub const SCENE_TOPIC: &str = "/scene";
 /// Topic of the frame transforms.
@@ -45,16 +47,8 @@ pub struct Scene {
     pub rise: f64,
 }
 
-fn num(s: &mut String, v: f64) {
-    if v.is_finite() {
-        let _ = write!(s, "{v:?}");
-    } else {
-        s.push_str("null");
-    }
-}
-
 fn time(s: &mut String, t: f64) {
-    let ns = (t * 1e9).round().max(0.0) as u64;
+    let ns = ns(t);
     let _ = write!(s, r#"{{"sec":{},"nsec":{}}}"#, ns / 1_000_000_000, ns % 1_000_000_000);
 }
 
@@ -78,11 +72,12 @@ fn about_y(s: &mut String, angle: f64) {
     s.push('}');
 }
 
-fn pose_json(s: &mut String, position: [f64; 3], angle: f64) {
+/// A pose at `position` without rotation.
+fn pose_json(s: &mut String, position: [f64; 3]) {
     s.push_str(r#"{"position":"#);
     vec3(s, position);
     s.push_str(r#","orientation":"#);
-    about_y(s, angle);
+    about_y(s, 0.0);
     s.push('}');
 }
 
@@ -90,17 +85,17 @@ fn color(s: &mut String, rgba: [f64; 4]) {
     let _ = write!(s, r#"{{"r":{:?},"g":{:?},"b":{:?},"a":{:?}}}"#, rgba[0], rgba[1], rgba[2], rgba[3]);
 }
 
-/// A box or sphere: (centre, rotation about y, size, colour).
-type Shape = ([f64; 3], f64, [f64; 3], [f64; 4]);
+/// A box or sphere, axis-aligned in its frame: (centre, size, colour).
+type Shape = ([f64; 3], [f64; 3], [f64; 4]);
 
 fn shapes(s: &mut String, key: &str, list: &[Shape]) {
     let _ = write!(s, r#","{key}":["#);
-    for (i, (centre, angle, size, rgba)) in list.iter().enumerate() {
+    for (i, (centre, size, rgba)) in list.iter().enumerate() {
         if i > 0 {
             s.push(',');
         }
         s.push_str(r#"{"pose":"#);
-        pose_json(s, *centre, *angle);
+        pose_json(s, *centre);
         s.push_str(r#","size":"#);
         vec3(s, *size);
         s.push_str(r#","color":"#);
@@ -173,14 +168,14 @@ impl Scene {
         let mut s = String::from(r#"{"deletions":[],"entities":["#);
         // The step: the block under the top face, the block behind the riser, the edge, the
         // lower floor.
-        let top = ([-0.3, 0.0, 0.5 * (rho + floor)], 0.0, [0.6, 0.6, rho - floor], STEP);
-        let riser = ([0.5 * rho, 0.0, 0.5 * floor], 0.0, [rho, 0.6, -floor.min(0.0)], STEP);
-        let lower = ([rho + 0.5, 0.0, floor - 0.005], 0.0, [1.0, 0.6, 0.01], STEP);
+        let top = ([-0.3, 0.0, 0.5 * (rho + floor)], [0.6, 0.6, rho - floor], STEP);
+        let riser = ([0.5 * rho, 0.0, 0.5 * floor], [rho, 0.6, -floor.min(0.0)], STEP);
+        let lower = ([rho + 0.5, 0.0, floor - 0.005], [1.0, 0.6, 0.01], STEP);
         entity(&mut s, "step", "world", false, &[top, riser, lower], &[], &[([0.0, 0.0, 0.0], 2.0 * rho, STEP)]);
         s.push(',');
         // Tread assembly: belt box, sprockets at both ends, centre of mass.
-        let belt = ([0.5 * len, 0.0, 0.0], 0.0, [len, DEPTH, 2.0 * r], TREAD);
-        let tread_com = ([p.l_t(), 0.0, 0.0], 0.0, [0.03, 0.03, 0.03], COM);
+        let belt = ([0.5 * len, 0.0, 0.0], [len, DEPTH, 2.0 * r], TREAD);
+        let tread_com = ([p.l_t(), 0.0, 0.0], [0.03, 0.03, 0.03], COM);
         entity(
             &mut s,
             "tread_assembly",
@@ -192,11 +187,11 @@ impl Scene {
         );
         s.push(',');
         // Chassis: a rod to its centre of mass.
-        let rod = ([0.5 * p.l_c(), 0.0, 0.0], 0.0, [p.l_c(), 0.02, 0.02], CHASSIS);
-        let chassis_com = ([p.l_c(), 0.0, 0.0], 0.0, [0.05, 0.05, 0.05], CHASSIS);
+        let rod = ([0.5 * p.l_c(), 0.0, 0.0], [p.l_c(), 0.02, 0.02], CHASSIS);
+        let chassis_com = ([p.l_c(), 0.0, 0.0], [0.05, 0.05, 0.05], CHASSIS);
         entity(&mut s, "chassis", "chassis", true, &[rod], &[chassis_com], &[]);
         s.push(',');
-        entity(&mut s, "com", "com", true, &[], &[([0.0, 0.0, 0.0], 0.0, [0.04, 0.04, 0.04], COM)], &[]);
+        entity(&mut s, "com", "com", true, &[], &[([0.0, 0.0, 0.0], [0.04, 0.04, 0.04], COM)], &[]);
         s.push_str("]}");
         s
     }

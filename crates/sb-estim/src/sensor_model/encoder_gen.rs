@@ -70,6 +70,10 @@ impl Default for EncoderImperfections {
     }
 }
 
+/// 2⁵² cycles: beyond it f64 can no longer step by one cycle, so the crossing loops could not
+/// advance; such angles (or a non-finite one) produce no edges.
+const LIMIT: f64 = 4_503_599_627_370_496.0;
+
 /// Generates edges from angle samples, see the module doc.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EdgeGenerator {
@@ -147,7 +151,7 @@ impl EdgeGenerator {
     /// The boundaries around cycle position u: the largest at or below it and the smallest above
     /// it, computed as `advance` computes them (n + offset, n = ⌊u⌋). NaN beyond 2^52 cycles.
     fn bracket(&self, u: f64) -> (f64, f64) {
-        if !(u.abs() < 4_503_599_627_370_496.0) {
+        if !(u.abs() < LIMIT) {
             return (f64::NAN, f64::NAN);
         }
         let n = u.floor();
@@ -183,9 +187,6 @@ impl EdgeGenerator {
     #[inline(never)]
     fn cross(&mut self, t0: f64, u0: f64, t: f64, u1: f64, mut sink: impl FnMut(Edge)) {
         self.quiet = self.bracket(u1);
-        // Beyond 2^52 cycles f64 can no longer step by one cycle, so the loops below could not
-        // advance; such angles (or a non-finite one) produce no edges.
-        const LIMIT: f64 = 4_503_599_627_370_496.0;
         if !(u1.abs() < LIMIT && u0.abs() < LIMIT) || u1 == u0 {
             return;
         }
