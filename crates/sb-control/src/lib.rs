@@ -50,8 +50,12 @@ pub mod expm;
 pub mod friction_comp;
 pub mod kalman;
 pub mod linearize;
+pub mod margin;
 pub mod observer;
 pub mod observer_design;
+pub mod path;
+#[cfg(feature = "alloc")]
+pub mod planner;
 pub mod riccati;
 pub mod schedule;
 pub mod trajectory;
@@ -67,6 +71,7 @@ pub use observer::{Estimate, Measurement, Observer, ObserverFaults, ObserverSche
 pub use observer_design::{ObserverDesign, ObserverSettings, observer_design, output_feedback_radius};
 pub use riccati::{Lqr, RiccatiMethod, RiccatiSettings, dlqr};
 pub use schedule::{GainSchedule, NormRule, schedule};
+pub use path::{ManifoldPath, Path, PathError};
 pub use trajectory::{Climb, Reference};
 
 #[cfg(feature = "mono-check")]

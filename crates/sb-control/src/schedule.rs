@@ -11,7 +11,7 @@
 
 use crate::design::{Design, DesignSettings, design};
 use crate::error::DesignError;
-use crate::trajectory::Climb;
+use crate::path::ManifoldPath;
 use nalgebra::SMatrix;
 use sb_model::{Params, Real};
 
@@ -108,7 +108,8 @@ pub fn lerp<T: Real, const R: usize, const C: usize>(a: &SMatrix<T, R, C>, b: &S
     if s == T::zero() { *a } else { a * (T::one() - s) + b * s }
 }
 
-/// Designs the schedule for `climb` at N evenly spaced φ* (N ≥ 2), returning the table and the
+/// Designs the schedule along `climb` (a [`crate::Climb`] or a planned [`crate::path::Path`]) at N
+/// evenly spaced points (N ≥ 2), returning the table and the
 /// N designs that produced it (in path order, from the climb's start).
 ///
 /// # Errors
@@ -116,7 +117,7 @@ pub fn lerp<T: Real, const R: usize, const C: usize>(a: &SMatrix<T, R, C>, b: &S
 /// design error.
 pub fn schedule<T: Real, const N: usize>(
     p: &Params<T>,
-    climb: &Climb<T>,
+    climb: &impl ManifoldPath<T>,
     settings: &DesignSettings<T>,
     rule: NormRule,
 ) -> Result<(GainSchedule<T, N>, [Design<T>; N]), DesignError> {

@@ -24,6 +24,7 @@
 //!   projected accelerations and constraint forces (eqs 7–12).
 //! - [`reduced`]: the reduced state x = (φ, α, θ, φ̇, α̇, θ̇), f(x), Γ(x), f_l(x) (§III, eq 19).
 //! - [`equilibrium`](mod@equilibrium): the static equilibrium manifold (eqs 13–17).
+//! - [`stair`]: a step's rise and run, and where the climb of one edge starts and ends.
 //!
 //! Everything is `no_std`, allocation-free and generic over the scalar (`f32` or `f64`) through
 //! the [`Real`] bound.
@@ -42,6 +43,7 @@ pub mod mode_dynamics;
 pub mod params;
 pub mod real;
 pub mod reduced;
+pub mod stair;
 pub mod trig;
 
 pub use bias::bias_vector;
@@ -54,6 +56,7 @@ pub use kinematics::{Pose, pose};
 pub use mass_matrix::mass_matrix;
 pub use params::{NormalForce, ParamError, Params, ParamsBuilder};
 pub use real::Real;
+pub use stair::{Stair, StairError};
 pub use reduced::{ReducedDynamics, full_state, reduced_dynamics};
 
 /// Generalized coordinates q = (w, φ, α, θ) [m, rad, rad, rad].

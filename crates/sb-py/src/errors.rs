@@ -40,6 +40,13 @@ create_exception!(
     "An encoder edge was rejected (timestamp backwards or repeated, impossible quadrature transition); the estimator state is untouched."
 );
 
+create_exception!(
+    switchblade,
+    PlanError,
+    PyValueError,
+    "No climb was planned: an impossible stair (a rise beyond the tread, a non-positive run), a bad planner setting, or no path on the equilibrium manifold (the message says which)."
+);
+
 /// Adds the exception classes to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -48,6 +55,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DesignError", py.get_type::<DesignError>())?;
     m.add("ConfigError", py.get_type::<ConfigError>())?;
     m.add("EdgeError", py.get_type::<EdgeError>())?;
+    m.add("PlanError", py.get_type::<PlanError>())?;
     Ok(())
 }
 
@@ -60,6 +68,11 @@ pub(crate) fn param(e: sb_model::ParamError, name: &str) -> PyErr {
         }
         other => ParamError::new_err(other.to_string()),
     }
+}
+
+/// A planner error, with its message.
+pub(crate) fn plan(e: sb_control::planner::PlanError) -> PyErr {
+    PlanError::new_err(e.to_string())
 }
 
 /// An equilibrium error, with the model's message.

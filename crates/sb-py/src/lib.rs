@@ -21,6 +21,7 @@ mod estim;
 mod kalman;
 mod model;
 mod params;
+mod plan;
 mod riccati;
 mod sim;
 mod trajectory;
@@ -42,5 +43,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     compensator::register(m)?;
     estim::register(m)?;
     sim::register(m)?;
+    plan::register(m)?;
     Ok(())
 }

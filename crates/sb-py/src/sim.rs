@@ -64,6 +64,7 @@ fn estimator(name: &str) -> PyResult<EstimatorKind> {
 fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
     let Some(d) = settings else { return Ok(()) };
     let mut plant_overrides: Option<Bound<'_, PyDict>> = None;
+    let mut plan_knots: Option<Vec<(f64, f64)>> = None;
     for (k, v) in d.iter() {
         let key: String = k.extract()?;
         match key.as_str() {
@@ -120,6 +121,28 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
                     plant_overrides = Some(d.clone());
                 }
             }
+            "plan" => {
+                // The dict `plan()` returns (its "w", "alpha" knots and "rise"), or None.
+                if v.is_none() {
+                    s.plan = None;
+                } else {
+                    let d = v.cast::<PyDict>().map_err(|_| type_error("setting plan must be the dict plan() returns, or None"))?;
+                    let get = |k: &str| -> PyResult<Vec<f64>> {
+                        d.get_item(k)?
+                            .ok_or_else(|| type_error(format!("setting plan lacks \"{k}\"")))?
+                            .extract()
+                            .map_err(|_| type_error(format!("plan[\"{k}\"] must be a sequence of numbers")))
+                    };
+                    let (w, alpha) = (get("w")?, get("alpha")?);
+                    if w.len() != alpha.len() {
+                        return Err(value(format!("plan has {} values of w and {} of alpha; they must pair up", w.len(), alpha.len())));
+                    }
+                    if let Some(r) = d.get_item("rise")? {
+                        s.rise = Some(float("plan[\"rise\"]", &r)?);
+                    }
+                    plan_knots = Some(w.into_iter().zip(alpha).collect());
+                }
+            }
             "encoder_errors" => s.encoder_errors = flag(&key, &v)?,
             "seed" => s.seed = v.extract().map_err(|_| type_error("setting seed must be a non-negative int"))?,
             "rtol" => s.rtol = float(&key, &v)?,
@@ -130,6 +153,13 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
                 )));
             }
         }
+    }
+    if let Some(knots) = plan_knots {
+        if !matches!(s.kind, Kind::Climb | Kind::Descend) {
+            return Err(value(format!("plan= flies a climb or a descent, not a {}", s.kind.name())));
+        }
+        let p = s.build_params().map_err(value)?;
+        s.plan = Some(sb_control::Path::new(&p, &knots, 4).map_err(|e| value(format!("plan: {e}")))?);
     }
     // After the loop: plant_params={...} goes on top of whatever params the design got.
     if let Some(over) = plant_overrides {
@@ -157,7 +187,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
 /// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
-/// velocity_estimator, plant_params (a dict {paper name: value} on top of `params`, or a Params:
+/// velocity_estimator, plan (the dict `plan()` returns: climb flies its path, descend flies it
+/// backwards), plant_params (a dict {paper name: value} on top of `params`, or a Params:
 /// the simulated robot differs from the designed one), encoder_errors, seed, rtol, atol;
 /// `params` a Params (what the controller and the observer are designed with); `out` a path to
 /// write the MCAP log to, written while the run goes (a run killed at any moment leaves every

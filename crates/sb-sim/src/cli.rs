@@ -2,7 +2,8 @@
 //! package, which adds the identification commands):
 //!
 //! ```text
-//! switchblade balance|traverse|climb|descend [options]
+//! switchblade balance|traverse|climb|descend [options] [--plan FILE.toml]
+//! switchblade plan [--rise M] [--run M] [robot options] [--out FILE.toml] [--verify N]
 //! switchblade estimator-table [--seeds N] [--draws N] [--spread X]
 //! ```
 //! `switchblade <command> --help` lists the options. Exit code 0: the run completed; 1: the
@@ -10,7 +11,7 @@
 //! errors included).
 //!
 //! Options apply in a fixed order, whatever their order on the command line: the preset, then
-//! `--params FILE`, then each `--param` in turn, then `--rho` and `--static-normal-force`, then
+//! the robot of `--plan FILE`, then `--params FILE`, then each `--param` in turn, then `--rho` and `--static-normal-force`, then
 //! the scenario, compensator (`--no-compensator` last: a_S = a_T = 0), sensor and integrator
 //! options, then `--plant-param` on top of the designed robot.
 
@@ -121,21 +122,17 @@ pub struct ScenarioArgs {
     #[arg(long, help_heading = "Scenario")]
     pub start_sliding: bool,
 
-    /// Parameters from a file (as written by `switchblade ident`)
-    #[arg(long, value_name = "FILE.toml", help_heading = "Robot (Table I defaults)")]
-    pub params: Option<PathBuf>,
-    /// Any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...); repeatable
-    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = key_value, help_heading = "Robot (Table I defaults)")]
-    pub param: Vec<(String, f64)>,
+    /// Fly a planned path (written by `switchblade plan --out`; climb, descend): its robot
+    /// (its params table) applies before --params and --param
+    #[arg(long, value_name = "FILE.toml", help_heading = "Scenario")]
+    pub plan: Option<PathBuf>,
+
+    /// The robot's parameters.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// The simulated robot differs from the designed one (repeatable; on top of --param/--params)
     #[arg(long = "plant-param", value_name = "NAME=VALUE", value_parser = key_value, help_heading = "Robot (Table I defaults)")]
     pub plant_param: Vec<(String, f64)>,
-    /// Step-edge radius (m) (same as --param rho=M)
-    #[arg(long, value_name = "M", value_parser = number, help_heading = "Robot (Table I defaults)")]
-    pub rho: Option<f64>,
-    /// Tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
-    #[arg(long, help_heading = "Robot (Table I defaults)")]
-    pub static_normal_force: bool,
 
     /// Friction compensator a_S (eq 20)
     #[arg(long = "a-s", value_name = "X", value_parser = number, help_heading = "Controller")]
@@ -185,6 +182,46 @@ pub struct ScenarioArgs {
     pub atol: Option<f64>,
 }
 
+/// The robot's parameters on the command line (scenario commands and `plan`).
+#[derive(Args, Clone, Debug, Default)]
+pub struct RobotArgs {
+    /// Parameters from a file (as written by `switchblade ident`)
+    #[arg(long, value_name = "FILE.toml", help_heading = "Robot (Table I defaults)")]
+    pub params: Option<PathBuf>,
+    /// Any parameter by its paper name (m_C, L_T, rho, mu_k, sigma_S, ...); repeatable
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = key_value, help_heading = "Robot (Table I defaults)")]
+    pub param: Vec<(String, f64)>,
+    /// Step-edge radius (m) (same as --param rho=M)
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Robot (Table I defaults)")]
+    pub rho: Option<f64>,
+    /// Tread friction with m g sin(alpha) instead of the paper's m g / sin(alpha)
+    #[arg(long, help_heading = "Robot (Table I defaults)")]
+    pub static_normal_force: bool,
+}
+
+impl RobotArgs {
+    /// `base` with `--params FILE`, each `--param`, `--rho`, `--static-normal-force` in turn.
+    ///
+    /// # Errors
+    /// A message for a bad parameter file or parameter.
+    pub fn apply(&self, base: sb_model::ParamsBuilder) -> Result<sb_model::ParamsBuilder, String> {
+        let mut b = base;
+        if let Some(path) = &self.params {
+            b = crate::params_file::read(path, b)?;
+        }
+        for (k, v) in &self.param {
+            b.set(k, *v).map_err(|e| format!("--param {k}: {e}"))?;
+        }
+        if let Some(rho) = self.rho {
+            b.rho = rho;
+        }
+        if self.static_normal_force {
+            b.normal_force = sb_model::NormalForce::Static;
+        }
+        Ok(b)
+    }
+}
+
 impl ScenarioArgs {
     /// The scenario these options give for `kind` (see the module docs for the order).
     ///
@@ -192,17 +229,22 @@ impl ScenarioArgs {
     /// A message for a bad parameter file or parameter.
     pub fn scenario(&self, kind: Kind) -> Result<Scenario, String> {
         let mut s = Scenario::preset(kind);
-        if let Some(path) = &self.params {
-            s.params = crate::params_file::read(path, s.params)?;
+        let mut knots = None;
+        if let Some(path) = &self.plan {
+            if !matches!(kind, Kind::Climb | Kind::Descend) {
+                return Err(format!("--plan flies a climb or a descent, not a {}", kind.name()));
+            }
+            let file = crate::plan_file::read(path, s.params)?;
+            s.params = file.params;
+            s.rise = Some(file.stair.0);
+            knots = Some((path.clone(), file.knots));
         }
-        for (k, v) in &self.param {
-            s.params.set(k, *v).map_err(|e| format!("--param {k}: {e}"))?;
-        }
-        if let Some(rho) = self.rho {
-            s.params.rho = rho;
-        }
-        if self.static_normal_force {
-            s.params.normal_force = sb_model::NormalForce::Static;
+        s.params = self.robot.apply(s.params)?;
+        if let Some((file, knots)) = knots {
+            let p = s.build_params()?;
+            let path = sb_control::Path::new(&p, &knots, 4)
+                .map_err(|e| format!("{}: the plan is no path for this robot: {e}", file.display()))?;
+            s.plan = Some(path);
         }
         let set = |target: &mut f64, v: Option<f64>| {
             if let Some(v) = v {
@@ -217,6 +259,9 @@ impl ScenarioArgs {
         set(&mut s.w_start, self.w_start);
         set(&mut s.w_end, self.w_end);
         if self.rise.is_some() {
+            if self.plan.is_some() {
+                return Err("--rise and --plan: the plan's stair sets the rise".into());
+            }
             s.rise = self.rise;
         }
         set(&mut s.pitch0, self.pitch);
@@ -277,6 +322,40 @@ pub struct StudyArgs {
     pub spread: f64,
 }
 
+/// The options of `plan`.
+#[derive(Args, Clone, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct PlanArgs {
+    /// Step rise (m)
+    #[arg(long, value_name = "M", default_value_t = 0.178, value_parser = number)]
+    pub rise: f64,
+    /// Step run (m)
+    #[arg(long, value_name = "M", default_value_t = 0.279, value_parser = number)]
+    pub run: f64,
+    /// The robot's parameters.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Regulation reserve: the tilt to recover from (rad)
+    #[arg(long, value_name = "RAD", value_parser = number, help_heading = "Planner")]
+    pub tilt_reserve: Option<f64>,
+    /// Largest chassis angle |theta*| (deg)
+    #[arg(long, value_name = "DEG", value_parser = number, help_heading = "Planner")]
+    pub max_chassis_angle: Option<f64>,
+    /// Largest |d alpha*/d w*| (rad/m)
+    #[arg(long, value_name = "RAD_PER_M", value_parser = number, help_heading = "Planner")]
+    pub max_slope: Option<f64>,
+    /// Tread kept free at each end (m)
+    #[arg(long, value_name = "M", value_parser = number, help_heading = "Planner")]
+    pub end_clearance: Option<f64>,
+    /// Write the plan (TOML; `switchblade climb --plan FILE` flies it)
+    #[arg(long, value_name = "FILE.toml", help_heading = "Output")]
+    pub out: Option<PathBuf>,
+    /// Fly the plan in closed loop with the modelled sensors over N noise seeds (half with
+    /// encoder errors) and report the completion
+    #[arg(long, value_name = "N", help_heading = "Output")]
+    pub verify: Option<u64>,
+}
+
 /// The scenario commands and the estimator study.
 #[derive(Subcommand, Clone, Debug)]
 pub enum Command {
@@ -288,6 +367,9 @@ pub enum Command {
     Climb(ScenarioArgs),
     /// The climb backwards
     Descend(ScenarioArgs),
+    /// Plan a climb of a stair on the equilibrium manifold: the path with the largest worst
+    /// torque margin, its verdict and binding constraint (exit code 1 if infeasible)
+    Plan(PlanArgs),
     /// Completion, RMS tracking and peak u1 of ideal sensors, the paper's chain and the Kalman
     /// filter, over seeds x encoder errors and over drawn plants (issue 12)
     EstimatorTable(StudyArgs),
@@ -321,6 +403,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Traverse(a) => (Kind::Traverse, a),
         Command::Climb(a) => (Kind::Climb, a),
         Command::Descend(a) => (Kind::Descend, a),
+        Command::Plan(a) => return crate::plan_cli::run(&a),
         Command::EstimatorTable(a) => {
             print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
             return ExitCode::SUCCESS;

@@ -27,6 +27,8 @@ pub mod hybrid;
 pub mod integrator;
 pub mod log;
 pub mod params_file;
+pub mod plan_cli;
+pub mod plan_file;
 pub mod plant;
 pub mod plot;
 pub mod scenario;

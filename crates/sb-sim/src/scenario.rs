@@ -16,11 +16,10 @@
 use sb_control::schedule::PAPER_POINTS;
 use sb_control::{
     Climb, Controller, ControllerSettings, Design, DesignSettings, FrictionCompensator, GainSchedule, NormRule, Observer,
-    ObserverSchedule, ObserverSettings, Reference, design, observer_design, output_feedback_radius, schedule,
+    ObserverSchedule, ObserverSettings, Path, Reference, design, observer_design, output_feedback_radius, schedule,
 };
 use sb_estim::EstimatorKind;
 use sb_estim::sensor_model::EncoderImperfections;
-use sb_model::equilibrium::equilibrium_at_w;
 use sb_model::{Coords, Params, ParamsBuilder, horizontal_equilibrium};
 
 use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
@@ -85,8 +84,12 @@ pub struct Scenario {
     pub w_start: f64,
     /// w* at the end \[m\] (climb: from `rise`).
     pub w_end: f64,
-    /// Step rise for climb/descend \[m\]; `None` = the whole tread.
+    /// Step rise for climb/descend \[m\]; `None` = the whole tread. With a `plan`, the planned
+    /// stair's rise (drawn in the scene only: the path is the plan's).
     pub rise: Option<f64>,
+    /// A planned path (`switchblade plan`, [`sb_control::planner`]) for climb and descend
+    /// (flown backwards): replaces `alpha`, `w_start`, `w_end` and the `rise` rule.
+    pub plan: Option<Path<f64>>,
     /// Time to move from w_start to w_end \[s\] (0 for balance).
     pub move_time: f64,
     /// Total simulated time \[s\].
@@ -135,6 +138,7 @@ impl Scenario {
             w_start: f64::NAN,
             w_end: f64::NAN,
             rise: None,
+            plan: None,
             move_time: 0.0,
             duration: 10.0,
             pitch0: 0.05,
@@ -208,6 +212,10 @@ impl Scenario {
                 Ok((e.w, e.w))
             }
             Kind::Traverse => Ok((self.w_start, self.w_end)),
+            Kind::Climb | Kind::Descend if self.plan.is_some() => {
+                let (a, b) = self.plan.map_or((0.0, 0.0), |path| path.w_range());
+                Ok(if self.kind == Kind::Descend { (b, a) } else { (a, b) })
+            }
             Kind::Climb | Kind::Descend => {
                 let slope = self.alpha.cos().abs();
                 let run = match self.rise {
@@ -231,6 +239,22 @@ impl Scenario {
                 Ok(if self.kind == Kind::Descend { (b, a) } else { (a, b) })
             }
         }
+    }
+
+    /// The path on the manifold that traverse, climb and descend fly: the plan (reversed for
+    /// descend) or the constant-α* path from `w_start` to `w_end`.
+    ///
+    /// # Errors
+    /// A message for an unreachable point or a plan that is no path for these parameters.
+    pub fn manifold_path(&self, p: &Params<f64>) -> Result<Path<f64>, String> {
+        if let (Some(plan), Kind::Climb | Kind::Descend) = (self.plan, self.kind) {
+            let knots: Vec<(f64, f64)> = plan.w().iter().copied().zip(plan.alpha().iter().copied()).collect();
+            let path = Path::new(p, &knots, 4).map_err(|e| format!("the plan is no path for these parameters: {e}"))?;
+            return Ok(if self.kind == Kind::Descend { path.reversed() } else { path });
+        }
+        let (w0, w1) = self.path(p)?;
+        let climb = Climb::between(p, self.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
+        Ok(Path::from_climb(&climb))
     }
 
     /// Checks every setting.
@@ -259,6 +283,9 @@ impl Scenario {
         let (a_s, b_s, a_t, b_t) = self.compensator;
         FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
         let (w0, w1) = self.path(&p)?;
+        if self.kind != Kind::Balance {
+            self.manifold_path(&p)?;
+        }
         for w in [w0, w1] {
             if !(w.is_finite() && (-1e-12..=p.tread_length() + 1e-12).contains(&w)) {
                 return Err(format!("w* = {w} m is outside the tread run [0, {}] m", p.tread_length()));
@@ -388,7 +415,6 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     let p = s.build_params()?;
     let plant = Plant::new(s.build_plant_params()?);
     let settings = DesignSettings::<f64>::default();
-    let (w0, w1) = s.path(&p)?;
     let (a_s, b_s, a_t, b_t) = s.compensator;
     let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
     let csettings = ControllerSettings { friction: compensator, phi_gain_scale: s.phi_gain_scale, ..ControllerSettings::default() };
@@ -399,13 +425,22 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             let r = Reference::from(e);
             (GainSchedule::constant(d.k_paper()), vec![d], e, Box::new(move |_| Ok(r)))
         } else {
-            let climb = Climb::between(&p, s.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
+            let path = s.manifold_path(&p)?;
             let rule = if s.constant_gain_norm { NormRule::ConstantFrobenius { target: None } } else { NormRule::None };
-            let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &climb, &settings, rule).map_err(|e| e.to_string())?;
-            let start = equilibrium_at_w(&p, w0, s.alpha).map_err(|e| e.to_string())?;
+            let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &path, &settings, rule).map_err(|e| e.to_string())?;
+            let start = path.at(&p, 0.0).map_err(|e| e.to_string())?;
             let move_time = s.move_time;
-            (table, designs.to_vec(), start, Box::new(move |t| climb.reference(&p, t, move_time).map_err(|e| e.to_string())))
+            (table, designs.to_vec(), start, Box::new(move |t| path.reference(&p, t, move_time).map_err(|e| e.to_string())))
         };
+    // The watchdog's "driven" threshold at the path's α* with the largest tread friction bound.
+    let driven_threshold = match s.plan {
+        Some(plan) if s.kind != Kind::Balance => {
+            let (lo, hi) = plan.alpha_range();
+            let (a, b) = (crate::closed_loop::driven_thresholds(&p, lo), crate::closed_loop::driven_thresholds(&p, hi));
+            [a[0].max(b[0]), a[1].max(b[1])]
+        }
+        _ => crate::closed_loop::driven_thresholds(&p, s.alpha),
+    };
     let margins = designs.iter().map(|d| (d.equilibrium.phi, 1.0 - d.equilibrium.u.amax())).collect();
     // The observer is scheduled exactly like K: designed at K's points, interpolated in φ* the
     // same way. (A 17-point table was tried: the same completion over the estimator table, so
@@ -448,7 +483,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         tolerances,
         sensing,
         watchdog_steps: s.watchdog_steps,
-        driven_threshold: crate::closed_loop::driven_thresholds(&p, s.alpha),
+        driven_threshold: driven_threshold,
         retention: recording.retention,
         scene: Some(crate::scene::Scene::new(*plant.params(), s.rise)),
         ..LoopSettings::default()

@@ -13,7 +13,7 @@ Conventions
 - ``dlqe`` follows python-control too: (L, P, E), the predictor gain, a-priori covariance and
   estimator poles.
 - A wrong shape or type raises ``TypeError``; a bad value raises ``ValueError`` (the subclasses
-  ``ParamError``, ``EquilibriumError``, ``DesignError``, ``ConfigError``, ``EdgeError`` carry the
+  ``ParamError``, ``EquilibriumError``, ``DesignError``, ``ConfigError``, ``EdgeError``, ``PlanError`` carry the
   Rust message unchanged).
 - Long computations release the GIL, so sweeps can run from a thread pool.
 """
@@ -35,6 +35,7 @@ from switchblade._core import (
     LowPass,
     ParamError,
     Params,
+    PlanError,
     applied_force,
     augment,
     bias_vector,
@@ -62,6 +63,7 @@ from switchblade._core import (
     linearize,
     mass_matrix,
     motor_torque,
+    plan,
     no_slip_residual,
     null_space_basis,
     pose,
@@ -98,6 +100,7 @@ __all__ = [
     "LowPass",
     "ParamError",
     "Params",
+    "PlanError",
     "applied_force",
     "augment",
     "bias_vector",
@@ -125,6 +128,7 @@ __all__ = [
     "linearize",
     "mass_matrix",
     "motor_torque",
+    "plan",
     "no_slip_residual",
     "null_space_basis",
     "pose",

@@ -22,6 +22,8 @@ __all__ = [
     "DesignError",
     "ConfigError",
     "EdgeError",
+    "PlanError",
+    "plan",
     "Params",
     "Equilibrium",
     "mass_matrix",
@@ -96,6 +98,9 @@ class ConfigError(ValueError):
 
 class EdgeError(ValueError):
     """An encoder edge was rejected; the estimator state is untouched."""
+
+class PlanError(ValueError):
+    """No climb was planned: an impossible stair, a bad planner setting, or no path."""
 
 # --- parameters (Table I) -------------------------------------------------------------------
 
@@ -655,6 +660,7 @@ def simulate(
     estimator: Literal["kalman", "paper", "like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     velocity_estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     plant_params: Optional[Union[Dict[str, float], Params]] = ...,
+    plan: Optional[Dict[str, Any]] = ...,
     encoder_errors: bool = ...,
     seed: int = ...,
     rtol: float = ...,
@@ -669,3 +675,23 @@ def simulate(
     ``keep_in_memory=False`` (needs ``out``) keeps only the final instant in the arrays, for
     runs too long for memory; a kept run above ~7 simulated hours is refused (ValueError).
     ValueError for bad settings, TypeError for unknown settings or wrong types."""
+
+# --- the climbing planner (issue 14) ----------------------------------------------------------
+
+def plan(
+    params: Optional[Params] = None,
+    rise: float = 0.178,
+    run: float = 0.279,
+    *,
+    tilt_reserve: float = 0.05,
+    max_chassis_angle_deg: float = 80.0,
+    max_slope: float = 2.0,
+    end_clearance: float = 0.02,
+    alpha_steps: int = 161,
+    w_steps: int = 45,
+) -> Dict[str, Any]:
+    """The climb of a stair (rise, run [m]) planned on the equilibrium manifold: the path of
+    largest worst torque margin, by dynamic programming. Returns "feasible", "worst_margin",
+    "worst_w", "worst_alpha", "binding", "budget" (feedforward, friction, reserve),
+    "mean_margin", "w", "alpha" (the knots), "rise", "run"; ``simulate("climb", plan=...)``
+    flies it. PlanError for an impossible stair, bad settings or no path."""

@@ -1,0 +1,82 @@
+//! `switchblade plan`: the verdict, the plan file, `climb --plan` flying it with the modelled
+//! sensors, and the errors for impossible stairs, unreachable plans and bad plan files.
+
+mod common;
+use common::cli;
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sb-plan-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn plan_writes_a_path_that_climb_flies_with_the_modelled_sensors() {
+    let file = temp("plan.toml");
+    let f = file.to_str().unwrap();
+    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--out", f]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("verdict             feasible") && out.contains("sprocket motor"), "{out}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let plan: toml::Table = toml::from_str(&text).unwrap();
+    assert_eq!(plan["stair"]["rise"].as_float(), Some(0.178));
+    assert_eq!(plan["params"]["sigma_S"].as_float(), Some(8.0));
+    let w = plan["path"]["w"].as_array().unwrap();
+    assert_eq!(w.len(), plan["path"]["alpha_deg"].as_array().unwrap().len());
+    assert!(plan["verdict"]["worst_margin"].as_float().unwrap() > 0.3);
+    // climb --plan takes the robot from the file (sigma_S = 8) and completes.
+    let (code, out, err) = cli(&["climb", "--plan", f, "--quiet"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("result              completed"), "{out}");
+    // The Table I robot with this plan: the same path, designed for the weaker motor.
+    let (code, _, err) = cli(&["descend", "--plan", f, "--quiet", "--duration", "1", "--move-time", "1"]);
+    assert!(code == 0 || code == 1, "{err}");
+    std::fs::remove_file(&file).unwrap();
+}
+
+#[test]
+fn plan_names_what_makes_a_stair_impossible_or_a_plan_unreachable() {
+    let (code, _, err) = cli(&["plan", "--rise", "0.5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("impossible stair") && err.contains("more than the tread can span"), "{err}");
+    let (code, _, err) = cli(&["plan", "--run", "-0.2"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("the run must be positive"), "{err}");
+    let (code, out, _) = cli(&["plan", "--rise", "0.31"]);
+    assert_eq!(code, 1);
+    assert!(out.contains("infeasible: no climb can start"), "{out}");
+    let (code, out, _) = cli(&["plan", "--max-chassis-angle", "20"]);
+    assert_eq!(code, 1);
+    assert!(out.contains("infeasible"), "{out}");
+    let (code, out, _) = cli(&["plan", "--param", "sigma_S=3.5"]);
+    assert_eq!(code, 1, "a margin below zero is infeasible");
+    assert!(out.contains("verdict             infeasible, worst margin -"), "{out}");
+    let (code, _, err) = cli(&["plan", "--max-slope", "40"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("max_slope"), "{err}");
+}
+
+#[test]
+fn bad_plan_files_are_named() {
+    let bad = temp("bad.toml");
+    let b = bad.to_str().unwrap();
+    std::fs::write(&bad, "[stair]\nrise = 0.178\nrun = 0.279\n[path]\nw = [0.1, 0.2]\nalpha_deg = [130.0]\n").unwrap();
+    let (code, _, err) = cli(&["climb", "--plan", b, "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.toml") && err.contains("must pair up"), "{err}");
+    std::fs::write(&bad, "[stair]\nrise = 0.178\nrun = 0.279\n[path]\nw = [0.1, 0.2, 0.15]\nalpha_deg = [130.0, 130.0, 130.0]\n").unwrap();
+    let (code, _, err) = cli(&["climb", "--plan", b, "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("strictly one way"), "{err}");
+    std::fs::write(&bad, "[stair]\nrise = 0.178\n").unwrap();
+    let (code, _, err) = cli(&["climb", "--plan", b, "--quiet"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("run") || err.contains("path"), "{err}");
+    let (code, _, err) = cli(&["traverse", "--plan", b]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--plan flies a climb or a descent"), "{err}");
+    let (code, _, err) = cli(&["climb", "--plan", "/nonexistent/plan.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read /nonexistent/plan.toml"), "{err}");
+    std::fs::remove_file(&bad).unwrap();
+}

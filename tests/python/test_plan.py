@@ -1,0 +1,73 @@
+"""The climbing planner from Python: the verdict, its geometry against an independent numpy
+evaluation of the stair and eq (17), flying the plan with the modelled sensors, and errors."""
+
+import numpy as np
+import pytest
+
+import switchblade as sb
+
+STRONG = sb.Params(sigma_S=8.0)
+
+
+def far_end_clearance(p, w, alpha, rise):
+    """The far end's lowest point above the lower floor (module docs of sb_model::stair)."""
+    R = p.r + p.rho
+    return R * np.sin(alpha) + (p.tread_length - w) * np.cos(alpha) - p.r - p.rho + rise
+
+
+def test_plan_verdict_and_geometry():
+    pl = sb.plan(STRONG)
+    assert pl["feasible"] and pl["binding"] == "sprocket motor"
+    w, a = pl["w"], pl["alpha"]
+    assert w.shape == a.shape and w.size >= 10
+    assert np.all(np.diff(w) > 0)
+    # Starts with the far end on the floor, ends 2 cm before the end of the tread.
+    assert abs(far_end_clearance(STRONG, w[0], a[0], 0.178)) < 1e-9
+    assert np.all(far_end_clearance(STRONG, w, a, 0.178) >= -1e-9)
+    assert w[-1] == pytest.approx(STRONG.tread_length - 0.02, abs=1e-12)
+    # Every knot is on the manifold with |theta*| <= 80 deg (sin_theta_star is eq 17's argument).
+    s = np.array([sb.sin_theta_star(STRONG, wi, ai) for wi, ai in zip(w, a)])
+    assert np.all(np.abs(s) <= np.sin(np.radians(80)) + 1e-12)
+    # The worst margin is the sprocket budget's remainder, and u1* of eq (15) at the worst point.
+    b = pl["budget"]
+    assert pl["worst_margin"] == pytest.approx(1 - b["feedforward"] - b["friction"] - b["reserve"], abs=1e-14)
+    e = sb.equilibrium_at_w(STRONG, pl["worst_w"], pl["worst_alpha"])
+    assert b["feedforward"] == pytest.approx(abs(e.u[0]), rel=1e-12)
+    m, g = STRONG.m_S + STRONG.m_T + STRONG.m_C, STRONG.g
+    assert abs(e.u[0]) == pytest.approx(-m * g * STRONG.r * np.cos(pl["worst_alpha"]) / STRONG.sigma_S, rel=1e-12)
+    # The Table I robot is at best marginal; a weaker motor is infeasible.
+    assert sb.plan()["worst_margin"] < 0.01
+    assert not sb.plan(sb.Params(sigma_S=3.5))["feasible"]
+
+
+def test_simulate_flies_the_plan_with_the_modelled_sensors():
+    pl = sb.plan(STRONG)
+    r = sb.simulate("climb", params=STRONG, plan=pl, seed=3)
+    assert r["completed"], r["end"]
+    # The reference starts and ends at the plan's ends (w* from eq 7 at the knots).
+    w_ref = lambda x: (x[1] - x[0]) * STRONG.r + STRONG.rho * (x[1] - np.pi / 2)  # phi, alpha -> w
+    assert w_ref(r["x_ref"][0]) == pytest.approx(pl["w"][0], abs=1e-9)
+    assert w_ref(r["x_ref"][-1]) == pytest.approx(pl["w"][-1], abs=1e-9)
+    assert r["peak_u"][0] < 1.0  # never saturates the sprocket motor
+
+
+def test_plan_errors():
+    with pytest.raises(sb.PlanError, match="more than the tread can span"):
+        sb.plan(rise=0.5)
+    with pytest.raises(ValueError, match="run must be positive"):
+        sb.plan(run=-1.0)
+    with pytest.raises(sb.PlanError, match="no climb can start"):
+        sb.plan(rise=0.31)
+    with pytest.raises(sb.PlanError, match="max_slope"):
+        sb.plan(max_slope=50.0)
+    with pytest.raises(TypeError):
+        sb.plan(rise="high")  # type: ignore[arg-type]
+    pl = sb.plan(STRONG)
+    with pytest.raises(ValueError, match="pair up"):
+        sb.simulate("climb", params=STRONG, plan={"w": pl["w"], "alpha": pl["alpha"][:-1]})
+    with pytest.raises(ValueError, match="strictly one way"):
+        sb.simulate("climb", params=STRONG, plan={"w": pl["w"][::-1][1:] * 0 + 0.1, "alpha": pl["alpha"][1:]})
+    with pytest.raises(ValueError, match="flies a climb or a descent"):
+        sb.simulate("balance", plan=pl)
+    with pytest.raises(TypeError, match="lacks"):
+        sb.simulate("climb", plan={"w": [0.1, 0.2]})
