@@ -6,7 +6,9 @@
 //! (10 %/10°), so 2n runs. A robustness cell runs ideal sensors or the Kalman filter on `draws` plants whose
 //! masses, inertias, μ_k, c_T, σ_S, ζ_S and L_C are each drawn uniformly within ±`spread` of the
 //! designed value (seeded: draw i uses seed i for both the parameters and the IMU), while the
-//! controller and the observer keep the design's parameters. Runs go in parallel on rayon's pool;
+//! controller and the observer keep the design's parameters. The planned climb
+//! ([`planned_climb`]: the σ_S = 8 robot on the planner's path for the default step) gets the
+//! same rows as the presets. Runs go in parallel on rayon's pool;
 //! the result does not depend on the number of threads.
 
 use rayon::prelude::*;
@@ -143,21 +145,45 @@ fn run_one(s: &Scenario) -> RunResult {
     }
 }
 
+/// The row label of the planned climb.
+pub const PLANNED_LABEL: &str = "climb, sigma_S = 8, planned path, 0.178 m step";
+
+/// The planned climb: the σ_S = 8 robot on the path `switchblade plan --param sigma_S=8`
+/// writes for the default stair (0.178 m rise, 0.279 m run), with the planner's defaults.
+///
+/// # Errors
+/// The planner's message (never expected for these settings).
+pub fn planned_climb() -> Result<Scenario, String> {
+    let mut s = preset(Kind::Climb);
+    let p = s.build_params()?;
+    let stair = sb_model::Stair::residential();
+    let plan = sb_control::planner::plan(&p, &stair, &sb_control::planner::PlanSettings::default()).map_err(|e| e.to_string())?;
+    s.plan = Some(plan.path);
+    s.rise = Some(stair.rise);
+    Ok(s)
+}
+
 /// The seeds × encoder-errors cell of `kind` with `sensing` (2 · `seeds` runs).
 #[must_use]
 pub fn seed_cell(kind: Kind, sensing: Sensing, seeds: u64) -> Cell {
+    seed_cell_of(&preset(kind), label(kind), sensing, seeds)
+}
+
+/// The seeds × encoder-errors cell of any scenario `base` (2 · `seeds` runs).
+#[must_use]
+pub fn seed_cell_of(base: &Scenario, label: &str, sensing: Sensing, seeds: u64) -> Cell {
     let jobs: Vec<(u64, bool)> = (1..=seeds).flat_map(|seed| [(seed, false), (seed, true)]).collect();
     let runs = jobs
         .par_iter()
         .map(|&(seed, encoder_errors)| {
-            let mut s = preset(kind);
+            let mut s = *base;
             s.seed = seed;
             s.encoder_errors = encoder_errors;
             sensing.apply(&mut s);
             run_one(&s)
         })
         .collect();
-    Cell { label: label(kind).to_string(), sensing: sensing.name(), runs }
+    Cell { label: label.to_string(), sensing: sensing.name(), runs }
 }
 
 /// The plant of draw `seed`: every parameter of [`DRAWN`] scaled by a factor uniform in
@@ -178,10 +204,16 @@ pub fn drawn_plant(base: &Scenario, seed: u64, spread: f64) -> Scenario {
 /// The robustness cell: `sensing` on `draws` drawn plants of `kind`.
 #[must_use]
 pub fn robustness_cell(kind: Kind, sensing: Sensing, draws: u64, spread: f64) -> Cell {
-    let mut base = preset(kind);
+    robustness_cell_of(&preset(kind), label(kind), sensing, draws, spread)
+}
+
+/// The robustness cell of any scenario `base`.
+#[must_use]
+pub fn robustness_cell_of(base: &Scenario, label: &str, sensing: Sensing, draws: u64, spread: f64) -> Cell {
+    let mut base = *base;
     sensing.apply(&mut base);
     let runs = (1..=draws).into_par_iter().map(|seed| run_one(&drawn_plant(&base, seed, spread))).collect();
-    Cell { label: format!("{}, plant parameters +/-{:.0} %", label(kind), 100.0 * spread), sensing: sensing.name(), runs }
+    Cell { label: format!("{label}, plant parameters +/-{:.0} %", 100.0 * spread), sensing: sensing.name(), runs }
 }
 
 /// The whole table of issue 12 as markdown, with the failures listed under it.
@@ -194,14 +226,28 @@ pub fn estimator_table(seeds: u64, draws: u64, spread: f64) -> String {
             cells.push(seed_cell(kind, sensing, seeds));
         }
     }
+    let planned = planned_climb();
+    if let Ok(planned) = &planned {
+        for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Paper), Sensing::Estimator(StateEstimator::Kalman)] {
+            cells.push(seed_cell_of(planned, PLANNED_LABEL, sensing, seeds));
+        }
+    }
     if draws > 0 {
         for kind in [Kind::Climb, Kind::Descend] {
             for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Kalman)] {
                 cells.push(robustness_cell(kind, sensing, draws, spread));
             }
         }
+        if let Ok(planned) = &planned {
+            for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Kalman)] {
+                cells.push(robustness_cell_of(planned, PLANNED_LABEL, sensing, draws, spread));
+            }
+        }
     }
     let mut out = String::new();
+    if let Err(e) = &planned {
+        let _ = writeln!(out, "(the planned climb's rows are missing: {e})");
+    }
     let _ = writeln!(out, "| scenario | sensing | completed | RMS tread error [rad] | RMS tread rate [rad/s] | peak abs(u1) |");
     let _ = writeln!(out, "|---|---|---|---|---|---|");
     for c in &cells {
