@@ -12,7 +12,7 @@
 //! cos θ* θ̇* = [m sin α* ẇ* − (m r sin α* + (m_T L_T − m w*) cos α*) α̇*] / (m_C L_C).
 //! For a two-knot constant-α* path these are, bit for bit, [`Climb`]'s.
 
-use crate::trajectory::{Climb, Infeasible, Reference};
+use crate::trajectory::{Climb, Infeasible, Reference, time_law};
 use sb_model::equilibrium::equilibrium_at_w;
 use sb_model::{Equilibrium, Params, Real};
 use core::fmt;
@@ -217,13 +217,7 @@ impl<T: Real> Path<T> {
     /// [`Infeasible`] if the point is unreachable.
     pub fn reference(&self, p: &Params<T>, t: T, duration: T) -> Result<Reference<T>, Infeasible> {
         let (zero, one) = (T::zero(), T::one());
-        let tau = if duration > zero { (t / duration).max(zero).min(one) } else { one };
-        let s = tau * tau * (T::lit(3.0) - T::lit(2.0) * tau);
-        let s_dot = if duration > zero && tau > zero && tau < one {
-            T::lit(6.0) * tau * (one - tau) / duration
-        } else {
-            zero
-        };
+        let (s, s_dot) = time_law(t, duration);
         let (_, _, slope) = self.point(s);
         let eq = self.at(p, s)?;
         let (w_start, w_end) = self.w_range();

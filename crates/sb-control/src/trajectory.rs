@@ -96,14 +96,8 @@ impl<T: Real> Climb<T> {
     /// # Errors
     /// [`Infeasible`] if the point is unreachable.
     pub fn reference(&self, p: &Params<T>, t: T, duration: T) -> Result<Reference<T>, Infeasible> {
-        let (zero, one) = (T::zero(), T::one());
-        let tau = if duration > zero { (t / duration).max(zero).min(one) } else { one };
-        let s = tau * tau * (T::lit(3.0) - T::lit(2.0) * tau);
-        let s_dot = if duration > zero && tau > zero && tau < one {
-            T::lit(6.0) * tau * (one - tau) / duration
-        } else {
-            zero
-        };
+        let zero = T::zero();
+        let (s, s_dot) = time_law(t, duration);
         let eq = self.at(p, s)?;
         let w_dot = (self.w_end - self.w_start) * s_dot;
         let cos_theta = eq.theta.cos();
@@ -117,6 +111,17 @@ impl<T: Real> Climb<T> {
         x[5] = theta_dot;
         Ok(Reference { x, u: eq.u })
     }
+}
+
+/// The smooth time law of every traverse: s(t) = 3τ² − 2τ³ and its rate ṡ, τ = t / duration
+/// clamped to [0, 1] (zero speed at both ends; s = 1 for a non-positive duration).
+#[must_use]
+pub fn time_law<T: Real>(t: T, duration: T) -> (T, T) {
+    let (zero, one) = (T::zero(), T::one());
+    let tau = if duration > zero { (t / duration).max(zero).min(one) } else { one };
+    let s = tau * tau * (T::lit(3.0) - T::lit(2.0) * tau);
+    let s_dot = if duration > zero && tau > zero && tau < one { T::lit(6.0) * tau * (one - tau) / duration } else { zero };
+    (s, s_dot)
 }
 
 /// What the controller tracks: the reference state x* (pose and rates) and feedforward u*.
