@@ -80,3 +80,22 @@ fn bad_plan_files_are_named() {
     assert!(err.contains("cannot read /nonexistent/plan.toml"), "{err}");
     std::fs::remove_file(&bad).unwrap();
 }
+
+#[test]
+fn study_reports_and_writes_its_tables() {
+    let dir = temp("study");
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = cli(&["study", "--singles", "--seeds", "1", "--draws", "1", "--out", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("- Table I: margin 0.001, seeds 1/1"), "{out}");
+    assert!(out.contains("| sigma_S x2 | 0.69 | 0.501 | sprocket motor |"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("candidates.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 1 + 24, "header, Table I, 24 single changes");
+    let map = std::fs::read_to_string(dir.join("margin_map.csv")).unwrap();
+    assert_eq!(map.lines().count(), 1 + 6 * 10 * 11);
+    assert!(std::fs::read_to_string(dir.join("design_study.md")).unwrap().contains("Design study"));
+    let (code, _, err) = cli(&["study", "--rise", "0.5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("impossible stair"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,6 +4,7 @@
 //! ```text
 //! switchblade balance|traverse|climb|descend [options] [--plan FILE.toml]
 //! switchblade plan [--rise M] [--run M] [robot options] [--out FILE.toml] [--verify N]
+//! switchblade study [--rise M] [--seeds N] [--draws N] [--singles] [--out DIR]
 //! switchblade estimator-table [--seeds N] [--draws N] [--spread X]
 //! ```
 //! `switchblade <command> --help` lists the options. Exit code 0: the run completed; 1: the
@@ -356,6 +357,35 @@ pub struct PlanArgs {
     pub verify: Option<u64>,
 }
 
+/// The options of `study` (the design study of issue 14).
+#[derive(Args, Clone, Debug)]
+pub struct DesignStudyArgs {
+    /// Step rise (m)
+    #[arg(long, value_name = "M", default_value_t = 0.178, value_parser = number)]
+    pub rise: f64,
+    /// Step run (m)
+    #[arg(long, value_name = "M", default_value_t = 0.279, value_parser = number)]
+    pub run: f64,
+    /// Noise seeds per candidate
+    #[arg(long, default_value_t = 20)]
+    pub seeds: u64,
+    /// Plants drawn per candidate
+    #[arg(long, default_value_t = 40)]
+    pub draws: u64,
+    /// Relative spread of the drawn plants, a fraction in [0, 1)
+    #[arg(long, default_value_t = 0.1, value_parser = fraction)]
+    pub spread: f64,
+    /// Only Table I and the single changes (no pairs)
+    #[arg(long)]
+    pub singles: bool,
+    /// Worker threads (default: all cores)
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Write design_study.md, candidates.csv and margin_map.csv into DIR
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
 /// The scenario commands and the estimator study.
 #[derive(Subcommand, Clone, Debug)]
 pub enum Command {
@@ -370,6 +400,9 @@ pub enum Command {
     /// Plan a climb of a stair on the equilibrium manifold: the path with the largest worst
     /// torque margin, its verdict and binding constraint (exit code 1 if infeasible)
     Plan(PlanArgs),
+    /// The design study: which change to Table I climbs a stair (each candidate planned, then
+    /// flown over seeds and drawn plants), and the planner's margin maps
+    Study(DesignStudyArgs),
     /// Completion, RMS tracking and peak u1 of ideal sensors, the paper's chain and the Kalman
     /// filter, over seeds x encoder errors and over drawn plants (issue 12)
     EstimatorTable(StudyArgs),
@@ -404,6 +437,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Climb(a) => (Kind::Climb, a),
         Command::Descend(a) => (Kind::Descend, a),
         Command::Plan(a) => return crate::plan_cli::run(&a),
+        Command::Study(a) => return crate::plan_cli::study(&a),
         Command::EstimatorTable(a) => {
             print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
             return ExitCode::SUCCESS;

@@ -23,6 +23,7 @@
 
 pub mod cli;
 pub mod closed_loop;
+pub mod design_study;
 pub mod hybrid;
 pub mod integrator;
 pub mod log;

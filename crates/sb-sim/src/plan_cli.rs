@@ -1,4 +1,4 @@
-//! `switchblade plan`: plan the climb of a stair ([`sb_control::planner`]), print the verdict,
+//! `switchblade plan` and `switchblade study`: plan the climb of a stair ([`sb_control::planner`]), print the verdict,
 //! write the plan file ([`crate::plan_file`]) and optionally fly it in closed loop over seeds.
 //!
 //! Exit code 0: feasible (and, with `--verify`, completed in every run); 1: infeasible, no path,
@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use sb_control::planner::{PlanError, PlanSettings, plan};
 use sb_model::{ParamsBuilder, Stair};
 
-use crate::cli::PlanArgs;
+use crate::cli::{DesignStudyArgs, PlanArgs};
 use crate::scenario::{Kind, Scenario};
 
 /// The planner settings these options give.
@@ -117,4 +117,48 @@ pub fn run(a: &PlanArgs) -> ExitCode {
         ok &= done as u64 == n;
     }
     if ok { ExitCode::SUCCESS } else { ExitCode::from(1) }
+}
+
+/// The factors and rises of the margin maps `study --out` writes.
+pub const MAP_FACTORS: [f64; 10] = [0.25, 0.35, 0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 1.75, 2.0];
+/// Rises of the margin maps \[m\]: 0.10 to 0.20.
+pub const MAP_RISES: [f64; 11] = [0.10, 0.11, 0.12, 0.13, 0.14, 0.15, 0.16, 0.17, 0.18, 0.19, 0.20];
+
+/// Runs `switchblade study` (exit 0, or 2 for bad settings or an unwritable directory).
+#[must_use]
+pub fn study(a: &DesignStudyArgs) -> ExitCode {
+    use crate::design_study::{StudySettings, candidates, csv, margin_map, report, run};
+    let fail = |msg: String| {
+        eprintln!("switchblade study: {msg}");
+        ExitCode::from(2)
+    };
+    let settings = StudySettings { rise: a.rise, run: a.run, seeds: a.seeds, draws: a.draws, spread: a.spread };
+    let mut list = candidates();
+    if a.singles {
+        list.retain(|c| c.len() <= 1);
+    }
+    let results = match run(&list, &settings, a.threads) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let text = report(&results, &settings);
+    print!("{text}");
+    if let Some(dir) = &a.out {
+        let map = margin_map(&MAP_FACTORS, &MAP_RISES, a.run);
+        let mut map_csv = String::from("parameter,factor,rise,margin\n");
+        for (n, f, r, m) in map {
+            map_csv.push_str(&format!("{n},{f},{r},{m}\n"));
+        }
+        let write = || -> std::io::Result<()> {
+            std::fs::create_dir_all(dir)?;
+            std::fs::write(dir.join("design_study.md"), &text)?;
+            std::fs::write(dir.join("candidates.csv"), csv(&results))?;
+            std::fs::write(dir.join("margin_map.csv"), map_csv)
+        };
+        if let Err(e) = write() {
+            return fail(format!("cannot write into {}: {e}", dir.display()));
+        }
+        println!("\nwrote {}/{{design_study.md, candidates.csv, margin_map.csv}}", dir.display());
+    }
+    ExitCode::SUCCESS
 }

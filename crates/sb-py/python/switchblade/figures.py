@@ -350,6 +350,63 @@ def climb_rates(path: Path) -> None:
     save(fig, path)
 
 
+# --- Issue 14: which robot climbs which stair (the planner's margin maps) ----------------------
+
+DESIGN_CHANGES = (
+    ("m_C", "chassis mass m_C", ()),
+    ("L_C", "chassis COM offset L_C", ()),
+    ("L_T", "tread COM offset L_T", ()),
+    ("mu_k", "tread friction μ_k (= μ_s)", ("mu_s",)),
+    ("c_T", "chassis friction c_T (= c_s)", ("c_s",)),
+    ("sigma_S", "sprocket stall torque σ_S", ()),
+)
+"""The parameters of the design study (sb-sim ``design_study::CHANGES``), with the parameters
+that change with them (a timing belt lowers static and kinetic friction together)."""
+
+
+def design_margin(name: str, factor: float, rise: float, run: float = 0.279) -> float:
+    """The planner's worst margin for Table I with one parameter scaled by ``factor`` (NaN where
+    no path exists), on a stair of ``rise`` [m]."""
+    base = sb.Params()
+    companions = next((c for n, _, c in DESIGN_CHANGES if n == name), ())
+    values = {n: getattr(base, n) * factor for n in (name, *companions)}
+    try:
+        return float(sb.plan(sb.Params(**values), rise, run)["worst_margin"])
+    except sb.PlanError:
+        return math.nan
+
+
+@register("design", "design_margin_maps.png",
+          "The planner's worst margin over one change to Table I and the stair's rise (0 contour: feasible above)",
+          size_px=(1200, 700))
+def design_maps(path: Path) -> None:
+    """For each parameter of the design study, the worst torque margin of the planned climb over
+    its factor on Table I (x, log scale) and the rise (y); the black line is margin 0, the white
+    star the Table I robot on the residential step (0.178 m)."""
+    factors = np.geomspace(0.25, 2.0, 13)
+    rises = np.linspace(0.10, 0.20, 11)
+    fig = new_figure((1200, 700))
+    axes = fig.subplots(2, 3, sharey=True)
+    mesh = None
+    for ax, (name, label, _) in zip(axes.flat, DESIGN_CHANGES):
+        grid = np.array([[design_margin(name, f, r) for f in factors] for r in rises])
+        mesh = ax.pcolormesh(factors, rises, grid, shading="nearest", cmap="RdYlGn", vmin=-0.5, vmax=0.5)
+        if np.nanmin(grid) < 0.0 < np.nanmax(grid):
+            ax.contour(factors, rises, np.nan_to_num(grid, nan=-1.0), levels=[0.0], colors="k", linewidths=1.2)
+        ax.plot([1.0], [0.178], marker="*", color="white", markeredgecolor="k", markersize=12)
+        ax.set_xscale("log")
+        ax.set_xticks([0.25, 0.5, 1.0, 2.0], ["×0.25", "×0.5", "×1", "×2"])
+        ax.minorticks_off()
+        ax.set_title(label, fontsize=10)
+        ax.set_xlabel("factor on Table I")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("rise [m]")
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, label="worst torque margin (planner)")
+    fig.suptitle("Planned climbs of one step edge: worst torque margin over one change to Table I and the rise")
+    save(fig, path)
+
+
 def table_two_markdown() -> str:
     """Table II beside the paper's numbers, as markdown."""
     lines = [
