@@ -162,7 +162,7 @@ def test_r_scale_scales_rc():
 
 def test_schedule_keeps_the_gain_norm_and_interpolates():
     alpha = math.radians(150)
-    s = sb.schedule(P, alpha)
+    s = sb.schedule(P, alpha, norm="constant")
     assert len(s) == 5 and s.K.shape == (5, 2, 8) and s.phi.shape == (5,)
     assert np.all(np.diff(s.phi) > 0)
     norms = np.linalg.norm(s.K, axis=(1, 2))
@@ -177,6 +177,10 @@ def test_schedule_keeps_the_gain_norm_and_interpolates():
     assert [d.equilibrium.alpha for d in s.designs] == [alpha] * 5
     fixed = sb.schedule(P, alpha, norm="none", points=3)
     assert len(fixed) == 3
+    # The default is the scenarios' rule: the same weights everywhere (no norm scaling).
+    default = sb.schedule(P, alpha, points=3)
+    np.testing.assert_array_equal(default.K, fixed.K)
+    assert np.ptp(np.linalg.norm(default.K, axis=(1, 2))) > 1.0
 
 
 def test_climb_reference_follows_the_manifold():

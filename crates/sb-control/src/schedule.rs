@@ -8,6 +8,16 @@
 //! falls as c grows (dearer control); when the target lies outside what [10⁻³, 10³] reaches, the
 //! design fails with [`DesignError::GainNormUnreachable`] naming the point and the closest norm.
 //! [`NormRule::None`] keeps the same weights everywhere.
+//!
+//! **The default rule is [`NormRule::None`], not the paper's**, in the scenarios, the CLI
+//! (`--constant-gain-norm` opts in to the paper's) and Python (`schedule(norm="none")`).
+//! Measured with `switchblade estimator-table` (20 seeds × encoder errors off/on, 100 plant
+//! draws): the constant norm leaves the climbs where they are (σ_S = 8 whole tread 40/40 either
+//! way with the Kalman filter; ±10 % draws 49/100 either way, the planned climb 71 against
+//! 64/100, within the draws' noise), but the Table I descent falls in 38 of 40 runs (2/40 against
+//! 40/40; 0/40 with ideal sensors). ‖K‖_F along the whole-tread climb runs from 5.65 to 66.2
+//! without it: holding it to the middle point's value weakens the gains where the descent
+//! needs them.
 
 use crate::design::{Design, DesignSettings, design};
 use crate::error::DesignError;
@@ -18,10 +28,12 @@ use sb_model::{Params, Real};
 /// The paper's number of scheduled points, n_G = 5.
 pub const PAPER_POINTS: usize = 5;
 
-/// How the weights change along the schedule.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// How the weights change along the schedule. The default is [`NormRule::None`] (see the module
+/// docs for why).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum NormRule {
-    /// The same Q_C, R_C at every point.
+    /// The same Q_C, R_C at every point (the default).
+    #[default]
     None,
     /// Scale R_C at each point so that ‖K‖_F equals `target` (or, if `None`, the middle
     /// point's ‖K‖_F with unscaled weights).

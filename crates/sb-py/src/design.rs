@@ -511,12 +511,14 @@ impl PyGainSchedule {
 }
 
 /// Designs the gain schedule of §III-F for the climb at α* from w_start to w_end (default the
-/// tread length), at `points` evenly spaced φ*. `norm="constant"` scales R_C per point to keep
-/// ‖K‖_F at `target` (default: the middle point's); `norm="none"` keeps the weights.
+/// tread length), at `points` evenly spaced φ*. `norm="none"` (the default, as in the scenarios
+/// and the CLI) keeps the weights; `norm="constant"` (the paper's §III-F rule) scales R_C per
+/// point to keep ‖K‖_F at `target` (default: the middle point's). See sb-control `schedule` for
+/// why the default is not the paper's.
 #[pyfunction]
 #[pyo3(signature = (
     params, alpha, *, w_start = 0.0, w_end = None, points = 5,
-    norm = "constant", target = None, checks = 101, h = 0.01,
+    norm = "none", target = None, checks = 101, h = 0.01,
     variant = "consistent", state_excursions = None, input_excursions = None, r_scale = 1.0,
     method = "doubling", tol = 1e-12, max_iterations = 200_000
 ))]

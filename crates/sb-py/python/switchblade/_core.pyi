@@ -477,7 +477,7 @@ def schedule(
     w_start: float = 0.0,
     w_end: Optional[float] = None,
     points: int = 5,
-    norm: Literal["constant", "none"] = "constant",
+    norm: Literal["constant", "none"] = "none",
     target: Optional[float] = None,
     checks: int = 101,
     h: float = 0.01,
@@ -489,7 +489,9 @@ def schedule(
     tol: float = 1e-12,
     max_iterations: int = 200000,
 ) -> GainSchedule:
-    """The gain schedule of a climb at alpha* (2 to 12 points). Releases the GIL."""
+    """The gain schedule of a climb at alpha* (2 to 12 points). ``norm="none"`` (default, the
+    scenarios' rule) keeps the Bryson weights; ``"constant"`` is the paper's constant-norm rule.
+    Releases the GIL."""
 
 def climb_reference(
     params: Params, alpha: float, t: _ArrayLike, duration: float, *, w_start: float = 0.0, w_end: Optional[float] = None
