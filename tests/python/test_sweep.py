@@ -82,3 +82,16 @@ def test_the_throughput_example_runs_and_agrees(tmp_path):
                          capture_output=True, text=True, cwd=tmp_path).stdout
     assert "identical rows from every runner; 8 of 8 runs completed" in out
     assert out.count("runs/s") == 4
+
+
+def test_the_design_study_throughput_example_runs_and_agrees(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "examples" / "python" / "design_study_throughput.py"
+    out = subprocess.run([sys.executable, str(script), "--seeds", "2", "--candidates", "3"], check=True,
+                         capture_output=True, text=True, cwd=tmp_path).stdout
+    assert "identical rows from every runner; 6 of 6 runs completed" in out, out
+    assert out.count("runs/s") == 4
+    assert "Table I" in out and "m_C x0.9" in out
