@@ -66,6 +66,12 @@ fn a_run_writes_log_and_plots_and_reports_the_table() {
     for f in ["state.svg", "command.svg"] {
         let svg = std::fs::read_to_string(dir.join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("time t [s]"));
+        // Tick values on both axes of every panel, and a legend (plotters): far more text than
+        // a title and axis labels.
+        let texts = svg.matches("<text").count();
+        assert!(texts > 30, "{f}: {texts} text elements");
+        assert!(svg.contains("0.5") || svg.contains("1.0"), "{f}: tick values");
+        assert!(if f == "state.svg" { svg.contains("(φ−α)*") } else { svg.contains("u_F1") }, "{f}: legend");
     }
     // A parameter file is read; a bad one is rejected with its line.
     let params = dir.join("p.toml");
