@@ -170,6 +170,25 @@ impl<T: Real> InertialEstimator<T> {
     }
 
     /// One control step with one IMU sample; see the module doc for the rejection rule.
+    ///
+    /// # Example
+    /// The chassis held at θ = 0.3 rad, a gyro with a 0.02 rad/s bias: the complementary filter
+    /// takes the angle from the accelerometer (crossover 0.5 rad/s, so after ~10 s it has
+    /// settled) and the rate from the gyro through the 60 rad/s low-pass.
+    /// ```
+    /// use sb_estim::{ImuSample, InertialConfig, InertialEstimator};
+    /// let mut est = InertialEstimator::new(InertialConfig::<f64>::default()).unwrap();
+    /// let (theta, g) = (0.3f64, 9.806_65);
+    /// let sample = ImuSample { gyro: 0.02, accel_x: g * theta.sin(), accel_y: g * theta.cos() };
+    /// let mut e = est.update(sample);
+    /// for _ in 0..2000 {
+    ///     e = est.update(sample); // 20 s at 100 Hz
+    /// }
+    /// assert!((e.theta - theta).abs() < 0.05, "{}", e.theta); // the bias leaks in as 0.02 / 0.5
+    /// assert!((e.thetad - 0.02).abs() < 1e-6);
+    /// // A saturated gyro is flagged, and the sample is not used.
+    /// assert!(!est.check(&ImuSample { gyro: 10.0, ..sample }).is_empty());
+    /// ```
     pub fn update(&mut self, sample: ImuSample<T>) -> InertialEstimate<T> {
         let mut faults = self.check(&sample);
         if faults.is_empty() {

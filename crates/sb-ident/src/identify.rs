@@ -166,6 +166,29 @@ impl Identification {
 /// [`IdentError::NoData`] without windows, [`IdentError::Unidentifiable`] when the data do not
 /// excite every free parameter, [`IdentError::Param`] for invalid base parameters,
 /// [`IdentError::Solver`] if Clarabel fails.
+///
+/// # Example
+/// Record the two excitation runs of a simulated Table I robot (short, ideal sensors), read the
+/// log back and identify: the eleven figures come back to within 2 %.
+/// ```
+/// use sb_ident::excitation::{ExciteSettings, excite};
+/// use sb_ident::identify::{IdentSettings, identify};
+/// use sb_ident::recording::{Setup, Source, read};
+/// use sb_model::ParamsBuilder;
+/// let path = std::env::temp_dir().join(format!("sb-doc-ident-{}.mcap", std::process::id()));
+/// let settings = ExciteSettings { supported_duration: 3.0, edge_duration: 4.0, ideal_sensors: true, ..ExciteSettings::default() };
+/// excite(&settings).unwrap().write(&path).unwrap();
+/// let table_one = ParamsBuilder::default();
+/// let p = table_one.build::<f64>().unwrap();
+/// let segments = read(&path, Source::Estimate, &p, Setup::Edge).unwrap();
+/// let id = identify(&segments, &table_one, &IdentSettings::default()).unwrap();
+/// let found = id.builder();
+/// for name in ["sigma_S", "zeta_S", "sigma_T", "J_TM", "J_C", "J_T", "mu_k", "c_T"] {
+///     let (v, t) = (found.get(name).unwrap(), table_one.get(name).unwrap());
+///     assert!((v - t).abs() < 0.02 * t, "{name}: {v} vs {t}");
+/// }
+/// std::fs::remove_file(&path).unwrap();
+/// ```
 pub fn identify(
     segments: &[Segment],
     base: &ParamsBuilder,

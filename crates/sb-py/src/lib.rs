@@ -18,6 +18,7 @@ mod compensator;
 mod design;
 mod errors;
 mod estim;
+mod ident;
 mod kalman;
 mod model;
 mod params;
@@ -44,5 +45,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     estim::register(m)?;
     sim::register(m)?;
     plan::register(m)?;
+    ident::register(m)?;
     Ok(())
 }

@@ -495,6 +495,31 @@ fn stream_messages(bytes: &[u8], options: enumset::EnumSet<mcap::read::Options>)
 /// # Errors
 /// [`LogError`] when the file cannot be read, does not start as an MCAP file, or is corrupt
 /// before its end.
+///
+/// # Example
+/// A run's log read back whole, then the same file cut short as a killed run leaves it: every
+/// finished chunk's messages come back, with what was lost.
+/// ```
+/// use sb_sim::log::read_messages_recovering;
+/// use sb_sim::scenario::{Kind, Recording, Scenario, simulate_recorded};
+/// use sb_sim::trace::Retention;
+/// let path = std::env::temp_dir().join(format!("sb-doc-recover-{}.mcap", std::process::id()));
+/// let mut s = Scenario::preset(Kind::Balance);
+/// s.duration = 30.0;
+/// simulate_recorded(&s, &mut |_| {}, Recording { log: Some(&path), retention: Retention::Latest }).unwrap();
+/// let (whole, lost) = read_messages_recovering(&path).unwrap();
+/// assert!(lost.is_none());
+/// let states = |m: &[sb_sim::log::Message]| m.iter().filter(|m| m.topic == "/state").count();
+/// assert_eq!(states(&whole), 3001);
+/// // Cut the file in the middle of its last chunk.
+/// let bytes = std::fs::read(&path).unwrap();
+/// std::fs::write(&path, &bytes[..bytes.len() * 3 / 4]).unwrap();
+/// let (part, lost) = read_messages_recovering(&path).unwrap();
+/// let lost = lost.unwrap();
+/// assert!(lost.readable_bytes < lost.file_bytes);
+/// assert!(states(&part) > 1000 && states(&part) < 3001, "{}", states(&part));
+/// std::fs::remove_file(&path).unwrap();
+/// ```
 pub fn read_messages_recovering(path: &Path) -> Result<(Vec<Message>, Option<Truncation>), LogError> {
     let bytes = std::fs::read(path)?;
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {

@@ -374,6 +374,37 @@ pub enum AnyVelocityEstimator<T> {
 
 impl<T: Real> AnyVelocityEstimator<T> {
     /// A fresh estimator of `kind` with the channels initially at `levels`.
+    ///
+    /// # Example
+    /// Every estimator on a shaft turning at a constant 20 rad/s (a 500-line encoder, the
+    /// FPGA's 40 MHz capture clock, edges fed as the capture interrupt would, one reading per
+    /// 10 ms control step):
+    /// ```
+    /// use sb_estim::{AnyVelocityEstimator, Channel, Edge, EncoderConfig, EstimatorKind, Levels, Polarity, VelocityEstimator};
+    /// let config = EncoderConfig::new(500, EncoderConfig::FPGA_CLOCK_HZ).unwrap();
+    /// let omega = 20.0; // rad/s
+    /// // A quarter cycle of the disc (2π / 500 / 4 rad) in capture ticks.
+    /// let quarter = core::f64::consts::TAU / 2000.0 / omega * 40e6;
+    /// let cycle = [(Channel::A, Polarity::Rising), (Channel::B, Polarity::Rising),
+    ///              (Channel::A, Polarity::Falling), (Channel::B, Polarity::Falling)];
+    /// for kind in EstimatorKind::ALL {
+    ///     let mut est = AnyVelocityEstimator::<f64>::new(kind, config, Levels::default());
+    ///     let mut n = 1u64;
+    ///     let mut reading = None;
+    ///     for step in 1..=50u64 {
+    ///         let now = step * 400_000; // 10 ms
+    ///         while (n as f64 * quarter) as u64 <= now {
+    ///             let (channel, polarity) = cycle[((n - 1) % 4) as usize];
+    ///             est.push_edge(Edge::new(channel, polarity, (n as f64 * quarter) as u64)).unwrap();
+    ///             n += 1;
+    ///         }
+    ///         reading = Some(est.update(now));
+    ///     }
+    ///     let r = reading.unwrap();
+    ///     assert!((r.velocity - omega).abs() < 0.02 * omega, "{}: {}", kind.name(), r.velocity);
+    ///     assert!((r.angle - omega * 0.5).abs() < 0.01, "{}: angle {}", kind.name(), r.angle);
+    /// }
+    /// ```
     #[must_use]
     pub fn new(kind: EstimatorKind, config: EncoderConfig, levels: Levels) -> Self {
         match kind {

@@ -24,6 +24,8 @@ __all__ = [
     "EdgeError",
     "PlanError",
     "plan",
+    "excite",
+    "identify",
     "Params",
     "Equilibrium",
     "mass_matrix",
@@ -697,3 +699,29 @@ def plan(
     "worst_w", "worst_alpha", "binding", "budget" (feedforward, friction, reserve),
     "mean_margin", "w", "alpha" (the knots), "rise", "run"; ``simulate("climb", plan=...)``
     flies it. PlanError for an impossible stair, bad settings or no path."""
+
+# --- identification (sb-ident) ----------------------------------------------------------------
+
+def excite(
+    out: Union[str, "os.PathLike[str]"],
+    *,
+    params: Optional[Params] = None,
+    supported_duration: float = 6.0,
+    edge_duration: float = 10.0,
+    ideal_sensors: bool = False,
+    seed: int = 1,
+) -> Dict[str, Any]:
+    """Records the identification runs (fixture, then edge, multisine commands) into an MCAP log
+    at ``out``; returns {"messages", "supported", "edge"}. ValueError for bad durations or a
+    run that fell."""
+
+def identify(
+    logs: List[Union[str, "os.PathLike[str]"]],
+    *,
+    params: Optional[Params] = None,
+    source: Literal["estimate", "state"] = "estimate",
+) -> Dict[str, Any]:
+    """The eleven unknowns of Table I identified from MCAP logs, given the measured masses and
+    lengths in ``params``: {"params", "unbounded", "two_sigma", "at_bound",
+    "condition_number", "rows", "file"}. ValueError for unreadable logs or too little
+    excitation."""

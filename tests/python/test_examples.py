@@ -1,0 +1,51 @@
+"""The worked analyses of examples/python run, on small settings, and say what they should."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "python"
+
+
+def run(script, *args, cwd):
+    return subprocess.run([sys.executable, str(EXAMPLES / script), *args], check=True, capture_output=True,
+                          text=True, cwd=cwd, timeout=600).stdout
+
+
+def test_climb_and_plot(tmp_path):
+    out = run("climb_and_plot.py", "--out", str(tmp_path), "--move-time", "10", cwd=tmp_path)
+    assert "plan: feasible" in out and "climb: completed" in out, out
+    assert (tmp_path / "climb.mcap").stat().st_size > 100_000
+    png = (tmp_path / "climb.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+
+
+def test_identify_from_log(tmp_path):
+    out = run("identify_from_log.py", "--out", str(tmp_path), "--supported", "3", "--edge", "4", cwd=tmp_path)
+    assert "excitation:" in out and "condition number" in out, out
+    # Each of the eleven parameters is printed with its error against Table I.
+    rows = [line.split() for line in out.splitlines() if line.split() and line.split()[-1].endswith("%")]
+    assert len(rows) == 11, out
+    assert "[params]" in (tmp_path / "params.toml").read_text()
+    assert "balance designed with the identified parameters, on the Table I robot: completed" in out, out
+
+
+def test_identification_bindings_check_their_input(tmp_path):
+    import pytest
+
+    import switchblade as sb
+
+    with pytest.raises(ValueError, match="no log given"):
+        sb.identify([])
+    with pytest.raises(ValueError, match="source must be"):
+        sb.identify([tmp_path / "x.mcap"], source="truth")
+    with pytest.raises(ValueError, match="cannot|No such file|not"):
+        sb.identify([tmp_path / "missing.mcap"])
+    with pytest.raises(ValueError, match="both durations are 0"):
+        sb.excite(tmp_path / "e.mcap", supported_duration=0.0, edge_duration=0.0)
+    with pytest.raises(ValueError, match="non-negative"):
+        sb.excite(tmp_path / "e.mcap", supported_duration=-1.0)
+    # Too little excitation (the fixture alone, briefly): the missing parameters are named.
+    sb.excite(tmp_path / "short.mcap", supported_duration=1.0, edge_duration=0.0, ideal_sensors=True)
+    with pytest.raises(ValueError, match="J_T"):
+        sb.identify([tmp_path / "short.mcap"])
