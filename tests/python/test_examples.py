@@ -49,3 +49,8 @@ def test_identification_bindings_check_their_input(tmp_path):
     sb.excite(tmp_path / "short.mcap", supported_duration=1.0, edge_duration=0.0, ideal_sensors=True)
     with pytest.raises(ValueError, match="J_T"):
         sb.identify([tmp_path / "short.mcap"])
+
+
+def test_robustness_sweep(tmp_path):
+    out = run("robustness_sweep.py", "--draws", "4", "--move-time", "10", cwd=tmp_path)
+    assert "planned climb, sigma_S = 8.0:" in out and "of 4 drawn plants (+/-10 %) completed" in out, out

@@ -1,17 +1,19 @@
 //! # sb-py — the `switchblade._core` extension module
 //!
-//! Thin pyo3 bindings over sb-model, sb-control, sb-estim and sb-sim. The
+//! Thin pyo3 bindings over sb-model, sb-control, sb-estim, sb-sim and sb-ident. The
 //! pure-Python package `switchblade` (`python/switchblade/`) re-exports everything here and adds
 //! the figures; the stubs `python/switchblade/_core.pyi` document the Python signatures.
 //!
 //! One concern a file: `params` (Table I), `model` (M, F, modes, equilibrium, poses),
 //! `design` (linearize, c2d, dlqr, design, schedule), `kalman` (dlqe), `trajectory` (climb
 //! references), `compensator` (eq 20), `estim` (encoders, filters), `sim` (the scenarios of
-//! sb-sim), `errors` (exceptions) and `arrays` (numpy ⇄ nalgebra with shape checks).
+//! sb-sim), `plan` (the climbing planner), `ident` (excitation runs and identification),
+//! `errors` (exceptions) and `arrays` (numpy ⇄ nalgebra with shape checks).
 //!
 //! Conventions: float64 numpy arrays in and out; shapes are checked (`TypeError`); every Rust
 //! error becomes a `ValueError` subclass with the Rust message; long computations release the
 //! GIL (`Python::detach`).
+#![warn(missing_docs)]
 
 mod arrays;
 mod compensator;
