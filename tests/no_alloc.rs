@@ -48,6 +48,12 @@ fn firmware_step_and_model_never_allocate() {
     let q = nalgebra::Vector4::new(0.11, -0.3, 1.5, 1.7);
     let qd = nalgebra::Vector4::new(0.02, 0.4, -0.1, 0.3);
     let u = nalgebra::Vector2::new(0.1, -0.2);
+    let mut queue: switchblade::estim::edge_queue::EdgeQueue<64> = switchblade::estim::edge_queue::EdgeQueue::new();
+    let (mut isr, mut task) = queue.split();
+    let mut like_edge = switchblade::estim::LikeEdge::<f32>::new(
+        switchblade::estim::EncoderConfig::new(500, 40_000_000).unwrap(),
+        switchblade::estim::Levels::default(),
+    );
     COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut sink = 0.0f64;
@@ -56,6 +62,17 @@ fn firmware_step_and_model_never_allocate() {
         f32_loop.push_edges(i % 5);
         sink += f64_loop.step(s64)[0] + f64::from(f32_loop.step(s32)[1]);
         sink += f64_loop.step_kalman(s64)[0] + f64::from(f32_loop.step_kalman(s32)[1]);
+        // The ISR -> task edge queue: push (some overflowing) and drain.
+        for k in 0..(i % 90) {
+            let (channel, polarity) = [
+                (switchblade::estim::Channel::A, switchblade::estim::Polarity::Rising),
+                (switchblade::estim::Channel::B, switchblade::estim::Polarity::Rising),
+                (switchblade::estim::Channel::A, switchblade::estim::Polarity::Falling),
+                (switchblade::estim::Channel::B, switchblade::estim::Polarity::Falling),
+            ][(k % 4) as usize];
+            isr.push(switchblade::estim::Edge::new(channel, polarity, i * 10_000 + k));
+        }
+        sink += f64::from(task.drain_into(&mut like_edge).overflowed);
         for mode in switchblade::model::Mode::ALL {
             let d = switchblade::model::projected_dynamics(&p, mode, &q, &qd, &u, switchblade::model::friction::FrictionLaw::Coulomb);
             sink += d.map_or(0.0, |d| d.qdd[0]);

@@ -16,6 +16,8 @@
 //!   rad/s, faults), behind [`VelocityEstimator`]: [`LikeEdge`] (the paper's method, §IV-C-2),
 //!   [`AnyEdge`], [`CountsPerStep`], [`MtMethod`], [`Pll`]; [`AnyVelocityEstimator`] to swap them.
 //! - [`fusion`]: [`SensorFusion`], x from the encoders' relative angles and {θ, θ̇} (§IV-C-3).
+//! - [`edge_queue`]: the lock-free queue that carries edges from the capture interrupt to the
+//!   control step, overflow counted (heapless's SPSC queue).
 //! - [`sensor_model`]: edge generator with duty-cycle and phase errors, MEMS IMU with white noise,
 //!   seeded PRNG — for simulation.
 //! - [`StictionDetector`], [`EncoderWatchdog`] (`stiction.rs`): stiction from encoder silence, and
@@ -137,6 +139,7 @@ pub mod fusion;
 mod inertial;
 mod lowpass;
 mod real;
+pub mod edge_queue;
 pub mod sensor_model;
 mod stiction;
 

@@ -32,3 +32,16 @@ macro_rules! mono {
 }
 mono!(f32, push_edge_f32, like_edge_update_f32, fuse_f32);
 mono!(f64, push_edge_f64, like_edge_update_f64, fuse_f64);
+
+/// The capture ISR's push into a 64-slot edge queue.
+pub fn edge_queue_push(p: &mut crate::edge_queue::EdgeProducer<'_>, edge: Edge) -> bool {
+    p.push(edge)
+}
+
+/// The control task's drain of an edge queue into the f32 like-edge estimator.
+pub fn edge_queue_drain(c: &mut crate::edge_queue::EdgeConsumer<'_>, e: &mut LikeEdge<f32>) -> crate::edge_queue::Drained {
+    c.drain_into(e)
+}
+
+/// A queue in a `static`, as firmware holds it.
+pub static EDGE_QUEUE_SIZE: usize = core::mem::size_of::<crate::edge_queue::EdgeQueue<64>>();
