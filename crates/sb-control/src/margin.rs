@@ -21,7 +21,7 @@
 //! friction, and a tread in stiction must first break it (μ_s).
 
 use sb_model::equilibrium::equilibrium_at_w;
-use sb_model::friction::{guarded_sin, tread_friction_bound};
+use sb_model::friction::{chassis_static_bound, guarded_sin, tread_friction_bound, tread_static_mu};
 use sb_model::{EquilibriumError, Params, Real};
 
 /// The two motors of eq (4).
@@ -117,15 +117,14 @@ pub fn torque_margin<T: Real>(p: &Params<T>, w: T, alpha: T, tilt: T) -> Result<
         return Err(EquilibriumError::NotFinite);
     }
     let e = equilibrium_at_w(p, w, alpha)?;
-    let mu = p.mu_k().max(p.mu_s());
     let sprocket = MotorBudget {
         feedforward: e.u[0].abs(),
-        friction: tread_friction_bound(p, alpha, mu) / p.sigma_s(),
+        friction: tread_friction_bound(p, alpha, tread_static_mu(p)) / p.sigma_s(),
         reserve: p.m() * p.g() * p.r() * tilt.abs() / (p.sigma_s() * guarded_sin(alpha)),
     };
     let tread_assembly = MotorBudget {
         feedforward: e.u[1].abs(),
-        friction: p.c_t().max(p.c_s()) / p.sigma_t(),
+        friction: chassis_static_bound(p) / p.sigma_t(),
         reserve: p.m_c() * p.g() * p.l_c() * tilt.abs() / p.sigma_t(),
     };
     Ok(TorqueMargin { sprocket, tread_assembly })

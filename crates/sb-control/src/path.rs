@@ -14,6 +14,7 @@
 
 use crate::trajectory::{Climb, Infeasible, Reference, time_law};
 use sb_model::equilibrium::equilibrium_at_w;
+use sb_model::reduced::sprocket_angle;
 use sb_model::{Equilibrium, Params, Real};
 use core::fmt;
 
@@ -90,10 +91,6 @@ pub struct Path<T: Real> {
     len: usize,
 }
 
-fn phi_of<T: Real>(p: &Params<T>, w: T, alpha: T) -> T {
-    alpha - (w + p.rho() * (T::frac_pi_2() - alpha)) / p.r()
-}
-
 impl<T: Real> Path<T> {
     /// The path through `knots` = [(w*, α*)], checked: finite, w* and φ* strictly monotone,
     /// and every knot and `checks` evenly spaced points between each pair on the manifold.
@@ -116,14 +113,14 @@ impl<T: Real> Path<T> {
             path.alpha[i] = a;
         }
         let up = knots[1].0 > knots[0].0;
-        let phi_down = phi_of(p, knots[1].0, knots[1].1) < phi_of(p, knots[0].0, knots[0].1);
+        let phi_down = sprocket_angle(p, knots[1].0, knots[1].1) < sprocket_angle(p, knots[0].0, knots[0].1);
         for i in 1..knots.len() {
             let (w0, a0) = knots[i - 1];
             let (w1, a1) = knots[i];
             if !(if up { w1 > w0 } else { w1 < w0 }) {
                 return Err(PathError::WNotMonotone { knot: i });
             }
-            let (f0, f1) = (phi_of(p, w0, a0), phi_of(p, w1, a1));
+            let (f0, f1) = (sprocket_angle(p, w0, a0), sprocket_angle(p, w1, a1));
             if !(if phi_down { f1 < f0 } else { f1 > f0 }) {
                 return Err(PathError::PhiNotMonotone { knot: i });
             }

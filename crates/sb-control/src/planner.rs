@@ -341,15 +341,15 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
         });
     }
     let jump = ((s.max_slope * dw) / ((s.alpha_max - s.alpha_min) / (m - 1) as f64) + 1e-9) as usize; // floor: the ratio is positive
-    let grid = Grid { cols: n, rows: m, margin, dw, start: start.clone(), jump };
+    let grid = Grid { cols: n, rows: m, margin, dw, start, jump };
     let Some(found) = solve_grid(&grid) else {
         // The furthest column any start reaches, for the message.
         let mut reach = vec![false; n * m];
-        for (j, st) in start.iter().enumerate() {
-            if let Some((c, _, _)) = st {
-                if grid.margin[c * m + j] > f64::NEG_INFINITY {
-                    reach[c * m + j] = true;
-                }
+        for (j, st) in grid.start.iter().enumerate() {
+            if let Some((c, _, _)) = st
+                && grid.margin[c * m + j] > f64::NEG_INFINITY
+            {
+                reach[c * m + j] = true;
             }
         }
         let mut stuck = 0;
@@ -367,7 +367,7 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
         }
         return Err(PlanError::NoPath { stuck_at: w_at(stuck) });
     };
-    let (c, _, _) = start[found.start_row].ok_or(PlanError::Setting("start row"))?;
+    let c = found.first_col;
     let a0 = a_at(found.start_row);
     let ws = stair.start_w(p, a0).unwrap_or(w_lo).max(w_lo);
     let mut knots: Vec<(f64, f64)> = Vec::with_capacity(n + 1);

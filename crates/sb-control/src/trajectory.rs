@@ -11,6 +11,7 @@
 //! traverse needs α* near 150° (§IV-D).
 
 use sb_model::equilibrium::{equilibrium_at_w, sin_theta_star};
+use sb_model::reduced::sprocket_angle;
 use sb_model::{Equilibrium, EquilibriumError, Input, Params, Real, State};
 
 /// A straight climb on the manifold: constant α*, w* from `w_start` to `w_end`.
@@ -83,8 +84,7 @@ impl<T: Real> Climb<T> {
     /// φ at the start and the end, (φ_S, φ_F), by eq (7).
     #[must_use]
     pub fn phi_range(&self, p: &Params<T>) -> (T, T) {
-        let phi = |w: T| self.alpha - (w + p.rho() * (T::frac_pi_2() - self.alpha)) / p.r();
-        (phi(self.w_start), phi(self.w_end))
+        (sprocket_angle(p, self.w_start, self.alpha), sprocket_angle(p, self.w_end, self.alpha))
     }
 
     /// The reference at time t of a traverse that lasts `duration` seconds, with the smooth

@@ -97,7 +97,7 @@ impl Rig {
     ) -> f64 {
         if c.stuck {
             let l = self.evaluate(c, q, qd, u).map_or(0.0, |e| e.chassis_force);
-            self.params.c_s() - l.abs()
+            sb_model::friction::chassis_static_bound(&self.params) - l.abs()
         } else {
             c.slip * (qd[2] - qd[3])
         }
@@ -126,7 +126,7 @@ impl Rig {
             };
             let holds = self
                 .evaluate(&held, q, qd, u)
-                .is_some_and(|e| e.chassis_force.abs() <= self.params.c_s());
+                .is_some_and(|e| e.chassis_force.abs() <= sb_model::friction::chassis_static_bound(&self.params));
             if holds {
                 held
             } else {

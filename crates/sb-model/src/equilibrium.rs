@@ -14,7 +14,7 @@
 //! arcsin takes the branch θ* ∈ [−π/2, π/2]: the chassis centre of mass above its pivot.
 
 use crate::kinematics::pose;
-use crate::reduced::tread_position;
+use crate::reduced::{sprocket_angle, tread_position};
 use crate::{Coords, Input, Params, Real, State};
 use core::fmt;
 
@@ -109,8 +109,7 @@ pub fn equilibrium_at_w<T: Real>(p: &Params<T>, w: T, alpha: T) -> Result<Equili
     let (sa, ca) = alpha.sin_cos();
     let u1 = -m * g * p.r() * ca / p.sigma_s();
     let u2 = g * (p.m_t() * p.l_t() - m * w) * sa / p.sigma_t();
-    // Eq (7) solved for φ: φ = α − (w + ρ (π/2 − α)) / r.
-    let phi = alpha - (w + p.rho() * (T::frac_pi_2() - alpha)) / p.r();
+    let phi = sprocket_angle(p, w, alpha);
     Ok(Equilibrium { phi, alpha, theta: arg.asin(), w, u: Input::new(u1, u2) })
 }
 

@@ -53,6 +53,28 @@ pub fn signum0<T: Real>(v: T) -> T {
     }
 }
 
+/// The tread stiction coefficient a contact at rest holds up to: max(μ_s, μ_k).
+///
+/// A static coefficient below the kinetic one makes the contact at rest ill-posed: when
+/// μ_s N < |applied| < μ_k N it can neither stick (the force exceeds the static bound) nor
+/// slide (kinetic friction stops it at once, either way), and a hybrid simulation meets that as
+/// Zeno stick–slip. The set-valued Coulomb law at zero slip supplies up to the larger bound, so
+/// the contact sticks until the applied force exceeds both. Equal to μ_s whenever μ_s ≥ μ_k
+/// (Table I has them equal).
+#[must_use]
+#[inline]
+pub fn tread_static_mu<T: Real>(p: &Params<T>) -> T {
+    p.mu_s().max(p.mu_k())
+}
+
+/// The chassis joint's stiction bound \[N·m\]: max(c_s, c_T), for the reason given at
+/// [`tread_static_mu`].
+#[must_use]
+#[inline]
+pub fn chassis_static_bound<T: Real>(p: &Params<T>) -> T {
+    p.c_s().max(p.c_t())
+}
+
 /// The guarded |sin α| used in the paper's 1/sin α factors: max(|sin α|, [`MIN_SIN_ALPHA`]).
 #[must_use]
 #[inline]

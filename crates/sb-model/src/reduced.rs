@@ -35,6 +35,14 @@ pub fn tread_position<T: Real>(p: &Params<T>, phi: T, alpha: T) -> T {
     -p.r() * (phi - alpha) - p.rho() * (T::frac_pi_2() - alpha)
 }
 
+/// φ from eq (7) solved for it, the inverse of [`tread_position`]:
+/// φ = α − (w + ρ (π/2 − α)) / r \[rad\].
+#[must_use]
+#[inline]
+pub fn sprocket_angle<T: Real>(p: &Params<T>, w: T, alpha: T) -> T {
+    alpha - (w + p.rho() * (T::frac_pi_2() - alpha)) / p.r()
+}
+
 /// The full (q, q̇) of a reduced state x, with w, ẇ from eq (7).
 #[must_use]
 pub fn full_state<T: Real>(p: &Params<T>, x: &State<T>) -> (Coords<T>, Coords<T>) {

@@ -29,7 +29,7 @@ use std::fmt::Write as _;
 use sb_control::planner::{PlanSettings, plan};
 use sb_model::{ParamsBuilder, Stair};
 
-use crate::scenario::{Kind, Scenario};
+use crate::scenario::Scenario;
 use crate::study::drawn_plant;
 
 /// The parameters the study changes, with the factors tried (the direction §V argues for).
@@ -142,6 +142,13 @@ pub fn candidates() -> Vec<Vec<(&'static str, f64)>> {
     out
 }
 
+/// The noise-seed runs that verify a climb in closed loop (`switchblade plan --verify N` and
+/// the study): `base` with seeds 1..=n, encoder errors on for the even seeds.
+#[must_use]
+pub fn verification_runs(base: &Scenario, n: u64) -> Vec<Scenario> {
+    (1..=n).map(|seed| Scenario { seed, encoder_errors: seed % 2 == 0, ..*base }).collect()
+}
+
 /// Runs the study over `candidates` on `threads` threads (all cores if `None`).
 ///
 /// # Errors
@@ -167,12 +174,9 @@ pub fn run(candidates: &[Vec<(&'static str, f64)>], s: &StudySettings, threads: 
             Ok((b, pl)) => {
                 result.margin = Ok(pl.worst_margin);
                 result.binding = pl.binding.name();
-                let mut base = Scenario::preset(Kind::Climb);
-                base.params = b;
-                base.plan = Some(pl.path);
-                base.rise = Some(stair.rise);
-                for seed in 1..=s.seeds {
-                    scenarios.push(Scenario { seed, encoder_errors: seed % 2 == 0, ..base });
+                let base = Scenario::planned_climb(b, pl.path, stair.rise);
+                for run in verification_runs(&base, s.seeds) {
+                    scenarios.push(run);
                     owner.push((k, false));
                 }
                 for seed in 1..=s.draws {

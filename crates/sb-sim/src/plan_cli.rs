@@ -10,7 +10,7 @@ use sb_control::planner::{PlanError, PlanSettings, plan};
 use sb_model::{ParamsBuilder, Stair};
 
 use crate::cli::{DesignStudyArgs, PlanArgs};
-use crate::scenario::{Kind, Scenario};
+use crate::scenario::Scenario;
 
 /// The planner settings these options give.
 #[must_use]
@@ -29,23 +29,6 @@ pub fn settings(a: &PlanArgs) -> PlanSettings {
         s.end_clearance = v;
     }
     s
-}
-
-/// The climbs `--verify N` flies: the planned path with the modelled sensors and the Kalman
-/// filter, noise seeds 1..=N, encoder errors on for the even seeds.
-#[must_use]
-pub fn verification_runs(params: ParamsBuilder, path: sb_control::Path<f64>, rise: f64, n: u64) -> Vec<Scenario> {
-    (1..=n)
-        .map(|seed| {
-            let mut s = Scenario::preset(Kind::Climb);
-            s.params = params;
-            s.plan = Some(path);
-            s.rise = Some(rise);
-            s.seed = seed;
-            s.encoder_errors = seed % 2 == 0;
-            s
-        })
-        .collect()
 }
 
 /// Runs `switchblade plan`.
@@ -100,7 +83,7 @@ pub fn run(a: &PlanArgs) -> ExitCode {
     }
     let mut ok = planned.feasible();
     if let Some(n) = a.verify {
-        let runs = verification_runs(builder, planned.path, stair.rise, n);
+        let runs = crate::design_study::verification_runs(&Scenario::planned_climb(builder, planned.path, stair.rise), n);
         let results = match crate::sweep::run(&runs, None) {
             Ok(r) => r,
             Err(e) => return fail(e),

@@ -112,25 +112,19 @@ impl Plant {
         tread_friction_bound(&self.params, alpha, self.params.mu_k())
     }
 
-    /// Static (breakaway) bound of the treads [N·m], with max(μ_s, μ_k).
-    ///
-    /// A static coefficient below the kinetic one makes the contact at rest ill-posed: when
-    /// μ_s N < |applied| < μ_k N it can neither stick (the force exceeds the static bound) nor
-    /// slide (kinetic friction stops it at once, either way), and the simulator met that as
-    /// Zeno stick–slip ("mode chattering"; with Table I's μ_s = 0.216, μ_k = 0.22 did it). The
-    /// set-valued Coulomb law at zero slip supplies up to the larger bound, so the contact
-    /// sticks until the applied force exceeds both. Identical to μ_s whenever μ_s ≥ μ_k
-    /// (Table I has them equal).
+    /// Static (breakaway) bound of the treads [N·m], with max(μ_s, μ_k)
+    /// ([`sb_model::friction::tread_static_mu`]: a static coefficient below the kinetic one is
+    /// ill-posed at rest and ended such runs as Zeno stick–slip).
     #[must_use]
     pub fn tread_static_bound(&self, alpha: f64) -> f64 {
-        tread_friction_bound(&self.params, alpha, self.params.mu_s().max(self.params.mu_k()))
+        tread_friction_bound(&self.params, alpha, sb_model::friction::tread_static_mu(&self.params))
     }
 
-    /// Static (breakaway) bound of the chassis joint [N·m]: max(c_s, c_T), for the reason
-    /// given at [`Plant::tread_static_bound`].
+    /// Static (breakaway) bound of the chassis joint [N·m]: max(c_s, c_T)
+    /// ([`sb_model::friction::chassis_static_bound`]).
     #[must_use]
     pub fn chassis_static_bound(&self) -> f64 {
-        self.params.c_s().max(self.params.c_t())
+        sb_model::friction::chassis_static_bound(&self.params)
     }
 
     /// q̈, constraint forces and powers in contact state `c` with held command `u` (already

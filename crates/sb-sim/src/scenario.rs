@@ -182,6 +182,13 @@ impl Scenario {
         }
     }
 
+    /// A climb of `rise` along a planned `path`, designed for the robot `params` (the climb
+    /// preset otherwise).
+    #[must_use]
+    pub fn planned_climb(params: ParamsBuilder, path: Path<f64>, rise: f64) -> Self {
+        Self { params, plan: Some(path), rise: Some(rise), ..Self::preset(Kind::Climb) }
+    }
+
     /// The validated parameters.
     ///
     /// # Errors
@@ -483,7 +490,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         tolerances,
         sensing,
         watchdog_steps: s.watchdog_steps,
-        driven_threshold: driven_threshold,
+        driven_threshold,
         retention: recording.retention,
         scene: Some(crate::scene::Scene::new(*plant.params(), s.rise)),
         ..LoopSettings::default()

@@ -154,13 +154,11 @@ pub const PLANNED_LABEL: &str = "climb, sigma_S = 8, planned path, 0.178 m step"
 /// # Errors
 /// The planner's message (never expected for these settings).
 pub fn planned_climb() -> Result<Scenario, String> {
-    let mut s = preset(Kind::Climb);
-    let p = s.build_params()?;
+    let params = preset(Kind::Climb).params;
     let stair = sb_model::Stair::residential();
+    let p = params.build().map_err(|e| e.to_string())?;
     let plan = sb_control::planner::plan(&p, &stair, &sb_control::planner::PlanSettings::default()).map_err(|e| e.to_string())?;
-    s.plan = Some(plan.path);
-    s.rise = Some(stair.rise);
-    Ok(s)
+    Ok(Scenario::planned_climb(params, plan.path, stair.rise))
 }
 
 /// The seeds × encoder-errors cell of `kind` with `sensing` (2 · `seeds` runs).
