@@ -90,3 +90,33 @@ fn a_run_writes_log_and_plots_and_reports_the_table() {
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("left the model's domain"), "{out}");
 }
+
+/// `switchblade telemetry`: the committed firmware capture decodes to 300 frames and an MCAP
+/// log that reads back with the simulator's channels; a file with no frame exits 1, a missing
+/// file or a bad clock exits 2.
+#[test]
+fn telemetry_decodes_a_firmware_capture() {
+    let dir = std::env::temp_dir().join(format!("sb-telemetry-{}", std::process::id()));
+    let out = dir.join("fw.mcap");
+    let capture = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/firmware_balance.frames");
+    let (code, stdout, err) = cli(&["telemetry", capture, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("300 frames (0 bytes skipped, 0 frames rejected, 0 gaps)"), "{stdout}");
+    let msgs = sb_sim::log::read_messages(&out).unwrap();
+    for topic in ["/sensors", "/estimate", "/command", "/telemetry"] {
+        assert_eq!(msgs.iter().filter(|m| m.topic == topic).count(), 300, "{topic}");
+    }
+    assert!(!msgs.iter().any(|m| m.topic == "/state"));
+
+    let junk = dir.join("junk.frames");
+    std::fs::write(&junk, b"no frames here").unwrap();
+    let (code, stdout, _) = cli(&["telemetry", junk.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stdout}");
+    let (code, _, err) = cli(&["telemetry", dir.join("missing").to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("No such file"), "{err}");
+    let (code, _, err) = cli(&["telemetry", capture, "--out", out.to_str().unwrap(), "--clock-hz", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("clock-hz"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

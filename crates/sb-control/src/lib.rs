@@ -57,6 +57,7 @@ pub mod path;
 #[cfg(feature = "alloc")]
 pub mod planner;
 pub mod riccati;
+pub mod telemetry;
 pub mod schedule;
 pub mod trajectory;
 

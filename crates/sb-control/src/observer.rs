@@ -361,7 +361,7 @@ impl<T: Real, const N: usize> Observer<T, N> {
                 self.z = SVector::zeros();
                 self.z.fixed_rows_mut::<6>(0).copy_from(&(x - reference.x));
                 self.initialised = true;
-                let (st, ct) = reference.x[2].sin_cos();
+                let (st, ct) = reference.x[2].sin_cos_single();
                 self.trig = (reference.x[2], st, ct);
             } else {
                 faults.not_initialised = true;
@@ -383,7 +383,7 @@ impl<T: Real, const N: usize> Observer<T, N> {
             // The accelerometer reading rotated into the inertial frame with θ* (module docs of
             // observer_design), minus gravity.
             if xr[2] != self.trig.0 {
-                let (st, ct) = xr[2].sin_cos();
+                let (st, ct) = xr[2].sin_cos_single();
                 self.trig = (xr[2], st, ct);
             }
             let (_, st, ct) = self.trig;

@@ -147,6 +147,27 @@ impl EdgeConsumer<'_> {
         d
     }
 
+    /// Like [`Self::drain_into`], but stops at the first edge captured after `now` \[ticks\]
+    /// and leaves it (and every later one) queued for the next step.
+    ///
+    /// This is the drain a timed loop needs: the step samples at `now`, and an edge whose
+    /// interrupt ran after that sample (while the step was running, or between the timer tick
+    /// and the drain) belongs to the next period. Its reading is then exactly the edges with
+    /// `tick ≤ now`, whatever the interrupts' timing — the property that makes the firmware's
+    /// commands equal the host replay's bit for bit (`examples/firmware-m4`).
+    pub fn drain_until<T: Real, E: VelocityEstimator<T>>(&mut self, estimator: &mut E, now: u64) -> Drained {
+        let mut d = Drained::default();
+        while self.consumer.peek().is_some_and(|edge| edge.tick <= now) {
+            let Some(edge) = self.consumer.dequeue() else { break };
+            d.edges += 1;
+            if estimator.push_edge(edge).is_err() {
+                d.rejected += 1;
+            }
+        }
+        d.overflowed = self.overflow.swap(0, Ordering::AcqRel);
+        d
+    }
+
     /// Edges queued now.
     #[must_use]
     pub fn len(&self) -> usize {

@@ -122,7 +122,10 @@ impl<T: Real> InertialConfig<T> {
             faults |= ImuFaults::ACCEL_NOT_FINITE;
         } else if sample.accel_x.abs() > c.accel_range || sample.accel_y.abs() > c.accel_range {
             faults |= ImuFaults::ACCEL_RANGE;
-        } else if sample.accel_x.hypot(sample.accel_y) < c.accel_min_norm {
+        } else if sample.accel_x * sample.accel_x + sample.accel_y * sample.accel_y < c.accel_min_norm * c.accel_min_norm {
+            // Squared norms: both axes are within the range here, so nothing overflows, and no
+            // square root is needed (libm's f32 `hypot` works in f64: ~300 soft-float
+            // instructions a step on the M4).
             faults |= ImuFaults::ACCEL_LOW_NORM;
         }
         faults

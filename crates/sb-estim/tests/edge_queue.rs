@@ -102,3 +102,33 @@ fn a_racing_producer_loses_nothing_uncounted() {
     assert_eq!(delivered + dropped, EDGES, "delivered {delivered}, dropped {dropped}");
     assert!(delivered > 0);
 }
+
+/// A timed loop's drain: the ISR runs ahead of the step (edges up to 1.5 periods after `now` are
+/// already queued), and `drain_until(now)` still gives the estimator exactly the edges with
+/// `tick ≤ now`, so its readings equal direct calls made with that set; the later edges wait.
+#[test]
+fn drain_until_takes_exactly_the_edges_up_to_now() {
+    let mut queue: EdgeQueue<128> = EdgeQueue::new();
+    let (mut isr, mut task) = queue.split();
+    let (mut direct, mut queued) = (estimator(), estimator());
+    let dt = 23_456;
+    let (mut pushed, mut delivered) = (1u64, 1u64);
+    for step in 1..=60u64 {
+        let now = step * 400_000;
+        while pushed * dt <= now + 600_000 {
+            assert!(isr.push(edge(pushed, dt)));
+            pushed += 1;
+        }
+        while delivered * dt <= now {
+            direct.push_edge(edge(delivered, dt)).unwrap();
+            delivered += 1;
+        }
+        let d = task.drain_until(&mut queued, now);
+        assert_eq!((d.overflowed, d.rejected), (0, 0));
+        let reading = direct.update(now);
+        assert_eq!(d.edges, reading.edges, "step {step}");
+        // What stays queued is exactly the edges after `now`.
+        assert_eq!(task.len() as u64, pushed - delivered, "step {step}");
+        assert_eq!(queued.update(now), reading, "step {step}");
+    }
+}

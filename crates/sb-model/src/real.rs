@@ -45,6 +45,13 @@ pub trait Real: RealField + Copy {
     #[must_use]
     fn sin_single(self) -> Self;
 
+    /// (sin x, cos x) by the same single-precision evaluation as [`Real::sin_single`] for `f32`
+    /// (one reduction, both polynomials), the library's for `f64`. What the firmware's filter
+    /// uses to rotate the accelerometer by θ*: on the M4 it keeps libm's `sincosf` and its
+    /// large-argument reduction (6.8 KB of `.text`) out of the image.
+    #[must_use]
+    fn sin_cos_single(self) -> (Self, Self);
+
     /// (sin x, cos x) for the simulator's right-hand side: for `f64`
     /// [`crate::trig::sin_cos_f64`] (within 1 ulp, without the library's floating-point
     /// environment switches), for `f32` the library's.
@@ -72,6 +79,11 @@ impl Real for f64 {
     }
 
     #[inline]
+    fn sin_cos_single(self) -> (Self, Self) {
+        <f64 as nalgebra::ComplexField>::sin_cos(self)
+    }
+
+    #[inline]
     fn sin_cos_model(self) -> (Self, Self) {
         crate::trig::sin_cos_f64(self)
     }
@@ -91,13 +103,30 @@ impl Real for f32 {
     fn sin_single(self) -> Self {
         sin_f32(self)
     }
+
+    fn sin_cos_single(self) -> (Self, Self) {
+        sin_cos_f32(self)
+    }
 }
 
-/// Single-precision sine (see [`Real::sin_single`]); NaN for non-finite input.
+/// Single-precision sine (see [`Real::sin_single`]); NaN for non-finite input and for
+/// |x| ≥ 10⁶ (see [`sin_cos_f32`]).
 #[must_use]
 pub fn sin_f32(x: f32) -> f32 {
+    sin_cos_f32(x).0
+}
+
+/// Single-precision (sin x, cos x): Cody–Waite reduction by π/2 and minimax polynomials on
+/// [−π/4, π/4], error below 2·10⁻⁷ for |x| < 10⁴, no `f64` and no library call.
+///
+/// NaN for non-finite x and for |x| ≥ 10⁶: there an f32 angle's spacing is 0.06 rad and its
+/// sine is noise, and a NaN is what the callers' checks catch (the firmware sends its safe
+/// command) — rather than a libm reduction that would bring 4 KB of tables into the image for
+/// inputs that only a fault produces.
+#[must_use]
+pub fn sin_cos_f32(x: f32) -> (f32, f32) {
     if !(x.abs() < 1.0e6) {
-        return if x.is_finite() { <f32 as nalgebra::ComplexField>::sin(x) } else { f32::NAN };
+        return (f32::NAN, f32::NAN);
     }
     const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
     // π/2 split so that k·PIO2_HI is exact for |k| < 2^12.
@@ -112,16 +141,28 @@ pub fn sin_f32(x: f32) -> f32 {
     let s = r + r * r2 * (-1.666_665_5e-1 + r2 * (8.332_161e-3 + r2 * -1.951_529_6e-4));
     let c = 1.0 - 0.5 * r2 + r2 * r2 * (4.166_664_6e-2 + r2 * (-1.388_731_6e-3 + r2 * 2.443_315_7e-5));
     match k & 3 {
-        0 => s,
-        1 => c,
-        2 => -s,
-        _ => -c,
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::sin_f32;
+    use super::{sin_cos_f32, sin_f32};
+
+    #[test]
+    fn single_precision_cosine_is_accurate() {
+        let mut worst = 0.0f64;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 1e-3 + 0.000_37;
+            let (s, c) = sin_cos_f32(x as f32);
+            assert_eq!(s, sin_f32(x as f32));
+            worst = worst.max((f64::from(c) - f64::from(x as f32).cos()).abs());
+        }
+        assert!(worst < 2e-7, "worst error {worst:e}");
+    }
 
     #[test]
     fn single_precision_sine_is_accurate() {
@@ -134,6 +175,7 @@ mod tests {
         }
         assert!(worst < 2e-7, "worst error {worst:e}");
         assert!(sin_f32(f32::NAN).is_nan() && sin_f32(f32::INFINITY).is_nan());
+        assert!(sin_f32(2.0e6).is_nan() && sin_cos_f32(-1.0e7).1.is_nan());
         assert_eq!(sin_f32(0.0), 0.0);
     }
 }

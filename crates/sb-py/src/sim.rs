@@ -363,7 +363,33 @@ fn sweep_rayon<'py>(
 }
 
 /// Adds the simulation functions to the module.
+/// Decodes a firmware telemetry capture (the bytes of 144-byte frames, sb-control's
+/// `telemetry`) into an MCAP log at `out` with the simulator's channels (`/sensors`,
+/// `/estimate`, `/command`, `/mode`, `/events`) and `/telemetry`, as
+/// `switchblade telemetry` does. `clock_hz` is the capture clock of the frames' sampling
+/// instants. Returns {"frames", "skipped_bytes", "rejected_frames", "gaps", "messages"}.
+/// ValueError when the capture cannot be read, the log cannot be written, or `clock_hz` is not
+/// positive.
+#[pyfunction]
+#[pyo3(signature = (capture, out, *, clock_hz = 40e6))]
+fn decode_telemetry<'py>(py: Python<'py>, capture: PathBuf, out: PathBuf, clock_hz: f64) -> PyResult<Bound<'py, PyDict>> {
+    if !(clock_hz.is_finite() && clock_hz > 0.0) {
+        return Err(value(format!("clock_hz must be finite and positive, got {clock_hz}")));
+    }
+    let r = py
+        .detach(|| sb_sim::telemetry::capture_to_mcap(&capture, &out, clock_hz))
+        .map_err(|e| value(format!("telemetry {}: {e}", capture.display())))?;
+    let d = PyDict::new(py);
+    d.set_item("frames", r.frames)?;
+    d.set_item("skipped_bytes", r.skipped_bytes)?;
+    d.set_item("rejected_frames", r.rejected_frames)?;
+    d.set_item("gaps", r.gaps)?;
+    d.set_item("messages", r.messages)?;
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(decode_telemetry, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(summarize, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_rayon, m)?)?;

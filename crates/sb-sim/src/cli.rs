@@ -406,6 +406,49 @@ pub enum Command {
     /// Completion, RMS tracking and peak u1 of ideal sensors, the paper's chain and the Kalman
     /// filter, over seeds x encoder errors and over drawn plants (issue 12)
     EstimatorTable(StudyArgs),
+    /// Decode a firmware telemetry capture (144-byte frames, e.g. a UART dump) into an MCAP
+    /// log with the simulator's channels; exit 1 if it holds no good frame
+    Telemetry(TelemetryArgs),
+}
+
+/// The options of `telemetry` (issue 17).
+#[derive(Args, Clone, Debug)]
+pub struct TelemetryArgs {
+    /// The capture: the raw bytes the firmware sent
+    #[arg(value_name = "CAPTURE")]
+    pub capture: PathBuf,
+    /// The MCAP log to write
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// The firmware's capture clock, the unit of the frames' sampling instants (Hz)
+    #[arg(long, value_name = "HZ", default_value_t = crate::telemetry::DEFAULT_CLOCK_HZ, value_parser = number)]
+    pub clock_hz: f64,
+}
+
+fn telemetry(a: &TelemetryArgs) -> ExitCode {
+    if !(a.clock_hz > 0.0) {
+        eprintln!("switchblade: --clock-hz must be positive, not {}", a.clock_hz);
+        return ExitCode::from(2);
+    }
+    match crate::telemetry::capture_to_mcap(&a.capture, &a.out, a.clock_hz) {
+        Ok(r) => {
+            println!(
+                "{}: {} frames ({} bytes skipped, {} frames rejected, {} gaps) -> {} ({} messages)",
+                a.capture.display(),
+                r.frames,
+                r.skipped_bytes,
+                r.rejected_frames,
+                r.gaps,
+                a.out.display(),
+                r.messages
+            );
+            if r.frames == 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS }
+        }
+        Err(e) => {
+            eprintln!("switchblade: telemetry {}: {e}", a.capture.display());
+            ExitCode::from(2)
+        }
+    }
 }
 
 /// The scenario commands on their own (what `main` parses; the binary adds identification).
@@ -438,6 +481,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Descend(a) => (Kind::Descend, a),
         Command::Plan(a) => return crate::plan_cli::run(&a),
         Command::Study(a) => return crate::plan_cli::study(&a),
+        Command::Telemetry(a) => return telemetry(&a),
         Command::EstimatorTable(a) => {
             print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
             return ExitCode::SUCCESS;

@@ -36,5 +36,6 @@ pub mod scenario;
 pub mod scene;
 pub mod sensors;
 pub mod study;
+pub mod telemetry;
 pub mod sweep;
 pub mod trace;

@@ -108,7 +108,7 @@ pub(crate) fn num(out: &mut String, v: f64) {
     }
 }
 
-fn arr(out: &mut String, v: &[f64]) {
+pub(crate) fn arr(out: &mut String, v: &[f64]) {
     out.push('[');
     for (i, x) in v.iter().enumerate() {
         if i > 0 {

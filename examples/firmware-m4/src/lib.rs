@@ -26,5 +26,5 @@
 mod firmware_loop;
 mod stream;
 
-pub use firmware_loop::{EncoderId, FirmwareLoop, Output, Setup};
-pub use stream::{Hooks, Stream, StreamEdge, StreamStep, Summary, replay, write_step_line};
+pub use firmware_loop::{CaptureQueues, EncoderId, FirmwareLoop, IMU_TIMEOUT_STEPS, Output, Setup};
+pub use stream::{Hooks, Line, QUEUE_SLOTS, SAMPLE_GUARD_TICKS, Stream, StreamEdge, StreamStep, Summary, replay};

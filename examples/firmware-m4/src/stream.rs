@@ -1,11 +1,10 @@
 //! A recorded input stream and its replay through the firmware loop, with the text output that
 //! the firmware and the host compare.
 
-use core::fmt;
-
+use sb_estim::edge_queue::EdgeQueue;
 use sb_estim::{Channel, Edge, ImuSample, Polarity};
 
-use crate::{EncoderId, FirmwareLoop, Output};
+use crate::{CaptureQueues, EncoderId, FirmwareLoop, Output};
 
 /// One recorded encoder edge.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,24 +58,33 @@ pub struct Stream {
     pub ticks_per_step: u64,
 }
 
+/// Capture-clock ticks by which the control step's sampling instant precedes its timer tick:
+/// 4000 ticks of the 40 MHz capture clock, 100 µs. An edge captured up to the sampling instant
+/// has left its interrupt by the time the step drains the queues (the edge ISR takes ~1 µs),
+/// so the step's reading does not depend on the interrupts' timing.
+pub const SAMPLE_GUARD_TICKS: u64 = 4000;
+
+/// Capacity of each capture queue (slots; one fewer edges). 10 ms of the fastest shaft in the
+/// recorded stream plus the guard fit many times over; `examples/firmware-m4/README.md` gives
+/// the sizing for a climb.
+pub const QUEUE_SLOTS: usize = 128;
+
 /// What a replay does around each tick.
 pub trait Hooks {
-    /// Called after step k's edges were delivered, right before `control_step`.
-    fn before_step(&mut self, k: usize);
-    /// Called with step k's output, right after `control_step`.
-    fn after_step(&mut self, k: usize, output: &Output<f32>);
+    /// Called with step k's output and its sampling instant, right after `control_step`.
+    fn after_step(&mut self, k: usize, now: u64, output: &Output<f32>);
 }
 
-/// Counts and a hash of a replay's commands: the last output line.
+/// Counts and a hash of a run's commands: the summary line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Summary {
-    /// Steps replayed.
-    pub steps: usize,
+    /// Steps run.
+    pub steps: u32,
     /// Steps with at least one command at ±1.
     pub saturated: u32,
     /// Steps where the controller forced u = 0 or did not engage.
     pub stopped: u32,
-    /// Steps with a filter fault flag or a tripped watchdog.
+    /// Steps with a filter fault flag or a latched fault.
     pub sensor_faults: u32,
     /// Edges rejected by the estimators.
     pub rejected_edges: u32,
@@ -84,70 +92,142 @@ pub struct Summary {
     pub fnv1a: u32,
 }
 
+impl Default for Summary {
+    fn default() -> Self {
+        Self { steps: 0, saturated: 0, stopped: 0, sensor_faults: 0, rejected_edges: 0, fnv1a: Self::FNV_OFFSET }
+    }
+}
+
 impl Summary {
     const FNV_OFFSET: u32 = 0x811c_9dc5;
     const FNV_PRIME: u32 = 0x0100_0193;
 
-    fn add(&mut self, output: &Output<f32>) {
+    /// Adds one step's output.
+    pub fn add(&mut self, output: &Output<f32>) {
         let c = &output.command;
         self.steps += 1;
         self.saturated += u32::from(c.faults.saturated.iter().any(|&s| s));
         let engaged = c.u_feedback.iter().any(|v| *v != 0.0) || c.u.iter().any(|v| *v != 0.0);
         self.stopped += u32::from(c.faults.safe_stop() || !engaged);
-        self.sensor_faults += u32::from(output.observer.any() || output.watchdog);
+        self.sensor_faults += u32::from(output.observer.any() || output.latched());
         for v in c.u.iter() {
             for b in v.to_bits().to_le_bytes() {
                 self.fnv1a = (self.fnv1a ^ u32::from(b)).wrapping_mul(Self::FNV_PRIME);
             }
         }
     }
-}
 
-impl fmt::Display for Summary {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "summary steps={} saturated={} stopped={} sensor_faults={} rejected_edges={} fnv1a={:08x}",
-            self.steps, self.saturated, self.stopped, self.sensor_faults, self.rejected_edges, self.fnv1a
-        )
+    /// The summary line (no newline), written without `core::fmt` so that the firmware image
+    /// carries no formatting machinery:
+    /// `summary steps=… saturated=… stopped=… sensor_faults=… rejected_edges=… fnv1a=<8 hex>`.
+    pub fn write(&self, line: &mut Line) {
+        line.text("summary steps=");
+        line.dec(self.steps);
+        line.text(" saturated=");
+        line.dec(self.saturated);
+        line.text(" stopped=");
+        line.dec(self.stopped);
+        line.text(" sensor_faults=");
+        line.dec(self.sensor_faults);
+        line.text(" rejected_edges=");
+        line.dec(self.rejected_edges);
+        line.text(" fnv1a=");
+        line.hex(self.fnv1a);
     }
 }
 
-/// The output line of step k: index and the two commands as f32 bit patterns,
-/// `"{k:4} {u1:08x} {u2:08x}"` (no newline).
-///
-/// # Errors
-/// Whatever the writer returns.
-pub fn write_step_line(w: &mut impl fmt::Write, k: usize, output: &Output<f32>) -> fmt::Result {
-    let u = &output.command.u;
-    write!(w, "{k:4} {:08x} {:08x}", u[0].to_bits(), u[1].to_bits())
+/// A fixed buffer of one text line, with decimal and hex integers (no `core::fmt`). Bytes past
+/// its capacity are dropped and counted in [`Line::overflowed`].
+pub struct Line {
+    buf: [u8; 256],
+    len: usize,
+    overflowed: usize,
 }
 
-/// Replays the first `steps` steps of `stream` (all if fewer) through `fw`: for each step the
-/// edges up to its tick go to [`FirmwareLoop::on_edge`] in capture order, as the interrupt would
-/// deliver them, then [`FirmwareLoop::control_step`] runs with the step's IMU sample.
-pub fn replay(fw: &mut FirmwareLoop<f32>, stream: &Stream, steps: usize, hooks: &mut impl Hooks) -> Summary {
-    let mut summary = Summary {
-        steps: 0,
-        saturated: 0,
-        stopped: 0,
-        sensor_faults: 0,
-        rejected_edges: 0,
-        fnv1a: Summary::FNV_OFFSET,
-    };
-    let mut next_edge = 0usize;
-    let mut now = 0u64;
-    for (k, step) in stream.steps.iter().take(steps).enumerate() {
-        let end = (step.edges_end as usize).min(stream.edges.len());
-        for e in stream.edges.get(next_edge..end).unwrap_or(&[]) {
-            fw.on_edge(e.encoder, e.edge());
+impl Default for Line {
+    fn default() -> Self {
+        Self { buf: [0; 256], len: 0, overflowed: 0 }
+    }
+}
+
+impl Line {
+    /// Appends raw bytes. (Never inlined: the image writes two lines, and inlining this loop at
+    /// every call unrolls each string into byte stores, ~3 KB of `.text`.)
+    #[inline(never)]
+    pub fn bytes(&mut self, b: &[u8]) {
+        for &c in b {
+            if let Some(slot) = self.buf.get_mut(self.len) {
+                *slot = c;
+                self.len += 1;
+            } else {
+                self.overflowed += 1;
+            }
         }
-        next_edge = next_edge.max(end);
-        hooks.before_step(k);
-        let output = fw.control_step(step.imu, now);
-        hooks.after_step(k, &output);
+    }
+    /// Appends text.
+    pub fn text(&mut self, s: &str) {
+        self.bytes(s.as_bytes());
+    }
+    /// Appends `v` in decimal.
+    #[inline(never)]
+    pub fn dec(&mut self, v: u32) {
+        let mut digits = [0u8; 10];
+        let (mut v, mut n) = (v, 0);
+        loop {
+            digits[n] = b'0' + (v % 10) as u8;
+            n += 1;
+            v /= 10;
+            if v == 0 {
+                break;
+            }
+        }
+        digits[..n].reverse();
+        self.bytes(&digits[..n]);
+    }
+    /// Appends `v` as eight lower-case hex digits.
+    #[inline(never)]
+    pub fn hex(&mut self, v: u32) {
+        let digits: [u8; 8] = core::array::from_fn(|i| b"0123456789abcdef"[((v >> (28 - 4 * i)) & 15) as usize]);
+        self.bytes(&digits);
+    }
+    /// The line so far.
+    #[must_use]
+    pub fn as_bytes(&self) -> &[u8] {
+        &self.buf[..self.len]
+    }
+    /// Bytes that did not fit.
+    #[must_use]
+    pub fn overflowed(&self) -> usize {
+        self.overflowed
+    }
+}
+
+/// Replays the first `steps` steps of `stream` (all if fewer) through `fw` the way the
+/// interrupts deliver them on the robot: before step k's tick the capture ISR has queued every
+/// edge captured up to the tick (the sampling instant k·`ticks_per_step` plus
+/// [`SAMPLE_GUARD_TICKS`]), then [`FirmwareLoop::control_step`] takes those up to the sampling
+/// instant and leaves the rest queued. The firmware image runs the same steps from timer
+/// interrupts (`src/main.rs`); this is its host twin, and the commands agree bit for bit.
+pub fn replay(fw: &mut FirmwareLoop<f32>, stream: &Stream, steps: usize, hooks: &mut impl Hooks) -> Summary {
+    let mut tread_queue: EdgeQueue<QUEUE_SLOTS> = EdgeQueue::new();
+    let mut motor_queue: EdgeQueue<QUEUE_SLOTS> = EdgeQueue::new();
+    let (mut tread_isr, tread_task) = tread_queue.split();
+    let (mut motor_isr, motor_task) = motor_queue.split();
+    let mut queues = CaptureQueues { tread_shaft: tread_task, tread_motor: motor_task };
+    let mut summary = Summary::default();
+    let mut next_edge = 0usize;
+    for (k, step) in stream.steps.iter().take(steps).enumerate() {
+        let now = k as u64 * stream.ticks_per_step;
+        while let Some(e) = stream.edges.get(next_edge).filter(|e| e.tick <= now + SAMPLE_GUARD_TICKS) {
+            match e.encoder {
+                EncoderId::TreadShaft => tread_isr.push(e.edge()),
+                EncoderId::TreadMotor => motor_isr.push(e.edge()),
+            };
+            next_edge += 1;
+        }
+        let output = fw.control_step(&mut queues, Some(step.imu), now);
+        hooks.after_step(k, now, &output);
         summary.add(&output);
-        now += stream.ticks_per_step;
     }
     summary.rejected_edges = fw.rejected_edges();
     summary

@@ -2,13 +2,13 @@
 """Section sizes of the firmware ELF and instructions per control step from a QEMU trace.
 
     elf_report.py sizes ELF              -> one line: text=<bytes> rodata=<bytes> data=<bytes> bss=<bytes>
-    elf_report.py count ELF TRACE [SKIP] -> one line: steps=<n> min=<i> mean=<f> max=<i> (first SKIP steps dropped)
+    elf_report.py count ELF TRACE [SKIP] -> one line: steps=<n> step_min=… step_mean=… step_max=…
+                                            handler_… latency_… edge_isr_… (first SKIP steps dropped)
 
-`count` reads a log of `qemu-system-arm -singlestep -d exec,nochain -icount shift=0`, one line per
-executed instruction, `Trace 0: 0x<host> [<flags>/<pc>/<..>/<..>] <symbol>`, and counts the lines
-from each entry into `sb_step_begin` up to (not including) the next entry into `sb_step_end`: the
-instructions of one control step plus the marker call itself (a handful). Addresses come from the
-ELF symbol table (Thumb bit cleared), so no binutils are needed.
+`count` reads a log of `qemu-system-arm -singlestep -d exec,nochain -icount …`, one line per
+executed instruction, `Trace 0: 0x<host> [<flags>/<pc>/<..>/<..>] <symbol>`, and attributes each
+line to the control ISR or the edge ISR by the handlers' entries and the markers (see `count`).
+Addresses come from the ELF symbol table (Thumb bit cleared), so no binutils are needed.
 """
 
 import struct
@@ -39,7 +39,11 @@ def read_elf(path):
                 st_name, st_value, _size, _info, _other, _shndx = struct.unpack_from("<IIIBBH", data, offset + i * entsize)
                 if st_name:
                     symbols[name_at(names, st_name)] = st_value & ~1
+                    SIZES[name_at(names, st_name)] = (st_value & ~1, _size)
     return sections, symbols
+
+
+SIZES = {}  # symbol -> (address, size), filled by read_elf
 
 
 def sizes(elf):
@@ -49,30 +53,82 @@ def sizes(elf):
 
 
 def count(elf, trace, skip=0):
+    """Instruction counts of the interrupt-driven image, from its QEMU trace.
+
+    Contexts are told apart by the handlers' entry addresses and the markers: `TIMER0` (the
+    control ISR) runs until `sb_step_end`, `TIMER1` (the edge ISR) until `sb_edge_isr_end`, which
+    may preempt it. Per control step it reports:
+      step     sb_step_begin -> sb_step_end, the edge ISR's instructions left out;
+      drain    of those, the instructions in `EdgeConsumer::drain_until` (taking the step's edges
+               from the queues into the estimators: grows with the edges);
+      control  sb_step_begin -> sb_command_out minus the drain: readings, filter, controller,
+               deadline check (what issue 12 budgets);
+      telemetry sb_command_out -> sb_step_end: the frame, the summary;
+      handler  TIMER0 entry -> sb_step_end, the edge ISR's instructions left out;
+      latency  TIMER0 entry -> sb_command_out, the edge ISR's instructions included (what the
+               command really waits for; the hardware's exception entry, 12 cycles, is not an
+               instruction and is not counted);
+    and per edge-ISR run its instructions (entry -> sb_edge_isr_end).
+    """
     _, symbols = read_elf(elf)
+    # The queue drain (with the estimators' push_edge inlined into it): the edges' share of a step.
+    drains = [(a, a + n) for name, (a, n) in SIZES.items() if "drain_until" in name]
     try:
-        begin, end = symbols["sb_step_begin"], symbols["sb_step_end"]
+        t0, t1 = symbols["TIMER0"], symbols["TIMER1"]
+        begin, out, end, isr_end = (symbols[n] for n in ("sb_step_begin", "sb_command_out", "sb_step_end", "sb_edge_isr_end"))
     except KeyError as e:
         sys.exit(f"{elf}: no symbol {e} (build with the markers)")
-    counts, current, previous_pc = [], None, None
+    steps, handlers, latencies, isrs, drained, to_out = [], [], [], [], [], []
+    drain_n = 0
+    in_edge = in_ctrl = in_step = lat_open = False
+    edge_n = ctrl_n = step_n = lat_n = 0
+    previous_pc = None
     with open(trace) as f:
         for line in f:
             if not line.startswith("Trace"):
                 continue
             pc = int(line.split("[", 1)[1].split("/", 2)[1], 16)
-            # Entry into a marker: its first instruction, reached from elsewhere.
-            if pc == begin and previous_pc != begin:
-                current = 0
-            elif pc == end and current is not None:
-                counts.append(current)
-                current = None
-            if current is not None:
-                current += 1
+            if pc == t1 and previous_pc != t1:
+                in_edge, edge_n = True, 0
+            elif pc == t0 and previous_pc != t0:
+                in_ctrl, in_step, lat_open = True, False, True
+                ctrl_n = lat_n = 0
+            if in_edge:
+                edge_n += 1
+                if in_ctrl and lat_open:
+                    lat_n += 1
+                if pc == isr_end:
+                    isrs.append(edge_n)
+                    in_edge = False
+            elif in_ctrl:
+                ctrl_n += 1
+                if lat_open:
+                    lat_n += 1
+                if pc == begin:
+                    in_step, step_n, drain_n = True, 0, 0
+                if in_step:
+                    step_n += 1
+                    drain_n += any(lo <= pc < hi for lo, hi in drains)
+                if pc == out and lat_open:
+                    latencies.append(lat_n)
+                    lat_open = False
+                    to_out.append(step_n)
+                if pc == end:
+                    steps.append(step_n)
+                    drained.append(drain_n)
+                    handlers.append(ctrl_n)
+                    in_ctrl = in_step = False
             previous_pc = pc
-    counts = counts[skip:]
-    if not counts:
-        sys.exit(f"{trace}: no complete step between sb_step_begin and sb_step_end")
-    print(f"steps={len(counts)} min={min(counts)} mean={sum(counts) / len(counts):.0f} max={max(counts)}")
+    steps, handlers, latencies, drained, to_out = steps[skip:], handlers[skip:], latencies[skip:], drained[skip:], to_out[skip:]
+    control = [a - b for a, b in zip(to_out, drained)]
+    telemetry = [a - b for a, b in zip(steps, to_out)]
+    if not steps or not isrs:
+        sys.exit(f"{trace}: no complete control step or edge ISR in the trace")
+    stat = lambda name, v: f"{name}_min={min(v)} {name}_mean={sum(v) / len(v):.0f} {name}_max={max(v)}"
+    print(f"steps={len(steps)} {stat('step', steps)} {stat('drain', drained)} {stat('control', control)} "
+          f"{stat('telemetry', telemetry)} "
+          f"{stat('handler', handlers)} {stat('latency', latencies)} "
+          f"edge_isr_runs={len(isrs)} edge_isr_total={sum(isrs)} {stat('edge_isr', isrs)}")
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ __all__ = [
     "EdgeError",
     "PlanError",
     "plan",
+    "decode_telemetry",
     "excite",
     "identify",
     "Params",
@@ -699,6 +700,17 @@ def plan(
     "worst_w", "worst_alpha", "binding", "budget" (feedforward, friction, reserve),
     "mean_margin", "w", "alpha" (the knots), "rise", "run"; ``simulate("climb", plan=...)``
     flies it. PlanError for an impossible stair, bad settings or no path."""
+
+def decode_telemetry(
+    capture: Union[str, "os.PathLike[str]"],
+    out: Union[str, "os.PathLike[str]"],
+    *,
+    clock_hz: float = 40e6,
+) -> Dict[str, int]:
+    """Decodes a firmware telemetry capture (144-byte frames, CRC-32 checked; damaged frames and
+    garbage skipped) into an MCAP log at ``out`` with the simulator's channels; returns
+    {"frames", "skipped_bytes", "rejected_frames", "gaps", "messages"}. ValueError for an
+    unreadable capture, an unwritable log or a non-positive ``clock_hz``."""
 
 # --- identification (sb-ident) ----------------------------------------------------------------
 

@@ -20,7 +20,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::ExitCode;
 
-use firmware_m4::{EncoderId, FirmwareLoop, Hooks, Output, Setup, Stream, StreamEdge, StreamStep, replay};
+use firmware_m4::{CaptureQueues, EncoderId, FirmwareLoop, Hooks, Output, Setup, Stream, StreamEdge, StreamStep, replay};
+use sb_estim::edge_queue::EdgeQueue;
 use plant::{Plant, balance_plant};
 use sb_control::design::SAMPLE_TIME;
 use sb_control::{Design, DesignSettings, ObserverSchedule, ObserverSettings, design, observer_design};
@@ -104,6 +105,13 @@ fn record(p: &Params<f64>, design: &Design<f64>, observer: ObserverSchedule<f64,
 
     let mut rec = Recording { setup, edges: Vec::new(), steps: Vec::new(), u: Vec::new(), truth: Vec::new() };
     let mut pending: Vec<StreamEdge> = Vec::new();
+    // The f64 loop takes its edges through the same queues as the firmware (a period's worth
+    // fits: the balance run gives at most a few dozen edges a step).
+    let mut tread_queue: EdgeQueue<1024> = EdgeQueue::new();
+    let mut motor_queue: EdgeQueue<1024> = EdgeQueue::new();
+    let (mut tread_isr, tread_task) = tread_queue.split();
+    let (mut motor_isr, motor_task) = motor_queue.split();
+    let mut queues = CaptureQueues { tread_shaft: tread_task, tread_motor: motor_task };
     for k in 0..STEPS {
         let now = k as u64 * ticks_per_step;
         let x = plant.state();
@@ -111,7 +119,11 @@ fn record(p: &Params<f64>, design: &Design<f64>, observer: ObserverSchedule<f64,
         pending.sort_by_key(|e| e.tick);
         let due = pending.partition_point(|e| e.tick <= now);
         for e in pending.drain(..due) {
-            fw.on_edge(e.encoder, e.edge());
+            let queued = match e.encoder {
+                EncoderId::TreadShaft => tread_isr.push(e.edge()),
+                EncoderId::TreadMotor => motor_isr.push(e.edge()),
+            };
+            assert!(queued, "a generator queue holds a period of edges");
             rec.edges.push(e);
         }
         let sample: ImuSample<f64> = imu.sample(x[2], x[5], plant.imu_acceleration());
@@ -120,7 +132,7 @@ fn record(p: &Params<f64>, design: &Design<f64>, observer: ObserverSchedule<f64,
         let edges_end = u32::try_from(rec.edges.len()).expect("fewer than 2^32 edges");
         rec.steps.push(StreamStep { edges_end, imu: sample32 });
         let widened = ImuSample { gyro: f64::from(sample32.gyro), accel_x: f64::from(sample32.accel_x), accel_y: f64::from(sample32.accel_y) };
-        let u = fw.control_step(widened, now).command.u;
+        let u = fw.control_step(&mut queues, Some(widened), now).command.u;
         rec.u.push(u);
         rec.truth.push(x);
         for j in 1..=SUBSTEPS {
@@ -145,8 +157,7 @@ fn ticks_per_step() -> u64 {
 fn replay_f32(rec: &Recording) -> Vec<Input<f32>> {
     struct Collect(Vec<Input<f32>>);
     impl Hooks for Collect {
-        fn before_step(&mut self, _: usize) {}
-        fn after_step(&mut self, _: usize, output: &Output<f32>) {
+        fn after_step(&mut self, _: usize, _: u64, output: &Output<f32>) {
             self.0.push(output.command.u);
         }
     }
