@@ -54,3 +54,23 @@ def test_identification_bindings_check_their_input(tmp_path):
 def test_robustness_sweep(tmp_path):
     out = run("robustness_sweep.py", "--draws", "4", "--move-time", "10", cwd=tmp_path)
     assert "planned climb, sigma_S = 8.0:" in out and "of 4 drawn plants (+/-10 %) completed" in out, out
+
+
+def test_robustness_diagnosis(tmp_path):
+    """The failure mechanism the example documents: early falls, split by the chassis's centre
+    of mass. Tipping toward alpha = 180 deg comes with L_C below nominal, rolling off the start
+    of the tread with L_C above it."""
+    out = run("robustness_diagnosis.py", "--draws", "20", cwd=tmp_path)
+    lines = out.splitlines()
+    kalman = lines.index(next(l for l in lines if l.startswith("Kalman filter: completed")))
+    head = lines[kalman].split()
+    failed, early = int(head[5].rstrip(",")), int(head[6])
+    assert failed > 0 and early >= 0.8 * failed, out
+    means = {}
+    for line in lines[kalman + 1:]:
+        if not line.startswith("  "):
+            break
+        name, _, rest = line.strip().partition(":")
+        means[name] = float(rest.split("factor")[1])
+    assert means["tipped to alpha = 180 deg"] < 1.0 < means["rolled off the start of the tread"], out
+    assert "nominal gain on the drawn linearizations: unstable for" in out
