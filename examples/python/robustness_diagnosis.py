@@ -24,9 +24,10 @@ where the chassis's centre of mass is (L_C), not linear instability:
 
 The nominal gain leaves the linearized loop unstable for 17 of 100 draws somewhere along the
 climb, and barely (worst radius 1.0035). The start pose is the nominal equilibrium, which is not
-the drawn robot's, and the integral states take seconds to find the difference. The next step
-is therefore an estimate of the centre-of-mass offset (a gravity-torque state in the filter,
-with the reference moved to the robot's own balance), not a retuned gain.
+the drawn robot's, and the integral states take seconds to find the difference. What is missing
+is a consistent estimate of the centre-of-mass offset, a gravity-torque state in the filter with
+the whole reference recomputed from it, not a retuned gain. The README gives two quick fixes
+that did not work.
 """
 
 import argparse
