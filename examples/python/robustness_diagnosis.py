@@ -7,27 +7,31 @@ Each draw (numpy's generator, seed = draw index) scales the masses, inertias, mu
 sigma_S, zeta_S and L_C uniformly within +/-spread; the controller and the filter keep the
 nominal design. For each draw it prints how the climb ended with ideal sensors and with the
 Kalman filter, and the spectral radius of the nominal gain closed around the drawn robot's
-linearization (at five points of the climb, the worst). The summary says:
+linearization (at five points of the climb, the worst), and whether the drawn robot has a
+balance at all at the climb's start point (w* = 0, alpha* = 150 deg: eq 17's arcsin). The
+summary says:
 
 - how many runs failed, and how many of those within the first 3 s;
 - how they failed: the whole robot tipping toward alpha = 180 deg (out of the model's domain),
   or rolling back off the start of the tread (w < -2 cm), with the mean L_C factor of each;
+- how many drawn robots cannot balance at the start point;
 - how often the nominal gain leaves the linearized loop unstable.
 
-What it shows (100 draws, 2026-12-15): with the Kalman filter 44 of 100 complete, and 54 of
-the 56 failures come within 3 s of the start. They are falls from the start pose, separated by
-where the chassis's centre of mass is (L_C), not linear instability:
-- a chassis centre of mass nearer the pivot (35 runs, mean L_C × 0.94) tips the whole robot
-  toward alpha = 180 deg;
-- a farther one (20 runs, mean L_C × 1.06) rolls it back off the start of the tread, which
-  the whole-tread climb starts at (w = 0, 2 cm from leaving it), within half a second.
-
-The nominal gain leaves the linearized loop unstable for 17 of 100 draws somewhere along the
-climb, and barely (worst radius 1.0035). The start pose is the nominal equilibrium, which is not
-the drawn robot's, and the integral states take seconds to find the difference. What is missing
-is a consistent estimate of the centre-of-mass offset, a gravity-torque state in the filter with
-the whole reference recomputed from it, not a retuned gain. The README gives two quick fixes
-that did not work.
+What it shows (100 draws, 2026-12-15): with the Kalman filter 43 of 100 complete, and 55 of
+the 57 failures come within 3 s of the start.
+- **41 of the 100 drawn robots cannot balance at the start point at all.** At w* = 0 and
+  alpha* = 150 deg, eq (17) puts the nominal chassis at theta* = -76 deg, with an arcsin
+  argument of -0.97. A chassis moment m_C L_C about 3 % short pushes it beyond -1. 36 of those
+  41 fail (they start at the model's pose and tip). That part of the +/-10 % target is out of
+  reach of any controller that flies this path from this point: the fix belongs to the path,
+  which must start where the robot can stand.
+- The others start at their own balance. The controller pulls them toward the model's balance
+  and some fall before the integral states find the difference. The failures split by where
+  the chassis's centre of mass is: nearer the pivot (35 runs, mean L_C × 0.94) the whole robot
+  tips toward alpha = 180 deg; farther out (21 runs, L_C × 1.06) it rolls back off the start of
+  the tread, 2 cm away, within half a second.
+- The nominal gain leaves the linearized loop unstable for 17 of 100 draws somewhere along
+  the climb, and barely (worst radius 1.0035): not the cause.
 """
 
 import argparse
@@ -78,12 +82,18 @@ def main() -> None:
     points = np.linspace(lo, hi, 5)
     gains = [sb.design(p0, equilibrium=sb.equilibrium_at_w(p0, float(w), ALPHA)).K for w in points]
     rows = []
-    print(f"{'draw':>4} {'L_C':>5} {'m_C':>5}  {'radius':>7}  ideal sensors / Kalman filter")
+    print(f"{'draw':>4} {'L_C':>5} {'m_C':>5}  {'radius':>7}  {'start':>5}  ideal sensors / Kalman filter")
     for seed in range(args.draws):
         d = draw(p0, seed, args.spread)
         runs = {ideal: sb.simulate("climb", params=p0, ideal_sensors=ideal, plant_params=d, seed=seed) for ideal in (True, False)}
-        radius = linear_radius(p0, sb.Params(**d), gains, points)
-        row = {"seed": seed, "L_C": d["L_C"] / p0.L_C, "m_C": d["m_C"] / p0.m_C, "radius": radius}
+        p1 = sb.Params(**d)
+        radius = linear_radius(p0, p1, gains, points)
+        try:
+            sb.equilibrium_at_w(p1, float(lo), ALPHA)
+            balanced = True
+        except sb.EquilibriumError:
+            balanced = False
+        row = {"seed": seed, "L_C": d["L_C"] / p0.L_C, "m_C": d["m_C"] / p0.m_C, "radius": radius, "balanced": balanced}
         for ideal, r in runs.items():
             tag = "ideal" if ideal else "kalman"
             row[tag] = bool(r["completed"])
@@ -91,7 +101,8 @@ def main() -> None:
             row[tag + "_t"] = float(r["t"][-1])
         rows.append(row)
         show = lambda tag: "completed" if row[tag] else f"{kind(row[tag + '_end'])} at {row[tag + '_t']:.2f} s"
-        print(f"{seed:>4} {row['L_C']:5.2f} {row['m_C']:5.2f}  {radius:7.4f}  {show('ideal')} / {show('kalman')}")
+        start = "ok" if balanced else "none"
+        print(f"{seed:>4} {row['L_C']:5.2f} {row['m_C']:5.2f}  {radius:7.4f}  {start:>5}  {show('ideal')} / {show('kalman')}")
 
     n = len(rows)
     print()
@@ -106,6 +117,9 @@ def main() -> None:
         done = [r for r in rows if r[tag]]
         if done:
             print(f"  completed: mean L_C factor {np.mean([r['L_C'] for r in done]):.3f}")
+    none = [r for r in rows if not r["balanced"]]
+    print(f"no balance at the start point (w* = {lo:.3f} m, alpha* = 150 deg): {len(none)}/{n} draws; of those the "
+          f"Kalman filter's runs failed in {sum(not r['kalman'] for r in none)}, the ideal sensors' in {sum(not r['ideal'] for r in none)}")
     unstable = sum(r["radius"] > 1.0 for r in rows)
     print(f"nominal gain on the drawn linearizations: unstable for {unstable}/{n} draws, worst radius "
           f"{max(r['radius'] for r in rows):.4f}")

@@ -74,3 +74,7 @@ def test_robustness_diagnosis(tmp_path):
         means[name] = float(rest.split("factor")[1])
     assert means["tipped to alpha = 180 deg"] < 1.0 < means["rolled off the start of the tread"], out
     assert "nominal gain on the drawn linearizations: unstable for" in out
+    # Drawn robots with no balance at the start point mostly fail (they start off balance).
+    line = next(l for l in lines if l.startswith("no balance at the start point"))
+    none, failed_none = int(line.split(": ")[1].split("/")[0]), int(line.split("failed in ")[1].split(",")[0])
+    assert none > 0 and failed_none >= 0.7 * none, line

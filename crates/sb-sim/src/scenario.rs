@@ -459,7 +459,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         (None, Vec::new())
     };
     let mut controller = Controller::new(table, csettings);
-    let mut q0: Coords<f64> = start.coords();
+    let mut q0: Coords<f64> = initial_pose(plant.params(), &start, s.plant_params.is_some());
     q0[3] += s.pitch0;
     let contacts = if s.start_stuck {
         Contacts::stuck()
@@ -523,6 +523,22 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         outcome.logged = Some(n);
     }
     Ok(outcome)
+}
+
+/// Where the simulated robot starts: at rest at the path's first equilibrium, and when the plant
+/// is not the robot the controller was designed for (`plant_params`, a robustness run), at the
+/// plant's own balance at that point (same w*, α*; θ from eq 17 with the plant's masses and
+/// lengths). A robot at rest on an edge can be nowhere else: started at the model's θ* instead,
+/// a drawn robot is released off balance and falls before the integral states find the
+/// difference (`examples/python/robustness_diagnosis.py`). Falls back to the model's pose when
+/// the plant has no balance there.
+fn initial_pose(plant: &sb_model::Params<f64>, start: &sb_model::Equilibrium<f64>, drawn: bool) -> Coords<f64> {
+    if drawn {
+        if let Ok(own) = sb_model::equilibrium::equilibrium_at_w(plant, start.w, start.alpha) {
+            return own.coords();
+        }
+    }
+    start.coords()
 }
 
 /// The observer scheduled at K's design points, and its check at each: (φ*, the estimator's

@@ -150,3 +150,37 @@ fn plant_draws_stay_within_the_spread_and_repeat() {
     assert_eq!(a.params, base.params, "the design keeps the nominal robot");
     assert_ne!(sb_sim::study::drawn_plant(&base, 8, 0.1).plant_params, a.plant_params);
 }
+
+/// A drawn robot starts at rest at its own balance (same w*, α* as the path's start, its own θ
+/// from eq 17), not at the model's pose, which would release it off balance; the nominal robot
+/// starts where it always did; a robot with no balance there (a chassis moment m_C L_C a few per
+/// cent short at the whole-tread climb's w* = 0, α* = 150°) starts at the model's pose.
+#[test]
+fn a_drawn_robot_starts_at_its_own_balance() {
+    let mut nominal = preset(Kind::Climb);
+    nominal.duration = 0.02;
+    nominal.move_time = 0.02;
+    let first = |l_c_factor: f64| {
+        let mut drawn = nominal;
+        let mut plant = nominal.params;
+        plant.l_c *= l_c_factor;
+        drawn.plant_params = Some(plant);
+        let o = simulate(&drawn).unwrap();
+        (o.run.trace.q[0], o.run.trace.qd[0], drawn.build_plant_params().unwrap())
+    };
+    let qa = simulate(&nominal).unwrap().run.trace.q[0];
+    let p_nominal = nominal.build_params().unwrap();
+    let start = sb_model::equilibrium::equilibrium_at_w(&p_nominal, qa[0], qa[2]).unwrap();
+    assert!((qa[3] - (start.theta + nominal.pitch0)).abs() < 1e-12, "nominal starts at the model's pose");
+
+    let (qb, qdb, p_long) = first(1.05);
+    let own = sb_model::equilibrium::equilibrium_at_w(&p_long, qa[0], qa[2]).unwrap();
+    assert_eq!((qb[0], qb[2]), (qa[0], qa[2]), "same w*, alpha*");
+    assert!((qb[3] - (own.theta + nominal.pitch0)).abs() < 1e-12, "theta {} vs own balance {}", qb[3], own.theta);
+    assert!((own.theta - start.theta).abs() > 1e-3, "the drawn robot's balance differs: {} vs {}", own.theta, start.theta);
+    assert!(qdb.iter().all(|v| *v == 0.0), "at rest");
+    // L_C 8 % short: eq (17) has no solution at the start point, so the model's pose it is.
+    let (qc, _, p_short) = first(0.92);
+    assert!(sb_model::equilibrium::equilibrium_at_w(&p_short, qa[0], qa[2]).is_err());
+    assert_eq!(qc, qa);
+}
