@@ -14,7 +14,8 @@
 //! Measured with `switchblade estimator-table` (20 seeds × encoder errors off/on, 100 plant
 //! draws): the constant norm leaves the climbs where they are (σ_S = 8 whole tread 40/40 either
 //! way with the Kalman filter; ±10 % draws 49/100 either way, the planned climb 71 against
-//! 64/100, within the draws' noise), but the Table I descent falls in 38 of 40 runs (2/40 against
+//! 64/100, within the draws' noise, measured while drawn robots still started at the model's
+//! pose), but the Table I descent falls in 38 of 40 runs (2/40 against
 //! 40/40; 0/40 with ideal sensors). ‖K‖_F along the whole-tread climb runs from 5.65 to 66.2
 //! without it: holding it to the middle point's value weakens the gains where the descent
 //! needs them.
