@@ -22,11 +22,11 @@ the 57 failures come within 3 s of the start.
 - **41 of the 100 drawn robots cannot balance at the start point at all.** At w* = 0 and
   alpha* = 150 deg, eq (17) puts the nominal chassis at theta* = -76 deg, with an arcsin
   argument of -0.97. A chassis moment m_C L_C about 3 % short pushes it beyond -1. 36 of those
-  41 fail (they start at the model's pose and tip). That part of the +/-10 % target is out of
-  reach of any controller that flies this path from this point: the fix belongs to the path,
-  which must start where the robot can stand.
-- The others start at their own balance. The controller pulls them toward the model's balance
-  and some fall before the integral states find the difference. The failures split by where
+  41 fail (they start at the model's pose and tip). But this is not what limits the rate:
+  started 2-3 cm up the tread, where all 100 can balance, the climb completes 43-44/100 all
+  the same.
+- What does limit it: the controller pulls each robot toward the model's balance, and many fall
+  before the integral states find the difference. The failures split by where
   the chassis's centre of mass is: nearer the pivot (35 runs, mean L_C × 0.94) the whole robot
   tips toward alpha = 180 deg; farther out (21 runs, L_C × 1.06) it rolls back off the start of
   the tread, 2 cm away, within half a second.
