@@ -27,6 +27,7 @@ pub mod design_study;
 pub mod hybrid;
 pub mod integrator;
 pub mod log;
+pub mod memo;
 pub mod params_file;
 pub mod plan_cli;
 pub mod plan_file;

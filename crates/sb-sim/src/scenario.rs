@@ -434,7 +434,10 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         } else {
             let path = s.manifold_path(&p)?;
             let rule = if s.constant_gain_norm { NormRule::ConstantFrobenius { target: None } } else { NormRule::None };
-            let (table, designs) = schedule::<f64, PAPER_POINTS>(&p, &path, &settings, rule).map_err(|e| e.to_string())?;
+            let key = format!("{p:?}|{path:?}|{settings:?}|{rule:?}");
+            let (table, designs) = SCHEDULES.get_or_try_insert(key, || {
+                schedule::<f64, PAPER_POINTS>(&p, &path, &settings, rule).map(|(t, d)| (t, d.to_vec())).map_err(|e| e.to_string())
+            })?;
             let start = path.at(&p, 0.0).map_err(|e| e.to_string())?;
             let move_time = s.move_time;
             (table, designs.to_vec(), start, Box::new(move |t| path.reference(&p, t, move_time).map_err(|e| e.to_string())))
@@ -453,7 +456,9 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     // same way. (A 17-point table was tried: the same completion over the estimator table, so
     // the paper's n_G = 5 stays.) Designed only when it runs: modelled sensors, Kalman filter.
     let (mut observer, observer_radius) = if !s.ideal_sensors && s.state_estimator == StateEstimator::Kalman {
-        let (observer, radius) = scheduled_observer(&p, &designs, &settings, &s.observer)?;
+        let points: Vec<_> = designs.iter().map(|d| d.equilibrium).collect();
+        let key = format!("{p:?}|{points:?}|{settings:?}|{:?}", s.observer);
+        let (observer, radius) = OBSERVERS.get_or_try_insert(key, || scheduled_observer(&p, &designs, &settings, &s.observer))?;
         (Some(observer), radius)
     } else {
         (None, Vec::new())
@@ -524,6 +529,11 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     }
     Ok(outcome)
 }
+
+/// The gain schedules of the runs so far, by their inputs (a study's runs share them).
+static SCHEDULES: crate::memo::Memo<(GainSchedule<f64, PAPER_POINTS>, Vec<Design<f64>>)> = crate::memo::Memo::new();
+/// The Kalman filters of the runs so far, by their inputs.
+static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>)> = crate::memo::Memo::new();
 
 /// Where the simulated robot starts: at rest at the path's first equilibrium, and when the plant
 /// is not the robot the controller was designed for (`plant_params`, a robustness run), at the
