@@ -26,6 +26,9 @@ fn sweep(n: usize, threads: usize) -> usize {
 }
 
 fn bench(c: &mut Criterion) {
+    // Every iteration is a whole run, its design included, as before the design memo: with the
+    // memo on, the repeated identical runs would skip their design after the first.
+    switchblade::sim::memo::set_enabled(false);
     let mut g = c.benchmark_group("simulation");
     g.sample_size(10);
     for ideal in [false, true] {
