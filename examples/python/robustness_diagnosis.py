@@ -5,7 +5,8 @@ drawn +/-10 % from the model (issue 12's robustness row), and what that says abo
 
 Each draw (numpy's generator, seed = draw index) scales the masses, inertias, mu_k, c_T,
 sigma_S, zeta_S and L_C uniformly within +/-spread; the controller and the filter keep the
-nominal design. For each draw it prints how the climb ended with ideal sensors and with the
+nominal design (``calibrate_chassis=False``; the last line gives the same draws with the perch
+calibration, the default, which designs for the chassis moment measured at rest). For each draw it prints how the climb ended with ideal sensors and with the
 Kalman filter, and the spectral radius of the nominal gain closed around the drawn robot's
 linearization (at five points of the climb, the worst), and whether the drawn robot has a
 balance at all at the climb's start point (w* = 0, alpha* = 150 deg: eq 17's arcsin). The
@@ -32,6 +33,8 @@ the 57 failures come within 3 s of the start.
   the tread, 2 cm away, within half a second.
 - The nominal gain leaves the linearized loop unstable for 17 of 100 draws somewhere along
   the climb, and barely (worst radius 1.0035): not the cause.
+- With the perch calibration (the default), the same draws complete 63/100 with the Kalman
+  filter and 50/100 with ideal sensors.
 """
 
 import argparse
@@ -85,7 +88,10 @@ def main() -> None:
     print(f"{'draw':>4} {'L_C':>5} {'m_C':>5}  {'radius':>7}  {'start':>5}  ideal sensors / Kalman filter")
     for seed in range(args.draws):
         d = draw(p0, seed, args.spread)
-        runs = {ideal: sb.simulate("climb", params=p0, ideal_sensors=ideal, plant_params=d, seed=seed) for ideal in (True, False)}
+        runs = {ideal: sb.simulate("climb", params=p0, ideal_sensors=ideal, plant_params=d, seed=seed, calibrate_chassis=False)
+                for ideal in (True, False)}
+        calibrated = {ideal: bool(sb.simulate("climb", params=p0, ideal_sensors=ideal, plant_params=d, seed=seed)["completed"])
+                      for ideal in (True, False)}
         p1 = sb.Params(**d)
         radius = linear_radius(p0, p1, gains, points)
         try:
@@ -93,7 +99,8 @@ def main() -> None:
             balanced = True
         except sb.EquilibriumError:
             balanced = False
-        row = {"seed": seed, "L_C": d["L_C"] / p0.L_C, "m_C": d["m_C"] / p0.m_C, "radius": radius, "balanced": balanced}
+        row = {"seed": seed, "L_C": d["L_C"] / p0.L_C, "m_C": d["m_C"] / p0.m_C, "radius": radius, "balanced": balanced,
+               "calibrated_ideal": calibrated[True], "calibrated_kalman": calibrated[False]}
         for ideal, r in runs.items():
             tag = "ideal" if ideal else "kalman"
             row[tag] = bool(r["completed"])
@@ -120,6 +127,8 @@ def main() -> None:
     none = [r for r in rows if not r["balanced"]]
     print(f"no balance at the start point (w* = {lo:.3f} m, alpha* = 150 deg): {len(none)}/{n} draws; of those the "
           f"Kalman filter's runs failed in {sum(not r['kalman'] for r in none)}, the ideal sensors' in {sum(not r['ideal'] for r in none)}")
+    print(f"with the perch calibration (the default): completed {sum(r['calibrated_kalman'] for r in rows)}/{n} "
+          f"with the Kalman filter, {sum(r['calibrated_ideal'] for r in rows)}/{n} with ideal sensors")
     unstable = sum(r["radius"] > 1.0 for r in rows)
     print(f"nominal gain on the drawn linearizations: unstable for {unstable}/{n} draws, worst radius "
           f"{max(r['radius'] for r in rows):.4f}")

@@ -78,3 +78,7 @@ def test_robustness_diagnosis(tmp_path):
     line = next(l for l in lines if l.startswith("no balance at the start point"))
     none, failed_none = int(line.split(": ")[1].split("/")[0]), int(line.split("failed in ")[1].split(",")[0])
     assert none > 0 and failed_none >= 0.7 * none, line
+    # The perch calibration (the default) completes more of the same draws with the filter.
+    cal = next(l for l in lines if l.startswith("with the perch calibration"))
+    calibrated = int(cal.split("completed ")[1].split("/")[0])
+    assert calibrated > int(head[3].split("/")[0]), (cal, lines[kalman])

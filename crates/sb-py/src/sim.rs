@@ -77,6 +77,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
             "rise" => s.rise = if v.is_none() { None } else { Some(float(&key, &v)?) },
             "pitch0" => s.pitch0 = float(&key, &v)?,
             "start_stuck" => s.start_stuck = flag(&key, &v)?,
+            "calibrate_chassis" => s.calibrate_chassis = flag(&key, &v)?,
             "a_S" => s.compensator.0 = float(&key, &v)?,
             "b_S" => s.compensator.1 = float(&key, &v)?,
             "a_T" => s.compensator.2 = float(&key, &v)?,
@@ -183,7 +184,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 ///
 /// `scenario` is "balance", "traverse", "climb" or "descend" (the presets of sb-sim; the
 /// paper's values). Keyword settings override the preset: duration, move_time [s], alpha [rad]
-/// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, a_S, b_S, a_T, b_T,
+/// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, calibrate_chassis (the
+/// perch calibration of the chassis moment, on by default), a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
 /// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),

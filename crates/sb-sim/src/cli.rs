@@ -122,6 +122,10 @@ pub struct ScenarioArgs {
     /// Start in mode NS instead of TC
     #[arg(long, help_heading = "Scenario")]
     pub start_sliding: bool,
+    /// Design for the model's chassis moment, without the perch calibration (which measures
+    /// m_C L_C at rest on the edge before the run)
+    #[arg(long, help_heading = "Scenario")]
+    pub no_calibrate: bool,
 
     /// Fly a planned path (written by `switchblade plan --out`; climb, descend): its robot
     /// (its params table) applies before --params and --param
@@ -268,6 +272,9 @@ impl ScenarioArgs {
         set(&mut s.pitch0, self.pitch);
         if self.start_sliding {
             s.start_stuck = false;
+        }
+        if self.no_calibrate {
+            s.calibrate_chassis = false;
         }
         set(&mut s.compensator.0, self.a_s);
         set(&mut s.compensator.1, self.b_s);

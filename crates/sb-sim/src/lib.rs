@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod calibration;
 pub mod closed_loop;
 pub mod design_study;
 pub mod hybrid;

@@ -98,6 +98,11 @@ pub struct Scenario {
     pub pitch0: f64,
     /// Start with both contacts stuck (TC) rather than sliding (NS).
     pub start_stuck: bool,
+    /// Calibrate the chassis moment m_C L_C at rest on the edge before the run and design for
+    /// it ([`crate::calibration`]; traverse, climb, descend). Changes nothing for the robot the
+    /// model describes; for a drawn plant it moves the design to a robot that balances where
+    /// the plant does.
+    pub calibrate_chassis: bool,
     /// Friction compensator parameters (a_S, b_S, a_T, b_T) of eq 20.
     pub compensator: (f64, f64, f64, f64),
     /// Factor on the φ column of K (paper hardware: 0.6).
@@ -143,6 +148,7 @@ impl Scenario {
             duration: 10.0,
             pitch0: 0.05,
             start_stuck: true,
+            calibrate_chassis: true,
             compensator: (0.06, 0.04, 0.0, 0.04),
             phi_gain_scale: 1.0,
             constant_gain_norm: false,
@@ -419,7 +425,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             ));
         }
     }
-    let p = s.build_params()?;
+    let p = calibrated_design_params(s, &s.build_params()?)?;
     let plant = Plant::new(s.build_plant_params()?);
     let settings = DesignSettings::<f64>::default();
     let (a_s, b_s, a_t, b_t) = s.compensator;
@@ -534,6 +540,25 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
 static SCHEDULES: crate::memo::Memo<(GainSchedule<f64, PAPER_POINTS>, Vec<Design<f64>>)> = crate::memo::Memo::new();
 /// The Kalman filters of the runs so far, by their inputs.
 static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>)> = crate::memo::Memo::new();
+
+/// The parameters the run is designed with: the scenario's, or with the perch calibration
+/// ([`crate::calibration`]) the chassis moment measured at rest at the path's start. Kept
+/// nominal when calibration is off, for balance, when the plant has no balance at the start (it
+/// cannot be at rest there), when the correction is within the measurement's resolution, and
+/// when the calibrated robot could not fly the path (an unreachable point).
+fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Result<sb_model::Params<f64>, String> {
+    if !s.calibrate_chassis || s.kind == Kind::Balance {
+        return Ok(*nominal);
+    }
+    let plant = s.build_plant_params()?;
+    let start = s.manifold_path(nominal)?.at(nominal, 0.0).map_err(|e| e.to_string())?;
+    let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok(*nominal) };
+    let imu = crate::sensors::SensorSettings::default().imu;
+    let theta = crate::calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);
+    let Some(p) = crate::calibration::calibrated(&s.params, nominal, &start, theta) else { return Ok(*nominal) };
+    let flyable = s.manifold_path(&p).is_ok_and(|path| (0..=96).all(|k| path.at(&p, f64::from(k) / 96.0).is_ok()));
+    Ok(if flyable { p } else { *nominal })
+}
 
 /// Where the simulated robot starts: at rest at the path's first equilibrium, and when the plant
 /// is not the robot the controller was designed for (`plant_params`, a robustness run), at the

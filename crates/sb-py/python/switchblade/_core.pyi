@@ -654,6 +654,7 @@ def simulate(
     rise: Optional[float] = ...,
     pitch0: float = ...,
     start_stuck: bool = ...,
+    calibrate_chassis: bool = ...,
     a_S: float = ...,
     b_S: float = ...,
     a_T: float = ...,

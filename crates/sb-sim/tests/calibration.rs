@@ -1,0 +1,81 @@
+//! The perch calibration (`sb_sim::calibration`): eq (17) solved for the chassis moment gives back
+//! a drawn robot's m_C L_C from its own balance; the IMU measurement at rest is within its
+//! stated spread; the model's robot is designed as without calibration; a drawn robot is
+//! designed for a robot that balances where it does.
+use sb_estim::sensor_model::ImuModelConfig;
+use sb_model::equilibrium::equilibrium_at_w;
+use sb_sim::calibration::{RESOLUTION, calibrated, chassis_moment, measured_theta};
+use sb_sim::scenario::{Kind, simulate};
+use sb_sim::study::{drawn_plant, preset};
+
+#[test]
+fn the_balance_gives_back_the_chassis_moment() {
+    let nominal = preset(Kind::Climb);
+    let p = nominal.build_params().unwrap();
+    let alpha = 150f64.to_radians();
+    for k in 0..50 {
+        let mut b = nominal.params;
+        b.l_c *= 0.97 + 0.06 * f64::from(k) / 49.0;
+        b.m_c *= 1.05 - 0.1 * f64::from(k) / 49.0;
+        let q = b.build().unwrap();
+        for w in [0.02, 0.1, 0.2] {
+            let Ok(own) = equilibrium_at_w(&q, w, alpha) else { continue };
+            // Only m_C L_C enters eq (17) beside the model's other values (m counts m_C: use
+            // the drawn robot's total mass, as the robot's own scale would).
+            let mut with_mass = nominal.params;
+            with_mass.m_c = q.m_c();
+            let pm = with_mass.build().unwrap();
+            let moment = chassis_moment(&pm, w, alpha, own.theta).unwrap();
+            assert!((moment / (q.m_c() * q.l_c()) - 1.0).abs() < 1e-12, "{moment} vs {}", q.m_c() * q.l_c());
+        }
+    }
+    assert!(chassis_moment(&p, 0.1, alpha, 0.0).is_none(), "sin theta = 0 gives no moment");
+}
+
+#[test]
+fn the_measurement_at_rest_is_within_its_spread() {
+    let theta = -1.2;
+    assert_eq!(measured_theta(theta, true, ImuModelConfig::default(), 1), theta);
+    let errors: Vec<f64> = (0..200).map(|seed| measured_theta(theta, false, ImuModelConfig::default(), seed) - theta).collect();
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    // 50 samples of ~7.6e-3 m/s² noise on g: ~1.1e-4 rad (the module's figure), not zero.
+    assert!(rms > 3e-5 && rms < 3e-4, "rms {rms}");
+    assert!(errors.iter().sum::<f64>().abs() / 200.0 < 5e-5, "unbiased");
+}
+
+#[test]
+fn the_models_robot_is_not_recalibrated_and_a_drawn_one_is() {
+    let nominal = preset(Kind::Climb);
+    let p = nominal.build_params().unwrap();
+    let start = equilibrium_at_w(&p, 0.0, 150f64.to_radians()).unwrap();
+    // At its own balance the model's robot measures its own moment: no correction.
+    assert!(calibrated(&nominal.params, &p, &start, start.theta).is_none());
+    assert!(calibrated(&nominal.params, &p, &start, start.theta + 0.1 * RESOLUTION).is_none());
+    // Runs: the model's robot designs exactly as without calibration, modelled sensors too.
+    let mut short = nominal;
+    short.duration = 4.0;
+    short.move_time = 3.0;
+    let mut off = short;
+    off.calibrate_chassis = false;
+    let (a, b) = (simulate(&short).unwrap(), simulate(&off).unwrap());
+    assert_eq!(a.schedule, b.schedule);
+    assert_eq!(a.run.trace.u, b.run.trace.u);
+    // A drawn robot that balances at the start: the calibrated design is another one, and its
+    // manifold's first point has the drawn robot's own theta (to the measurement's spread).
+    let drawn = (0..40)
+        .map(|seed| drawn_plant(&short, seed, 0.1))
+        .find(|d| {
+            let q = d.build_plant_params().unwrap();
+            equilibrium_at_w(&q, 0.0, 150f64.to_radians()).is_ok_and(|e| (e.theta - start.theta).abs() > 0.05)
+        })
+        .expect("a drawn robot that balances at the start, off the model's theta");
+    let q = drawn.build_plant_params().unwrap();
+    let own = equilibrium_at_w(&q, 0.0, 150f64.to_radians()).unwrap();
+    let mut uncal = drawn;
+    uncal.calibrate_chassis = false;
+    let (c, u) = (simulate(&drawn).unwrap(), simulate(&uncal).unwrap());
+    assert_ne!(c.schedule, u.schedule, "the calibrated design differs");
+    let x_ref0 = c.run.trace.x_ref[0];
+    assert!((x_ref0[2] - own.theta).abs() < 2e-3, "reference theta {} vs the robot's own {}", x_ref0[2], own.theta);
+    assert!((u.run.trace.x_ref[0][2] - start.theta).abs() < 1e-12, "uncalibrated: the model's theta");
+}
