@@ -17,6 +17,7 @@ fn invalid_settings_are_rejected_with_exit_code_2() {
         (vec!["traverse", "--w-end", "0.25"], "infeasible"),
         (vec!["balance", "--frobnicate"], "unexpected argument '--frobnicate'"),
         (vec!["balance", "--estimator", "magic"], "estimator"),
+        (vec!["climb", "--duration", "2"], "shorter than the move time 20 s"),
     ] {
         let (code, _, err) = cli(&args);
         assert_eq!(code, 2, "{args:?}: {err}");

@@ -310,6 +310,14 @@ impl ScenarioArgs {
             s.plant_params = Some(plant);
         }
         if kind != Kind::Balance && s.duration < s.move_time {
+            // A longer --move-time alone stretches the run; an explicit --duration shorter than
+            // the move is refused, not silently extended (Python's simulate refuses it too).
+            if let Some(d) = self.duration {
+                return Err(format!(
+                    "--duration {d} s is shorter than the move time {} s: give a longer --duration or a shorter --move-time",
+                    s.move_time
+                ));
+            }
             s.duration = s.move_time;
         }
         Ok(s)
