@@ -108,7 +108,7 @@ pub(crate) fn num(out: &mut String, v: f64) {
     }
 }
 
-pub(crate) fn arr(out: &mut String, v: &[f64]) {
+fn arr(out: &mut String, v: &[f64]) {
     out.push('[');
     for (i, x) in v.iter().enumerate() {
         if i > 0 {
@@ -156,7 +156,7 @@ fn push(out: &mut Vec<Message>, topic: &str, t: f64, data: String) {
 
 /// The messages that open a log: the `/mode` at t = 0 and, with a scene, the `/scene`.
 fn start_messages(mode: Mode, scene: Option<&Scene>, out: &mut Vec<Message>) {
-    push(out, "/mode", 0.0, format!(r#"{{"t":0.0,"mode":"{}"}}"#, mode.name()));
+    push(out, "/mode", 0.0, mode_json(0.0, mode));
     if let Some(scene) = scene {
         push(out, SCENE_TOPIC, 0.0, scene.scene_update());
     }
@@ -168,7 +168,51 @@ fn event_messages(e: &EventRecord, out: &mut Vec<Message>) {
     num(&mut s, e.t);
     let _ = write!(s, r#","kind":"{}","mode":"{}"}}"#, e.kind.name(), e.mode.name());
     push(out, "/events", e.t, s);
-    push(out, "/mode", e.t, format!(r#"{{"t":{:?},"mode":"{}"}}"#, e.t, e.mode.name()));
+    push(out, "/mode", e.t, mode_json(e.t, e.mode));
+}
+
+/// A `/mode` message's JSON.
+pub(crate) fn mode_json(t: f64, mode: Mode) -> String {
+    format!(r#"{{"t":{t:?},"mode":"{}"}}"#, mode.name())
+}
+
+/// A `/sensors` message's JSON: the IMU sample and the two encoders' (tread shaft, tread motor)
+/// counts, velocities [rad/s] and edges since the previous instant.
+pub(crate) fn sensors_json(t: f64, gyro: f64, accel: [f64; 2], counts: [i64; 2], velocity: [f64; 2], edges: [u32; 2]) -> String {
+    let mut s = String::from(r#"{"t":"#);
+    num(&mut s, t);
+    s.push_str(r#","gyro":"#);
+    num(&mut s, gyro);
+    s.push_str(r#","accel":"#);
+    arr(&mut s, &accel);
+    let _ = write!(s, r#","tread_counts":{},"tread_velocity":"#, counts[0]);
+    num(&mut s, velocity[0]);
+    let _ = write!(s, r#","motor_counts":{},"motor_velocity":"#, counts[1]);
+    num(&mut s, velocity[1]);
+    let _ = write!(s, r#","tread_edges":{},"motor_edges":{}}}"#, edges[0], edges[1]);
+    s
+}
+
+/// An `/estimate` message's JSON.
+pub(crate) fn estimate_json(t: f64, x: &[f64], fault: bool) -> String {
+    let mut s = String::from(r#"{"t":"#);
+    num(&mut s, t);
+    s.push_str(r#","x":"#);
+    arr(&mut s, x);
+    let _ = write!(s, r#","fault":{fault}}}"#);
+    s
+}
+
+/// A `/command` message's JSON from u, u_feedback, u_friction, x_ref, u_ref.
+pub(crate) fn command_json(t: f64, [u, u_feedback, u_friction, x_ref, u_ref]: [&[f64]; 5]) -> String {
+    let mut s = String::from(r#"{"t":"#);
+    num(&mut s, t);
+    for (name, v) in [("u", u), ("u_feedback", u_feedback), ("u_friction", u_friction), ("x_ref", x_ref), ("u_ref", u_ref)] {
+        let _ = write!(s, r#","{name}":"#);
+        arr(&mut s, v);
+    }
+    s.push('}');
+    s
 }
 
 /// Instant `i` of the trace's arrays: `/state`, `/sensors` (modelled sensors), `/estimate`,
@@ -186,33 +230,13 @@ fn instant_messages(tr: &Trace, i: usize, scene: Option<&Scene>, out: &mut Vec<M
     s.push('}');
     push(out, "/state", t, s);
     if let Some(r) = tr.sensors.get(i) {
-        let mut s = String::from(r#"{"t":"#);
-        num(&mut s, t);
-        s.push_str(r#","gyro":"#);
-        num(&mut s, r.imu.gyro);
-        s.push_str(r#","accel":"#);
-        arr(&mut s, &[r.imu.accel_x, r.imu.accel_y]);
-        let _ = write!(s, r#","tread_counts":{},"tread_velocity":"#, r.tread_shaft.counts);
-        num(&mut s, r.tread_shaft.velocity);
-        let _ = write!(s, r#","motor_counts":{},"motor_velocity":"#, r.tread_motor.counts);
-        num(&mut s, r.tread_motor.velocity);
-        let _ = write!(s, r#","tread_edges":{},"motor_edges":{}}}"#, r.tread_shaft.edges, r.tread_motor.edges);
+        let (ts, tm) = (&r.tread_shaft, &r.tread_motor);
+        let s = sensors_json(t, r.imu.gyro, [r.imu.accel_x, r.imu.accel_y], [ts.counts, tm.counts], [ts.velocity, tm.velocity], [ts.edges, tm.edges]);
         push(out, "/sensors", t, s);
     }
-    let mut s = String::from(r#"{"t":"#);
-    num(&mut s, t);
-    s.push_str(r#","x":"#);
-    arr(&mut s, &tr.x_hat[i]);
-    let _ = write!(s, r#","fault":{}}}"#, tr.fault[i]);
-    push(out, "/estimate", t, s);
-    let mut s = String::from(r#"{"t":"#);
-    num(&mut s, t);
-    for (name, v) in [("u", &tr.u[i][..]), ("u_feedback", &tr.u_feedback[i][..]), ("u_friction", &tr.u_friction[i][..]), ("x_ref", &tr.x_ref[i][..]), ("u_ref", &tr.u_ref[i][..])] {
-        let _ = write!(s, r#","{name}":"#);
-        arr(&mut s, v);
-    }
-    s.push('}');
-    push(out, "/command", t, s);
+    push(out, "/estimate", t, estimate_json(t, &tr.x_hat[i], tr.fault[i]));
+    let parts = [&tr.u[i][..], &tr.u_feedback[i][..], &tr.u_friction[i][..], &tr.x_ref[i][..], &tr.u_ref[i][..]];
+    push(out, "/command", t, command_json(t, parts));
     if let Some(scene) = scene {
         push(out, TF_TOPIC, t, scene.frame_transforms(t, &tr.q[i]));
     }

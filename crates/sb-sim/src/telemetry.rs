@@ -24,7 +24,7 @@ use std::path::Path;
 use sb_control::telemetry::{FRAME_LEN, Frame, FrameFlags, FrameScanner};
 use sb_model::Mode;
 
-use crate::log::{LogError, Message, arr, ns, num, write_messages};
+use crate::log::{LogError, Message, command_json, estimate_json, mode_json, ns, num, sensors_json, write_messages};
 
 /// The capture clock of the firmware (`sb_estim::EncoderConfig` default, 40 MHz) \[Hz\].
 pub const DEFAULT_CLOCK_HZ: f64 = 40.0e6;
@@ -77,44 +77,28 @@ pub fn messages(frames: &[Frame], clock_hz: f64, report: &DecodeReport) -> Vec<M
         let stiction = Mode::from_stiction(f.flags.contains(FrameFlags::TREAD_STUCK), f.flags.contains(FrameFlags::CHASSIS_STUCK));
         if mode != Some(stiction) {
             mode = Some(stiction);
-            push(&mut out, "/mode", t, format!(r#"{{"t":{t:?},"mode":"{}"}}"#, stiction.name()));
+            push(&mut out, "/mode", t, mode_json(t, stiction));
         }
         for &(flag, name) in &FrameFlags::NAMED {
             let new = f.flags.contains(flag) && !seen.contains(flag);
-            if new && FrameFlags(flag.0).fault() {
+            if new && flag.fault() {
                 push(&mut out, "/events", t, format!(r#"{{"t":{t:?},"kind":"fault","mode":"{}","detail":"{name}"}}"#, stiction.name()));
             }
         }
         seen = FrameFlags(seen.0 | f.flags.0);
 
-        let mut s = String::from(r#"{"t":"#);
-        num(&mut s, t);
-        s.push_str(r#","gyro":"#);
-        num(&mut s, f64::from(f.gyro));
-        s.push_str(r#","accel":"#);
-        arr(&mut s, &f64s(&f.accel));
-        let _ = write!(s, r#","tread_counts":{},"tread_velocity":"#, f.tread_counts);
-        num(&mut s, f64::from(f.tread_velocity));
-        let _ = write!(s, r#","motor_counts":{},"motor_velocity":"#, f.motor_counts);
-        num(&mut s, f64::from(f.motor_velocity));
-        let _ = write!(s, r#","tread_edges":{},"motor_edges":{}}}"#, f.tread_edges, f.motor_edges);
+        let s = sensors_json(
+            t,
+            f64::from(f.gyro),
+            [f64::from(f.accel[0]), f64::from(f.accel[1])],
+            [i64::from(f.tread_counts), i64::from(f.motor_counts)],
+            [f64::from(f.tread_velocity), f64::from(f.motor_velocity)],
+            [u32::from(f.tread_edges), u32::from(f.motor_edges)],
+        );
         push(&mut out, "/sensors", t, s);
-
-        let mut s = String::from(r#"{"t":"#);
-        num(&mut s, t);
-        s.push_str(r#","x":"#);
-        arr(&mut s, &f64s(&f.x_hat));
-        let _ = write!(s, r#","fault":{}}}"#, f.flags.fault());
-        push(&mut out, "/estimate", t, s);
-
-        let mut s = String::from(r#"{"t":"#);
-        num(&mut s, t);
-        for (name, v) in [("u", &f.u[..]), ("u_feedback", &f.u_feedback[..]), ("u_friction", &f.u_friction[..]), ("x_ref", &f.x_ref[..]), ("u_ref", &f.u_ref[..])] {
-            let _ = write!(s, r#","{name}":"#);
-            arr(&mut s, &f64s(v));
-        }
-        s.push('}');
-        push(&mut out, "/command", t, s);
+        push(&mut out, "/estimate", t, estimate_json(t, &f64s(&f.x_hat), f.flags.fault()));
+        let parts = [f64s(&f.u), f64s(&f.u_feedback), f64s(&f.u_friction), f64s(&f.x_ref), f64s(&f.u_ref)];
+        push(&mut out, "/command", t, command_json(t, [&parts[0], &parts[1], &parts[2], &parts[3], &parts[4]]));
 
         let names: Vec<String> = flag_names(f.flags).iter().map(|n| format!("\"{n}\"")).collect();
         let mut s = String::from(r#"{"t":"#);
