@@ -134,17 +134,7 @@ impl EdgeConsumer<'_> {
     /// Gives every queued edge, oldest first, to `estimator`; returns the counts and takes the
     /// overflow count (the edges dropped since the previous drain).
     pub fn drain_into<T: Real, E: VelocityEstimator<T>>(&mut self, estimator: &mut E) -> Drained {
-        let mut d = Drained::default();
-        while let Some(edge) = self.consumer.dequeue() {
-            d.edges += 1;
-            if estimator.push_edge(edge).is_err() {
-                d.rejected += 1;
-            }
-        }
-        // Take the count and clear it in one atomic swap: an edge the ISR drops meanwhile is
-        // counted in this drain or the next, never in both and never in neither.
-        d.overflowed = self.overflow.swap(0, Ordering::AcqRel);
-        d
+        self.drain_until(estimator, u64::MAX)
     }
 
     /// Like [`Self::drain_into`], but stops at the first edge captured after `now` \[ticks\]
@@ -164,6 +154,8 @@ impl EdgeConsumer<'_> {
                 d.rejected += 1;
             }
         }
+        // Take the count and clear it in one atomic swap: an edge the ISR drops meanwhile is
+        // counted in this drain or the next, never in both and never in neither.
         d.overflowed = self.overflow.swap(0, Ordering::AcqRel);
         d
     }

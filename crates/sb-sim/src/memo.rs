@@ -49,23 +49,6 @@ impl<V: Clone> Memo<V> {
         Ok(v)
     }
 
-    /// Entries held now.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.lock().as_ref().map_or(0, HashMap::len)
-    }
-
-    /// Whether nothing is held.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// Drops every entry.
-    pub fn clear(&self) {
-        *self.lock() = None;
-    }
-
     fn lock(&self) -> std::sync::MutexGuard<'_, Option<HashMap<String, V>>> {
         // A panic while holding the lock leaves a map that is still consistent (inserts are
         // whole): keep using it.
