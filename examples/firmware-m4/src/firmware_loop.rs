@@ -20,7 +20,7 @@ use sb_control::{
 use sb_control::telemetry::{Frame, FrameFlags};
 use sb_estim::edge_queue::{Drained, EdgeConsumer};
 use sb_estim::{
-    ConfigError, Edge, EncoderConfig, EncoderReading, EncoderWatchdog, FusionConfig, ImuSample,
+    ConfigError, EncoderConfig, EncoderReading, EncoderWatchdog, FusionConfig, ImuSample,
     Levels, LikeEdge, SensorFusion, StictionDetector, VelocityEstimator,
 };
 use sb_model::{Mode, Real, State};
@@ -186,9 +186,9 @@ impl<T: Real> Output<T> {
 
 /// The robot's estimation and control loop (§III, §IV-C) for one scalar type.
 ///
-/// Sharing with an interrupt: `on_edge` and `control_step` both take `&mut self`; on a robot
-/// the loop lives in a `critical_section::Mutex<RefCell<_>>` and the tick takes the lock only
-/// around the two encoder updates (see sb-estim's `encoder` module docs).
+/// Sharing with the capture interrupts: the loop belongs to the control task alone; the edges
+/// reach it through the lock-free queues of [`CaptureQueues`], which the ISRs fill (sb-estim's
+/// `edge_queue`), so no lock is taken.
 #[derive(Clone, Debug)]
 pub struct FirmwareLoop<T: Real> {
     tread_shaft: LikeEdge<T>,
@@ -245,18 +245,6 @@ impl<T: Real> FirmwareLoop<T> {
             edge_overflow: false,
             deadline_overrun: false,
         })
-    }
-
-    /// One edge of one encoder, given directly (a loop without an interrupt in between, e.g.
-    /// a test). O(1), integer only. A rejected edge is dropped, counted, and flagged.
-    pub fn on_edge(&mut self, encoder: EncoderId, edge: Edge) {
-        let estimator = match encoder {
-            EncoderId::TreadShaft => &mut self.tread_shaft,
-            EncoderId::TreadMotor => &mut self.tread_motor,
-        };
-        if estimator.push_edge(edge).is_err() {
-            self.rejected_edges = self.rejected_edges.saturating_add(1);
-        }
     }
 
     /// The 100 Hz tick sampled at capture-clock time `now` \[ticks\]: the edges captured up to

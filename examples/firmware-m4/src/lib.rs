@@ -6,20 +6,19 @@
 //! - [`FirmwareLoop`] (`firmware_loop.rs`): the two like-edge encoder estimators (tread shaft and
 //!   tread-assembly motor, §IV-C-2), the inertial estimator and sensor fusion (§IV-C-1/3) and the
 //!   LQI controller with friction compensation (§III, `Controller<T, 5>`).
-//!   [`FirmwareLoop::on_edge`] is the capture interrupt, [`FirmwareLoop::control_step`] the
-//!   100 Hz tick. Built from a [`Setup`]: the gains, reference and encoder homing, which the host
+//!   The capture interrupts queue their edges ([`CaptureQueues`]), [`FirmwareLoop::control_step`]
+//!   is the 100 Hz tick. Built from a [`Setup`]: the gains, reference and encoder homing, which the host
 //!   designs in f64 (`src/bin/gen`) and writes into `src/generated/gains.rs` as f32 bit patterns.
-//! - [`replay`] (`stream.rs`): feeds a recorded input stream ([`Stream`]: edges and IMU samples,
-//!   `src/generated/stream.rs`) through a loop exactly as the interrupts would, and formats one
-//!   output line per step plus a summary line ([`write_step_line`], [`Summary`]). The firmware
-//!   (`src/main.rs`, semihosting) and the host (`src/bin/host.rs`, stdout) both call it, so the
-//!   two outputs can be compared as text.
+//! - [`replay`] (`stream.rs`): the host twin of the image's interrupts. It feeds a recorded
+//!   input stream ([`Stream`]: edges and IMU samples, `src/generated/stream.rs`) through the
+//!   capture queues and the loop, as the timer ISRs of `src/main.rs` do on the MCU. Both sides
+//!   emit one telemetry frame per step and the same [`Summary`] line, which `scripts/firmware`
+//!   compares byte for byte.
 //!
 //! `f32` on both sides with nalgebra's `libm-force`: every transcendental comes from the `libm`
 //! crate on the host as on the MCU, and the remaining arithmetic is IEEE-754 single precision
 //! without contraction (Rust never fuses a·b + c into an FMA on its own), so the commands are
-//! bit-identical. The encoder estimators compute their f64 intermediates in soft-float on the
-//! M4, which is also IEEE-exact.
+//! bit-identical.
 #![no_std]
 #![warn(missing_docs)]
 
