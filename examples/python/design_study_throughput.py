@@ -13,11 +13,9 @@ the Kalman filter, seeds 1..N with encoder errors on the even ones.
 """
 
 import argparse
-import time
-
-import pandas as pd
 
 import switchblade as sb
+from four_runners import run_four_ways
 
 #: The study's changes (sb-sim design_study::CHANGES), and what changes with each.
 CHANGES = (
@@ -60,26 +58,7 @@ def main() -> None:
     args = ap.parse_args()
     pts = points(args.seeds, args.candidates)
     labels = [p.pop("candidate") for p in pts]
-    results = {}
-
-    def timed(name, **kw):
-        t0 = time.perf_counter()
-        results[name] = sb.sweep(pts, progress=False, **kw)
-        dt = time.perf_counter() - t0
-        print(f"{name:<32} {dt:7.2f} s  {len(pts) / dt:8.1f} runs/s")
-
-    timed("serial (this process)")
-    timed("rayon, 1 thread", executor="rayon", threads=1)
-    timed("rayon, 2 threads", executor="rayon", threads=2)
-    import distributed
-
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        with distributed.Client(cluster) as client:
-            sb.sweep(pts[:2], executor=client)  # warm the workers (imports)
-            timed("Dask LocalCluster, 2 workers", executor=client)
-    reference = results["serial (this process)"]
-    for name, frame in results.items():
-        pd.testing.assert_frame_equal(frame, reference)
+    reference = run_four_ways(pts, warm=2)
     per = reference.assign(candidate=labels).groupby("candidate", sort=False)["completed"].agg(["sum", "count"])
     print(f"identical rows from every runner; {int(reference['completed'].sum())} of {len(pts)} runs completed")
     for label, row in per.iterrows():

@@ -8,11 +8,8 @@ every way gives the same rows.
 """
 
 import argparse
-import time
 
-import pandas as pd
-
-import switchblade as sb
+from four_runners import run_four_ways
 
 
 def main() -> None:
@@ -24,26 +21,7 @@ def main() -> None:
         {"scenario": "balance", "duration": args.duration, "seed": i + 1, "params": {"sigma_S": 4.127 * (0.9 + 0.2 * i / args.runs)}}
         for i in range(args.runs)
     ]
-    results = {}
-
-    def timed(name, **kw):
-        t0 = time.perf_counter()
-        results[name] = sb.sweep(points, progress=False, **kw)
-        dt = time.perf_counter() - t0
-        print(f"{name:<32} {dt:7.2f} s  {args.runs / dt:8.1f} runs/s")
-
-    timed("serial (this process)")
-    timed("rayon, 1 thread", executor="rayon", threads=1)
-    timed("rayon, 2 threads", executor="rayon", threads=2)
-    import distributed
-
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        with distributed.Client(cluster) as client:
-            sb.sweep(points[:4], executor=client)  # warm the workers (imports)
-            timed("Dask LocalCluster, 2 workers", executor=client)
-    reference = results["serial (this process)"]
-    for name, frame in results.items():
-        pd.testing.assert_frame_equal(frame, reference)
+    reference = run_four_ways(points, warm=4)
     good = reference["completed"].sum()
     print(f"identical rows from every runner; {good} of {args.runs} runs completed")
 
