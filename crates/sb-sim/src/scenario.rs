@@ -446,7 +446,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             })?;
             let start = path.at(&p, 0.0).map_err(|e| e.to_string())?;
             let move_time = s.move_time;
-            (table, designs.to_vec(), start, Box::new(move |t| path.reference(&p, t, move_time).map_err(|e| e.to_string())))
+            (table, designs, start, Box::new(move |t| path.reference(&p, t, move_time).map_err(|e| e.to_string())))
         };
     // The watchdog's "driven" threshold at the path's α* with the largest tread friction bound.
     let driven_threshold = match s.plan {

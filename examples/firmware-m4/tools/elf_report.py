@@ -16,7 +16,8 @@ import sys
 
 
 def read_elf(path):
-    """(sections {name: (addr, size, type)}, symbols {name: addr}) of a 32-bit little-endian ELF."""
+    """(sections {name: (addr, size, type)}, symbols {name: (addr, size)}) of a 32-bit
+    little-endian ELF (addresses with the Thumb bit cleared)."""
     data = open(path, "rb").read()
     if data[:4] != b"\x7fELF" or data[4] != 1 or data[5] != 1:
         sys.exit(f"{path}: not a 32-bit little-endian ELF")
@@ -36,14 +37,10 @@ def read_elf(path):
         if stype == 2:  # SHT_SYMTAB
             names = headers[link][4]
             for i in range(size // entsize):
-                st_name, st_value, _size, _info, _other, _shndx = struct.unpack_from("<IIIBBH", data, offset + i * entsize)
+                st_name, st_value, st_size, _info, _other, _shndx = struct.unpack_from("<IIIBBH", data, offset + i * entsize)
                 if st_name:
-                    symbols[name_at(names, st_name)] = st_value & ~1
-                    SIZES[name_at(names, st_name)] = (st_value & ~1, _size)
+                    symbols[name_at(names, st_name)] = (st_value & ~1, st_size)
     return sections, symbols
-
-
-SIZES = {}  # symbol -> (address, size), filled by read_elf
 
 
 def sizes(elf):
@@ -70,9 +67,10 @@ def count(elf, trace, skip=0):
                instruction and is not counted);
     and per edge-ISR run its instructions (entry -> sb_edge_isr_end).
     """
-    _, symbols = read_elf(elf)
+    _, sized = read_elf(elf)
+    symbols = {name: addr for name, (addr, _) in sized.items()}
     # The queue drain (with the estimators' push_edge inlined into it): the edges' share of a step.
-    drains = [(a, a + n) for name, (a, n) in SIZES.items() if "drain_until" in name]
+    drains = [(a, a + n) for name, (a, n) in sized.items() if "drain_until" in name]
     try:
         t0, t1 = symbols["TIMER0"], symbols["TIMER1"]
         begin, out, end, isr_end = (symbols[n] for n in ("sb_step_begin", "sb_command_out", "sb_step_end", "sb_edge_isr_end"))
