@@ -1,5 +1,6 @@
 //! Simulation: the 10 s `balance` scenario closed loop (target: 10 s simulated in under 1 ms,
-//! i.e. faster than 10 000× real time), with the sensor models and with ideal sensors, and a
+//! i.e. faster than 10 000× real time), with the sensor models and with ideal sensors, each with
+//! its design (gains, Kalman filter) and with the design shared as in a study, and a
 //! Monte Carlo sweep of 1 000 runs over noise seeds and parameters on sb-sim's rayon sweep with
 //! one thread and with every core (at least two).
 
@@ -37,6 +38,18 @@ fn bench(c: &mut Criterion) {
         let name = if ideal { "balance 10 s, ideal sensors" } else { "balance 10 s, sensor models" };
         g.bench_function(name, |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
     }
+    // The same runs as a study makes them: the design of this robot is shared (the memo, warmed by
+    // one run), so an iteration is the simulation alone. This is also the work the SciPy
+    // reference does (it reads its gains from a fixture).
+    switchblade::sim::memo::set_enabled(true);
+    for ideal in [false, true] {
+        let mut s = Scenario::preset(Kind::Balance);
+        s.ideal_sensors = ideal;
+        simulate(&s).unwrap();
+        let name = if ideal { "balance 10 s, ideal sensors, design shared" } else { "balance 10 s, sensor models, design shared" };
+        g.bench_function(name, |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
+    }
+    switchblade::sim::memo::set_enabled(false);
     g.finish();
     // The sweep: 1 000 runs a sample, so fewer samples over a longer window.
     let mut g = c.benchmark_group("simulation");

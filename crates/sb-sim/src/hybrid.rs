@@ -7,7 +7,7 @@ use sb_model::{Coords, Input};
 use crate::integrator::{
     Crossing, DenseOutput, EventFunctions, IntegrationError, Integrator, Outcome, ToleranceError, Tolerances,
 };
-use crate::plant::{Contacts, DIM, Plant, Segment, Y, join, split};
+use crate::plant::{Contacts, DIM, EvalCache, Plant, Segment, Y, join, split};
 use crate::trace::{EventKind, EventRecord};
 
 /// Why [`Hybrid::advance`] stopped early.
@@ -42,6 +42,8 @@ pub struct Hybrid<'a> {
     pub events: Vec<EventRecord>,
     /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
+    /// The plant's last evaluation, shared by settling, the right-hand side and the events.
+    cache: EvalCache,
 }
 
 impl<'a> Hybrid<'a> {
@@ -58,6 +60,7 @@ impl<'a> Hybrid<'a> {
             integrator: Integrator::new(tol)?,
             events: Vec::new(),
             mode_time: [0.0; 4],
+            cache: EvalCache::default(),
         })
     }
 
@@ -98,12 +101,12 @@ impl<'a> Hybrid<'a> {
     ) -> Result<usize, AdvanceError> {
         let plant = self.plant;
         let mut count = 0;
-        if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
+        if plant.settle(&mut self.contacts, &mut self.y, u, &self.cache) > 0 {
             self.events.push(EventRecord { t: self.t, kind: EventKind::Breakaway, mode: self.contacts.mode });
             count += 1;
         }
         while self.t < t_stop {
-            let mut sys = Segment { plant, contacts: self.contacts, u: *u };
+            let mut sys = Segment { plant, contacts: self.contacts, u: *u, cache: &self.cache };
             let mode = self.contacts.mode;
             let outcome = match sampler.as_mut() {
                 None => {
@@ -143,7 +146,7 @@ impl<'a> Hybrid<'a> {
                     };
                     self.contacts = next;
                     self.y = y;
-                    plant.settle(&mut self.contacts, &mut self.y, u);
+                    plant.settle(&mut self.contacts, &mut self.y, u, &self.cache);
                     self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.mode });
                     self.integrator.forget_step();
                     count += 1;

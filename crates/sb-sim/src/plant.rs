@@ -19,6 +19,8 @@
 //! - Both transitions are zero crossings of [`Segment`]'s event functions, located by the
 //!   integrator's root finder (not by sampling).
 
+use core::cell::RefCell;
+
 use nalgebra::SVector;
 use sb_model::constraints::{Mode, impact};
 use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
@@ -190,12 +192,22 @@ impl Plant {
     /// 0). Sliding: s · relative rate (sticking at 0).
     #[must_use]
     pub fn contact_events(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> [f64; 2] {
-        let stuck_forces = if c.mode == Mode::NoSlip {
-            None
-        } else {
-            self.evaluate(c, q, qd, u).map(|e| (e.tread_force, e.chassis_force))
-        };
-        let (lt, lc) = stuck_forces.unwrap_or((0.0, 0.0));
+        let e = if c.mode == Mode::NoSlip { None } else { self.evaluate(c, q, qd, u) };
+        self.events_from(c, q, qd, e.as_ref())
+    }
+
+    /// [`Plant::contact_events`] through `cache`: the evaluation at this point is shared with the
+    /// right-hand side's (the integrator's last stage and the next call's first are the points
+    /// the events are read at).
+    #[must_use]
+    pub fn contact_events_cached(&self, cache: &EvalCache, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> [f64; 2] {
+        let e = if c.mode == Mode::NoSlip { None } else { self.evaluate_cached(cache, c, q, qd, u) };
+        self.events_from(c, q, qd, e.as_ref())
+    }
+
+    /// The event functions from the evaluation `e` at (q, q̇) (`None`: no constraint force).
+    fn events_from(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, e: Option<&Evaluation>) -> [f64; 2] {
+        let (lt, lc) = e.map_or((0.0, 0.0), |e| (e.tread_force, e.chassis_force));
         let tread = if c.mode.tread_stiction() {
             self.tread_static_bound(q[2]) - lt.abs()
         } else {
@@ -207,6 +219,28 @@ impl Plant {
             c.chassis_slip * (qd[2] - qd[3])
         };
         [tread, chassis]
+    }
+
+    /// [`Plant::evaluate`] (constraint forces included), or the last result stored in `cache`
+    /// if it was for exactly these contacts, coordinates, rates and command (compared bit for
+    /// bit, so the result is the one a fresh call returns).
+    #[must_use]
+    pub fn evaluate_cached(&self, cache: &EvalCache, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> Option<Evaluation> {
+        let mut entry = cache.last.borrow_mut();
+        if entry.holds(c, q, qd, u) {
+            return entry.value;
+        }
+        let e = self.evaluate(c, q, qd, u);
+        entry.valid = true;
+        entry.mode = c.mode.index();
+        entry.slips = [c.tread_slip, c.chassis_slip];
+        for i in 0..4 {
+            entry.state[i] = q[i];
+            entry.state[4 + i] = qd[i];
+        }
+        entry.u = [u[0], u[1]];
+        entry.value = e;
+        e
     }
 
     /// Handles the crossing of contact event `index` (0 tread, 1 chassis) at state y: breakaway
@@ -267,11 +301,13 @@ impl Plant {
     /// Makes the contacts consistent with the state and the (new) command, before integrating:
     /// a stuck contact whose force already exceeds its bound breaks away now. Loops until stable
     /// (at most four changes). Returns the number of changes.
-    pub fn settle(&self, c: &mut Contacts, y: &mut Y, u: &Input<f64>) -> usize {
+    /// The evaluations go through `cache`, so the first step of the integration that follows
+    /// reuses the last one.
+    pub fn settle(&self, c: &mut Contacts, y: &mut Y, u: &Input<f64>, cache: &EvalCache) -> usize {
         let mut changes = 0;
         while changes < 4 {
             let (q, qd) = split(y);
-            let g = self.contact_events(c, &q, &qd, u);
+            let g = self.contact_events_cached(cache, c, &q, &qd, u);
             let stuck = [c.mode.tread_stiction(), c.mode.chassis_stiction()];
             let Some(i) = (0..2).find(|&i| stuck[i] && g[i] < 0.0) else { break };
             let (nc, ny) = self.transition(c, i, y, u);
@@ -283,6 +319,44 @@ impl Plant {
     }
 }
 
+/// One stored evaluation and the point it was made at.
+#[derive(Clone, Copy, Debug, Default)]
+struct CacheEntry {
+    valid: bool,
+    mode: usize,
+    slips: [f64; 2],
+    state: [f64; 8],
+    u: [f64; 2],
+    value: Option<Evaluation>,
+}
+
+impl CacheEntry {
+    /// Whether the entry was made at exactly this point: bit equality (so −0 ≠ +0 and a NaN
+    /// never matches; the stored result is the one a fresh call returns), accumulated without
+    /// branches.
+    #[inline]
+    fn holds(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> bool {
+        let x = |a: f64, b: f64| a.to_bits() ^ b.to_bits();
+        let mut d = 0;
+        for i in 0..4 {
+            d |= x(self.state[i], q[i]) | x(self.state[4 + i], qd[i]);
+        }
+        d |= x(self.u[0], u[0]) | x(self.u[1], u[1]) | x(self.slips[0], c.tread_slip) | x(self.slips[1], c.chassis_slip);
+        self.valid && d == 0 && self.mode == c.mode.index()
+    }
+}
+
+/// The plant's last evaluation and the point it was made at ([`Plant::evaluate_cached`]).
+///
+/// One entry is enough: the integrator reads the event functions at the end of each step, the
+/// point its last stage was just evaluated at, and a control period starts where the contacts
+/// are settled ([`Plant::settle`]), at the point of its first stage. Sharing those saves about
+/// 3.3 of the 12 evaluations a control period made (issue 13); the results are bit-identical.
+#[derive(Clone, Debug, Default)]
+pub struct EvalCache {
+    last: RefCell<CacheEntry>,
+}
+
 /// The right-hand side and event functions for one segment: fixed contacts and command.
 #[derive(Clone, Copy, Debug)]
 pub struct Segment<'a> {
@@ -292,14 +366,17 @@ pub struct Segment<'a> {
     pub contacts: Contacts,
     /// Held command (ZOH), saturated.
     pub u: Input<f64>,
+    /// The last evaluation, shared by the right-hand side and the event functions.
+    pub cache: &'a EvalCache,
 }
 
-impl Ode<DIM> for Segment<'_> {
-    fn rhs(&mut self, _t: f64, y: &Y) -> Y {
-        let (q, qd) = split(y);
+impl Segment<'_> {
+    /// The state derivative from an evaluation (NaN where there is none: a non-finite state).
+    #[inline]
+    fn derivative(qd: &Coords<f64>, e: Option<Evaluation>) -> Y {
         let mut out = Y::repeat(f64::NAN);
-        if let Some(e) = self.plant.evaluate_with(&self.contacts, &q, &qd, &self.u, false) {
-            out.fixed_rows_mut::<4>(0).copy_from(&qd);
+        if let Some(e) = e {
+            out.fixed_rows_mut::<4>(0).copy_from(qd);
             out.fixed_rows_mut::<4>(4).copy_from(&e.qdd);
             out[8] = e.input_power;
             out[9] = e.friction_loss;
@@ -309,9 +386,24 @@ impl Ode<DIM> for Segment<'_> {
     }
 }
 
+impl Ode<DIM> for Segment<'_> {
+    /// An inner stage: q̈ only, no constraint forces.
+    fn rhs(&mut self, _t: f64, y: &Y) -> Y {
+        let (q, qd) = split(y);
+        Self::derivative(&qd, self.plant.evaluate_with(&self.contacts, &q, &qd, &self.u, false))
+    }
+
+    /// A node, where the event functions are read next: the evaluation (constraint forces
+    /// included) is kept in the cache for them.
+    fn rhs_at_node(&mut self, _t: f64, y: &Y) -> Y {
+        let (q, qd) = split(y);
+        Self::derivative(&qd, self.plant.evaluate_cached(self.cache, &self.contacts, &q, &qd, &self.u))
+    }
+}
+
 impl EventFunctions<DIM, 2> for Segment<'_> {
     fn values(&mut self, _t: f64, y: &Y) -> [f64; 2] {
         let (q, qd) = split(y);
-        self.plant.contact_events(&self.contacts, &q, &qd, &self.u)
+        self.plant.contact_events_cached(self.cache, &self.contacts, &q, &qd, &self.u)
     }
 }

@@ -434,7 +434,8 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     let (table, designs, start, mut reference): (_, Vec<Design<f64>>, _, Box<dyn FnMut(f64) -> Result<Reference<f64>, String>>) =
         if s.kind == Kind::Balance {
             let e = horizontal_equilibrium(&p).map_err(|e| e.to_string())?;
-            let d = design(&p, &e, &settings).map_err(|e| e.to_string())?;
+            let key = format!("{p:?}|{e:?}|{settings:?}");
+            let d = BALANCE_DESIGNS.get_or_try_insert(key, || design(&p, &e, &settings).map_err(|e| e.to_string()))?;
             let r = Reference::from(e);
             (GainSchedule::constant(d.k_paper()), vec![d], e, Box::new(move |_| Ok(r)))
         } else {
@@ -538,6 +539,8 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
 
 /// The gain schedules of the runs so far, by their inputs (a study's runs share them).
 static SCHEDULES: crate::memo::Memo<(GainSchedule<f64, PAPER_POINTS>, Vec<Design<f64>>)> = crate::memo::Memo::new();
+/// The balance designs of the runs so far (one equilibrium each), by their inputs.
+static BALANCE_DESIGNS: crate::memo::Memo<Design<f64>> = crate::memo::Memo::new();
 /// The Kalman filters of the runs so far, by their inputs.
 static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>)> = crate::memo::Memo::new();
 

@@ -77,7 +77,8 @@ fn stick_events_are_located_to_a_nanosecond() {
     let hit_time = |rtol: f64| {
         let tol = Tolerances { rtol, atol: rtol * 1e-3, ..Tolerances::default() };
         let mut integ = Integrator::new(tol).unwrap();
-        let mut sys = Segment { plant: &plant, contacts, u };
+        let cache = sb_sim::plant::EvalCache::default();
+        let mut sys = Segment { plant: &plant, contacts, u, cache: &cache };
         let mut ev = sys;
         match integ.integrate_until(&mut sys, 0.0, &join(&q, &qd), 2.0, &mut ev).unwrap() {
             Outcome::Event(hit) => (hit.t, hit.index, hit.y),
@@ -96,4 +97,49 @@ fn stick_events_are_located_to_a_nanosecond() {
     let (_, qd_after) = split(&y_after);
     assert!((qd_after[1] - qd_after[2]).abs() < 1e-15 && (qd_after[2] - qd_after[3]).abs() < 1e-15);
     assert!(after.impact_loss < 1e-12, "impact loss {}", after.impact_loss);
+}
+
+#[test]
+fn the_evaluation_cache_returns_exactly_a_fresh_evaluation() {
+    // Each input the evaluation depends on, changed alone after a cached call, must give the
+    // fresh result, not the stored one; and a repeated call must give the stored one bit for bit.
+    let plant = Plant::new(Params::<f64>::switchblade());
+    let e = horizontal_equilibrium(&Params::<f64>::switchblade()).unwrap();
+    let cache = sb_sim::plant::EvalCache::default();
+    let q = e.coords();
+    let qd = Coords::new(0.01, 0.4, -0.2, 0.3);
+    let base = Contacts { mode: Mode::Tread, tread_slip: 0.0, chassis_slip: 1.0, impact_loss: 0.0 };
+    let bits = |x: Option<sb_sim::plant::Evaluation>| {
+        let x = x.unwrap();
+        let mut v: Vec<u64> = x.qdd.iter().map(|a| a.to_bits()).collect();
+        v.extend([x.tread_force, x.chassis_force, x.input_power, x.friction_loss, x.emf_loss].map(f64::to_bits));
+        v
+    };
+    let u = e.u;
+    let first = plant.evaluate_cached(&cache, &base, &q, &qd, &u);
+    assert_eq!(bits(first), bits(plant.evaluate(&base, &q, &qd, &u)));
+    assert_eq!(bits(plant.evaluate_cached(&cache, &base, &q, &qd, &u)), bits(first));
+    let mut q2 = q;
+    q2[3] += 1e-12;
+    let mut qd2 = qd;
+    qd2[1] = -0.4;
+    let u2 = sb_model::Input::new(u[0] + 0.01, u[1]);
+    let other_mode = Contacts { mode: Mode::NoSlip, tread_slip: 1.0, ..base };
+    let other_slip = Contacts { chassis_slip: -1.0, ..base };
+    for (c, q, qd, u) in [
+        (base, q2, qd, u),
+        (base, q, qd2, u),
+        (base, q, qd, u2),
+        (other_mode, q, qd, u),
+        (other_slip, q, qd, u),
+    ] {
+        // Prime the cache at the base point, then ask for the changed one.
+        let _ = plant.evaluate_cached(&cache, &base, &e.coords(), &Coords::new(0.01, 0.4, -0.2, 0.3), &e.u);
+        let cached = plant.evaluate_cached(&cache, &c, &q, &qd, &u);
+        assert_eq!(bits(cached), bits(plant.evaluate(&c, &q, &qd, &u)), "{c:?} {q:?} {qd:?} {u:?}");
+        assert_ne!(bits(cached), bits(first), "the change made no difference: a useless case");
+    }
+    // The event functions through the cache are the uncached ones.
+    let g = plant.contact_events_cached(&cache, &base, &q, &qd, &u);
+    assert_eq!(g.map(f64::to_bits), plant.contact_events(&base, &q, &qd, &u).map(f64::to_bits));
 }

@@ -7,9 +7,17 @@ use sb_sim::study::preset;
 
 #[test]
 fn cached_designs_give_the_computed_runs() {
-    let mut s = preset(Kind::Climb);
-    s.duration = 6.0;
-    s.move_time = 5.0;
+    let mut climb = preset(Kind::Climb);
+    climb.duration = 6.0;
+    climb.move_time = 5.0;
+    let mut balance = preset(Kind::Balance);
+    balance.duration = 3.0;
+    for s in [climb, balance] {
+        check(s);
+    }
+}
+
+fn check(s: sb_sim::scenario::Scenario) {
     memo::set_enabled(false);
     let computed = simulate(&s).unwrap();
     memo::set_enabled(true);

@@ -56,6 +56,8 @@ const BETA: f64 = 0.04;
 const ALPHA: f64 = 1.0 / ORDER as f64 - 0.75 * BETA;
 /// Floor on the remembered previous error, so one near-exact step does not freeze the controller.
 const ERR_OLD_MIN: f64 = 1e-4;
+/// `ERR_OLD_MIN.powf(BETA)` = 10^(−0.16), as libm rounds it (checked by a unit test).
+const ERR_OLD_MIN_POW: f64 = 0.691_830_970_918_936_5;
 /// A step within 1 % of the remaining interval is stretched to land on it exactly (as `DOPRI5`),
 /// so no sliver step is left.
 const STRETCH: f64 = 1.01;
@@ -207,7 +209,7 @@ impl<const N: usize> Dopri5<N> {
             return Err(IntegrationError::NonFinite { t: t0 });
         }
         let mut stats = Stats::default();
-        let f0 = sys.rhs(t0, y0);
+        let f0 = sys.rhs_at_node(t0, y0);
         stats.rhs_evals += 1;
         if !all_finite(&f0) {
             return Err(IntegrationError::NonFinite { t: t0 });
@@ -340,7 +342,7 @@ impl<const N: usize> Dopri5<N> {
 
             let fac_p = trial.err.powf(ALPHA);
             if trial.err <= 1.0 {
-                let ratio = (SAFETY / (fac_p / self.err_old.powf(BETA))).clamp(FAC_MIN, FAC_MAX);
+                let ratio = (SAFETY / (fac_p / err_old_pow(self.err_old))).clamp(FAC_MIN, FAC_MAX);
                 let mut h_new = h * ratio;
                 if self.rejected_last {
                     h_new = h_new.min(h);
@@ -379,7 +381,7 @@ impl<const N: usize> Dopri5<N> {
             &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
         );
         let y_new = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
-        let k7 = sys.rhs(t_new, &y_new);
+        let k7 = sys.rhs_at_node(t_new, &y_new);
         let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
 
         let mut sum = 0.0;
@@ -428,6 +430,14 @@ impl<const N: usize> Dopri5<N> {
     }
 }
 
+/// err_old^β. Every call starts from the floor `ERR_OLD_MIN` (most first steps of a control
+/// period see it), whose power is a constant: `ERR_OLD_MIN_POW` is `ERR_OLD_MIN.powf(BETA)` bit
+/// for bit (tested), without a `pow` per call.
+#[inline]
+fn err_old_pow(err_old: f64) -> f64 {
+    if err_old == ERR_OLD_MIN { ERR_OLD_MIN_POW } else { err_old.powf(BETA) }
+}
+
 #[inline]
 fn all_finite<const N: usize>(v: &SVector<f64, N>) -> bool {
     v.iter().all(|x| x.is_finite())
@@ -473,4 +483,15 @@ fn initial_step<S: Ode<N>, const N: usize>(
         (0.01 / d).powf(1.0 / ORDER as f64)
     };
     (100.0 * h0).min(h1).min(h_cap)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_floor_power_is_libm_s() {
+        assert_eq!(ERR_OLD_MIN_POW.to_bits(), ERR_OLD_MIN.powf(BETA).to_bits());
+        assert_eq!(err_old_pow(0.5).to_bits(), 0.5f64.powf(BETA).to_bits());
+    }
 }

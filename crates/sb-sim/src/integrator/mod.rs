@@ -61,6 +61,15 @@ pub trait Ode<const N: usize> {
     /// retried with a smaller step, and [`IntegrationError::NonFinite`] is reported if that does
     /// not help).
     fn rhs(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// f(t, y) at a node: the start of a call or the end of a step, the points where the event
+    /// functions are read next. The same value as [`Ode::rhs`]; a system whose event functions
+    /// share work with its right-hand side may keep that work here (the plant keeps its constraint
+    /// forces). Default: [`Ode::rhs`].
+    #[inline]
+    fn rhs_at_node(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        self.rhs(t, y)
+    }
 }
 
 impl<F, const N: usize> Ode<N> for F
