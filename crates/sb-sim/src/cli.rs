@@ -418,7 +418,7 @@ pub enum Command {
     /// The design study: which change to Table I climbs a stair (each candidate planned, then
     /// flown over seeds and drawn plants), and the planner's margin maps
     Study(DesignStudyArgs),
-    /// Completion, RMS tracking and peak u1 of ideal sensors, the paper's chain and the Kalman
+    /// Completion, hold at the end, RMS tracking and peak u1 of ideal sensors, the paper's chain and the
     /// filter, over seeds x encoder errors and over drawn plants (issue 12)
     EstimatorTable(StudyArgs),
     /// Decode a firmware telemetry capture (144-byte frames, e.g. a UART dump) into an MCAP

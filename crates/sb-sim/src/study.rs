@@ -7,8 +7,10 @@
 //! masses, inertias, μ_k, c_T, σ_S, ζ_S and L_C are each drawn uniformly within ±`spread` of the
 //! designed value (seeded: draw i uses seed i for both the parameters and the IMU), while the
 //! controller and the observer keep the design's parameters. The planned climb
-//! ([`planned_climb`]: the σ_S = 8 robot on the planner's path for the default step) gets the
-//! same rows as the presets. Runs go in parallel on rayon's pool;
+//! ([`planned_climb`]: the σ_S = 8 robot on the planner's path for the default step) and the
+//! σ_S = 8 descent ([`strong_descent`]: the Table I robot cannot hold its descent, see [`held`])
+//! get the same rows as the presets. A run is counted completed (nothing fell before its end) and
+//! held (near its reference at the end). Runs go in parallel on rayon's pool;
 //! the result does not depend on the number of threads.
 
 use rayon::prelude::*;
@@ -63,6 +65,26 @@ pub struct RunResult {
     pub rms_tread_rate: f64,
     /// Peak |u₁|.
     pub peak_u1: f64,
+    /// Completed and still near the reference at the last instant ([`held`]).
+    pub held: bool,
+}
+
+/// Largest |α − α*| at the last instant of a held run \[rad\] (5.7°).
+pub const HELD_ALPHA: f64 = 0.1;
+/// Largest |θ − θ*| at the last instant of a held run \[rad\].
+pub const HELD_THETA: f64 = 0.2;
+
+/// Whether a completed run ends near its reference: |α − α*| ≤ [`HELD_ALPHA`] and
+/// |θ − θ*| ≤ [`HELD_THETA`] at the last instant. "Completed" only says that nothing fell before
+/// the run's end; a robot still tipping when the hold after its move runs out completes without
+/// being held. The Table I descent is one: every point of its path (α* = 150°) lacks the sprocket
+/// torque to be held (`crates/sb-sim/tests/estimator.rs`), and it ends 2 s after its move with
+/// α ≈ 167° on the way to 180°.
+#[must_use]
+pub fn held(o: &crate::scenario::Outcome) -> bool {
+    let trace = &o.run.trace;
+    let (Some(q), Some(x)) = (trace.q.last(), trace.x_ref.last()) else { return false };
+    o.run.end.completed() && (q[2] - x[1]).abs() <= HELD_ALPHA && (q[3] - x[2]).abs() <= HELD_THETA
 }
 
 /// A cell's summary.
@@ -83,19 +105,28 @@ impl Cell {
         self.runs.iter().filter(|r| r.completed).count()
     }
 
+    /// Held runs ([`held`]).
+    #[must_use]
+    pub fn held(&self) -> usize {
+        self.runs.iter().filter(|r| r.held).count()
+    }
+
     fn mean(&self, f: impl Fn(&RunResult) -> f64) -> f64 {
         self.runs.iter().map(f).sum::<f64>() / self.runs.len().max(1) as f64
     }
 
-    /// One markdown row: completion, mean RMS tread error, mean RMS tread rate, worst peak |u₁|.
+    /// One markdown row: completion, held at the end, mean RMS tread error, mean RMS tread rate,
+    /// worst peak |u₁|.
     #[must_use]
     pub fn markdown(&self) -> String {
         let peak = self.runs.iter().map(|r| r.peak_u1).fold(0.0, f64::max);
         format!(
-            "| {} | {} | {}/{} | {:.4} | {:.4} | {:.3} |",
+            "| {} | {} | {}/{} | {}/{} | {:.4} | {:.4} | {:.3} |",
             self.label,
             self.sensing,
             self.completed(),
+            self.runs.len(),
+            self.held(),
             self.runs.len(),
             self.mean(|r| r.rms_tread_error),
             self.mean(|r| r.rms_tread_rate),
@@ -139,10 +170,31 @@ fn run_one(s: &Scenario) -> RunResult {
                 rms_tread_error: t2.rms_tread_error,
                 rms_tread_rate: t2.rms_tread_rate,
                 peak_u1: o.run.trace.peak_u()[0],
+                held: held(&o),
             }
         }
-        Err(e) => RunResult { completed: false, end: e, rms_tread_error: f64::NAN, rms_tread_rate: f64::NAN, peak_u1: f64::NAN },
+        Err(e) => RunResult {
+            completed: false,
+            end: e,
+            rms_tread_error: f64::NAN,
+            rms_tread_rate: f64::NAN,
+            peak_u1: f64::NAN,
+            held: false,
+        },
     }
+}
+
+/// The row label of the descent by the σ_S = 8 robot.
+pub const STRONG_DESCENT_LABEL: &str = "descend, sigma_S = 8";
+
+/// The descent by the robot the climb rows fly (σ_S = 8): the Table I robot lacks the sprocket
+/// torque to hold the descent's path ([`held`]), so this row shows what the estimators do on a
+/// descent that can be held.
+#[must_use]
+pub fn strong_descent() -> Scenario {
+    let mut s = preset(Kind::Descend);
+    s.params.sigma_s = preset(Kind::Climb).params.sigma_s;
+    s
 }
 
 /// The row label of the planned climb.
@@ -224,6 +276,9 @@ pub fn estimator_table(seeds: u64, draws: u64, spread: f64) -> String {
             cells.push(seed_cell(kind, sensing, seeds));
         }
     }
+    for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Paper), Sensing::Estimator(StateEstimator::Kalman)] {
+        cells.push(seed_cell_of(&strong_descent(), STRONG_DESCENT_LABEL, sensing, seeds));
+    }
     let planned = planned_climb();
     if let Ok(planned) = &planned {
         for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Paper), Sensing::Estimator(StateEstimator::Kalman)] {
@@ -236,6 +291,9 @@ pub fn estimator_table(seeds: u64, draws: u64, spread: f64) -> String {
                 cells.push(robustness_cell(kind, sensing, draws, spread));
             }
         }
+        for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Kalman)] {
+            cells.push(robustness_cell_of(&strong_descent(), STRONG_DESCENT_LABEL, sensing, draws, spread));
+        }
         if let Ok(planned) = &planned {
             for sensing in [Sensing::Ideal, Sensing::Estimator(StateEstimator::Kalman)] {
                 cells.push(robustness_cell_of(planned, PLANNED_LABEL, sensing, draws, spread));
@@ -246,15 +304,18 @@ pub fn estimator_table(seeds: u64, draws: u64, spread: f64) -> String {
     if let Err(e) = &planned {
         let _ = writeln!(out, "(the planned climb's rows are missing: {e})");
     }
-    let _ = writeln!(out, "| scenario | sensing | completed | RMS tread error [rad] | RMS tread rate [rad/s] | peak abs(u1) |");
-    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    let _ = writeln!(
+        out,
+        "| scenario | sensing | completed | held at the end | RMS tread error [rad] | RMS tread rate [rad/s] | peak abs(u1) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|");
     for c in &cells {
         let _ = writeln!(out, "{}", c.markdown());
     }
     let _ = writeln!(out);
     let _ = writeln!(
         out,
-        "{seeds} IMU seeds x encoder errors off/on per cell; robustness: {draws} plant draws (seed = draw); RMS are means over the runs, peak the worst."
+        "{seeds} IMU seeds x encoder errors off/on per cell; robustness: {draws} plant draws (seed = draw); RMS are means over the runs, peak the worst; held: completed with |alpha - alpha*| <= {HELD_ALPHA} rad and |theta - theta*| <= {HELD_THETA} rad at the last instant."
     );
     for c in &cells {
         let f = c.failures();

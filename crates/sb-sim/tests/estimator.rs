@@ -184,3 +184,36 @@ fn a_drawn_robot_starts_at_its_own_balance() {
     assert!(sb_model::equilibrium::equilibrium_at_w(&p_short, qa[0], qa[2]).is_err());
     assert_eq!(qc, qa);
 }
+
+/// "Completed" is not "held": the Table I robot cannot hold a point of the descent's path
+/// (α* = 150°) for 10 s, ideal sensors or not, where σ_S = 8 can; so the Table I descent, whose
+/// hold after the move is 2 s, completes while it tips (not held), and falls when the hold is
+/// longer. The σ_S = 8 descent is held, and stays held over a longer hold.
+#[test]
+fn the_table_i_descent_completes_without_being_held() {
+    use sb_sim::study::held;
+    let hold = |sigma_s: f64, w: f64| {
+        let mut s = preset(Kind::Traverse);
+        s.params.sigma_s = sigma_s;
+        s.alpha = 150f64.to_radians();
+        (s.w_start, s.w_end, s.move_time, s.duration) = (w + 0.001, w, 2.0, 12.0);
+        s.ideal_sensors = true;
+        simulate(&s).unwrap()
+    };
+    for w in [0.0, 0.1] {
+        let weak = hold(sb_model::Params::<f64>::switchblade().sigma_s(), w);
+        assert!(!weak.run.end.completed() && weak.run.end.to_string().contains("domain"), "Table I at w = {w}: {}", weak.run.end);
+        let strong = hold(8.0, w);
+        assert!(held(&strong), "sigma_S = 8 at w = {w}: {}", strong.run.end);
+    }
+    let mut descent = preset(Kind::Descend);
+    let o = simulate(&descent).unwrap();
+    assert!(o.run.end.completed() && !held(&o), "Table I descent: {}", o.run.end);
+    descent.duration = 30.0;
+    assert!(simulate(&descent).unwrap().run.end.to_string().contains("domain"));
+    let mut strong = preset(Kind::Descend);
+    strong.params.sigma_s = 8.0;
+    assert!(held(&simulate(&strong).unwrap()));
+    strong.duration = 30.0;
+    assert!(held(&simulate(&strong).unwrap()));
+}
