@@ -1,6 +1,6 @@
 """A worked analysis for issue 12's robustness rows: which robot parameter, drawn alone, breaks
-the whole-tread climb (sigma_S = 8) and the Table I descent, and how many of those robots can
-balance along the path at all.
+the whole-tread climb and descent of the sigma_S = 8 robot, and how many of those robots can
+balance along the paper's path at all.
 
     python examples/python/parameter_sensitivity.py [--draws 20] [--spread 0.1] [--params m_C,L_C]
 
@@ -8,34 +8,31 @@ For each parameter of the issue's draws (masses, inertias, mu_k, c_T, sigma_S, z
 flies `--draws` robots with that one parameter scaled by a uniform factor in 1 +/- spread (numpy's
 generator, seed = draw index; the other parameters nominal), then one row with all of them
 drawn together, as `switchblade estimator-table` draws them. Every run is the default one: the
-Kalman filter, the perch calibration, the robot starting at rest at its own balance.
+Kalman filter, the perch calibration, the chassis reserve, the robot starting at rest at its own
+balance. A run counts when it is held: completed, and near its reference at the end
+(`sb_sim::study::held`).
 
-Besides the completion count, each row says how many of the drawn robots have **no balance on
-part of the path**: the path holds alpha* = 150 deg from w = 0 to the end of the tread, and eq
-(17) has no solution for the drawn robot (its own parameters) at some of those w (the robot's
-`feasible_w_range` at 150 deg does not cover the path's). No controller can carry such a robot
-slowly along that path; it is a limit of the path, not of the estimator or the gains.
+Besides that count, each row says how many of the drawn robots have **no balance on part of the
+paper's path**: alpha* = 150 deg from w = 0 to the end of the tread, where eq (17) has no
+solution for the drawn robot at some w (its `feasible_w_range` at 150 deg does not cover the
+path). No controller can carry such a robot slowly along that whole path.
 
-What it shows (20 draws a row, +/-10 %, 2026-12-15; `--draws 20`, 6 s):
+What it showed (20 draws a row, +/-10 %, 2026-12-15):
 
-| drawn alone | climb | descent | robots with no balance on part of the path (failed: climb, descent) |
-|---|---|---|---|
-| m_S, J_C, J_T, J_S, J_SM, J_TM, mu_k, c_T, sigma_S, zeta_S | 20/20 each | 20/20 each | 0 |
-| L_C | 12/20 | 12/20 | 9 (8, 8); every failure has L_C <= 0.95 of nominal |
-| m_T | 15/20 | 19/20 | 8 (5, 0); the climb's failures have m_T >= 1.08 |
-| m_C | 19/20 | 16/20 | 2 (1, 0); the descent's failures have m_C 1.07-1.09 |
-| all of them | 11/20 | 9/20 | 10 (9, 7) |
-
-- Only the parameters of eq (17), the balance, matter: m_C, m_T and L_C. At alpha* = 150 deg and
-  w = 0 the nominal robot's arcsin argument is -0.97, so a robot with a few per cent less
-  chassis moment (or more tread-assembly moment) has no balance at the start of the tread, and
-  half of the +/-10 % robots are such robots. Most of the failures are theirs.
-- A second, smaller mechanism: the perch calibration measures the moment m_C L_C and puts all of
-  it into L_C, so a heavier chassis is designed with the right moment but the wrong total mass
-  (u1* of eq 15 is proportional to m); the descent, with a torque margin of 0.24, loses 4 of 20.
-So the >= 95 % of the issue cannot be reached on this path by estimation or gains alone: the path
-has to be planned for the robot the perch calibration measured (issue 14's planner), or kept
-away from the edge of the manifold.
+- Before the chassis reserve (commit 79a1c06, the climb of sigma_S = 8 and the Table I descent):
+  only the parameters of the balance, eq (17), mattered. L_C alone held 12/20 climbs, m_T 15/20,
+  m_C 19/20; all the others 20/20; with everything drawn, 11/20. Half of the drawn robots (10 of
+  20) had no balance on part of the path, and 9 of those 10 climbs failed: at alpha* = 150 deg
+  and w = 0 the nominal robot needs |sin theta*| = 0.972, and a few per cent less chassis moment
+  leaves none.
+- With the chassis reserve (`sb_sim::scenario::CHASSIS_RESERVE`: the path kept where the
+  calibrated robot has |sin theta*| <= 0.98, so such a robot perches and starts ~2 cm up the
+  tread): every row holds 20/20, climb and descent, the 10 robots with no balance on the
+  paper's path included.
+- A second, smaller mechanism is visible on the Table I descent (which no Table I robot can
+  hold, see the estimator table): the perch calibration measures the moment m_C L_C and puts all
+  of it into L_C, so a heavier chassis is designed with the right moment but the wrong total
+  mass (u1* of eq 15 is proportional to m); with its torque margin of 0.24 it lost 4 of 20.
 """
 
 import argparse
@@ -47,7 +44,7 @@ import switchblade as sb
 
 DRAWN = ("m_C", "m_T", "m_S", "J_C", "J_T", "J_S", "J_SM", "J_TM", "mu_k", "c_T", "sigma_S", "zeta_S", "L_C")
 ALPHA = math.radians(150.0)
-SCENARIOS = (("climb", {"sigma_S": 8.0}), ("descend", {}))
+SCENARIOS = (("climb", {"sigma_S": 8.0}), ("descend", {"sigma_S": 8.0}))
 
 
 def factors(seed, spread):
@@ -64,6 +61,12 @@ def balances_along(extra, drawn):
     return own is not None and own[0] <= lo + 1e-9 and own[1] >= hi - 1e-9
 
 
+def held(r):
+    """Completed and near the reference at the last instant (sb_sim::study::held)."""
+    q, x = r["q"][-1], r["x_ref"][-1]
+    return bool(r["completed"]) and abs(q[2] - x[1]) <= 0.1 and abs(q[3] - x[2]) <= 0.2
+
+
 def row(kind, extra, names, draws, spread):
     p0 = sb.Params(**extra)
     done, infeasible, infeasible_failed, failed_factors = 0, 0, 0, []
@@ -71,7 +74,7 @@ def row(kind, extra, names, draws, spread):
         f = factors(seed, spread)
         drawn = {n: getattr(p0, n) * f[n] for n in names}
         r = sb.simulate(kind, params=p0, plant_params=drawn, seed=seed)
-        ok = bool(r["completed"])
+        ok = held(r)
         feasible = balances_along(extra, drawn)
         done += ok
         infeasible += not feasible
@@ -92,14 +95,14 @@ def main() -> None:
     if unknown:
         raise SystemExit(f"not a drawn parameter: {', '.join(unknown)} (drawn: {', '.join(DRAWN)})")
     print(f"{args.draws} draws a row, factors uniform in 1 +/- {args.spread}; Kalman filter, perch calibration")
-    print(f"{'drawn':>8}  {'scenario':>8}  completed  no balance on the path (of them failed)  failed factors")
+    print(f"{'drawn':>8}  {'scenario':>8}  held       no balance on the paper's path (of them failed)  failed factors")
     for names in [[n] for n in alone] + [list(DRAWN)]:
         label = names[0] if len(names) == 1 else "all"
         for kind, extra in SCENARIOS:
             done, infeasible, infeasible_failed, failed = row(kind, extra, names, args.draws, args.spread)
             shown = " ".join(f"{x:.2f}" for x in sorted(failed)) if failed else "-"
             print(f"{label:>8}  {kind:>8}  {done:>4}/{args.draws:<4}  {infeasible:>4} ({infeasible_failed})"
-                  f"{'':27}{shown}")
+                  f"{'':35}{shown}")
 
 
 if __name__ == "__main__":

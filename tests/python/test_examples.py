@@ -86,9 +86,10 @@ def test_robustness_diagnosis(tmp_path):
 
 def test_parameter_sensitivity(tmp_path):
     """What the example documents: inertias do not enter the balance (eq 17), so a drawn J_C never
-    leaves the path without one; a drawn L_C does, and only a short one fails; with everything
-    drawn, most failures are robots that have no balance on part of the path."""
-    out = run("parameter_sensitivity.py", "--draws", "10", "--params", "L_C,J_C", cwd=tmp_path)
+    leaves the paper's path without one; a drawn L_C does, and with the chassis reserve most of
+    those robots still climb and descend (before it, 8 of 9 failed)."""
+    draws = 10
+    out = run("parameter_sensitivity.py", "--draws", str(draws), "--params", "L_C,J_C", cwd=tmp_path)
     rows = {}
     for line in out.splitlines()[2:]:
         cells = line.split()
@@ -99,11 +100,11 @@ def test_parameter_sensitivity(tmp_path):
     assert set(rows) == {(d, k) for d in ("L_C", "J_C", "all") for k in ("climb", "descend")}, out
     for kind in ("climb", "descend"):
         assert rows["J_C", kind][1] == 0, out
-        done, none, none_failed, factors = rows["L_C", kind]
-        assert none > 0 and factors and all(f < 1.0 for f in factors), out
-        assert len(factors) == 10 - done, out
-        done, none, none_failed, _ = rows["all", kind]
-        assert 10 - done > 0 and none_failed >= 0.5 * (10 - done), out
+        for drawn in ("L_C", "all"):
+            done, none, none_failed, factors = rows[drawn, kind]
+            assert none > 0 and 2 * none_failed <= none, out
+        done, _, _, factors = rows["L_C", kind]
+        assert len(factors) == draws - done, out
     bad = subprocess.run([sys.executable, str(EXAMPLES / "parameter_sensitivity.py"), "--params", "L_T"],
                          capture_output=True, text=True, cwd=tmp_path, timeout=60)
     assert bad.returncode != 0 and "not a drawn parameter: L_T" in bad.stderr, bad.stderr

@@ -152,9 +152,24 @@ impl<T: Real> Reference<T> {
 /// w* (eq 17), the reachable set is one interval.
 #[must_use]
 pub fn feasible_w_range<T: Real>(p: &Params<T>, alpha: T, samples: usize) -> Option<(T, T)> {
+    w_range_within(p, alpha, T::one(), samples)
+}
+
+/// The interval of w* ⊂ [0, tread length] at α* where the chassis keeps a moment in reserve:
+/// |sin θ*| ≤ 1 − `reserve` (eq 17). At |sin θ*| = 1 the chassis already sticks out horizontally,
+/// as far as it reaches; with `reserve` = 0.02 it could still balance 2 % more of the other
+/// bodies' moment about the edge than the model's robot needs there. Found like
+/// [`feasible_w_range`] (which is the case `reserve` = 0); `None` where no sample keeps it.
+#[must_use]
+pub fn reserve_w_range<T: Real>(p: &Params<T>, alpha: T, reserve: T, samples: usize) -> Option<(T, T)> {
+    w_range_within(p, alpha, T::one() - reserve, samples)
+}
+
+/// The interval of w* ⊂ [0, tread length] at α* where |sin θ*| ≤ `bound`.
+fn w_range_within<T: Real>(p: &Params<T>, alpha: T, bound: T, samples: usize) -> Option<(T, T)> {
     let n = samples.max(2);
     let len = p.tread_length();
-    let ok = |w: T| sin_theta_star(p, w, alpha).abs() <= T::one();
+    let ok = |w: T| sin_theta_star(p, w, alpha).abs() <= bound;
     let w_at = |i: usize| len * T::lit(i as f64 / (n - 1) as f64);
     let first = (0..n).find(|&i| ok(w_at(i)))?;
     let last = (0..n).rev().find(|&i| ok(w_at(i)))?;

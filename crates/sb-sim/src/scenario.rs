@@ -255,7 +255,10 @@ impl Scenario {
     }
 
     /// The path on the manifold that traverse, climb and descend fly: the plan (reversed for
-    /// descend) or the constant-α* path from `w_start` to `w_end`.
+    /// descend) or the constant-α* path from `w_start` to `w_end`. A climb's or descent's
+    /// constant-α* path leaves out its part where the robot `p` would have less than
+    /// [`CHASSIS_RESERVE`] of chassis moment in reserve ([`reserve_path`]); the model's robot
+    /// keeps its whole tread.
     ///
     /// # Errors
     /// A message for an unreachable point or a plan that is no path for these parameters.
@@ -265,7 +268,10 @@ impl Scenario {
             let path = Path::new(p, &knots, 4).map_err(|e| format!("the plan is no path for these parameters: {e}"))?;
             return Ok(if self.kind == Kind::Descend { path.reversed() } else { path });
         }
-        let (w0, w1) = self.path(p)?;
+        let (mut w0, mut w1) = self.path(p)?;
+        if matches!(self.kind, Kind::Climb | Kind::Descend) {
+            (w0, w1) = reserve_path(p, self.alpha, w0, w1)?;
+        }
         let climb = Climb::between(p, self.alpha, w0, w1, 50).map_err(|e| e.to_string())?;
         Ok(Path::from_climb(&climb))
     }
@@ -306,6 +312,40 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The chassis moment a climb or descent keeps in reserve: its constant-α* path stays where
+/// |sin θ*| ≤ 1 − 0.02 (eq 17; [`sb_control::trajectory::reserve_w_range`]).
+///
+/// Near |sin θ*| = 1 the chassis already sticks out horizontally: a robot whose chassis moment
+/// is a few per cent below its model's has no balance there at all, and none has a margin left
+/// to correct with. The paper's whole-tread path at α* = 150° starts at |sin θ*| = 0.972 (w* = 0),
+/// inside the reserve, so the model's robot keeps all of it; of the robots drawn ±10 % around
+/// it, half have no balance at w* = 0 (`examples/python/parameter_sensitivity.py`). With the
+/// perch calibration the path is the calibrated robot's, so such a robot climbs from the first
+/// point of the tread where it can perch with the reserve (about 2 cm up at the most for ±10 %)
+/// and descends to the last one.
+pub const CHASSIS_RESERVE: f64 = 0.02;
+
+/// The part of the path from `w0` to `w1` (either direction) at α* = `alpha` where the robot `p`
+/// keeps [`CHASSIS_RESERVE`]: the same ends when they keep it.
+///
+/// # Errors
+/// When no point of the path keeps it.
+pub fn reserve_path(p: &Params<f64>, alpha: f64, w0: f64, w1: f64) -> Result<(f64, f64), String> {
+    let none = || {
+        format!(
+            "no point of the path w* = {w0:.4} .. {w1:.4} m at alpha* = {:.1} deg keeps a chassis moment reserve of {CHASSIS_RESERVE} (|sin theta*| <= {})",
+            alpha.to_degrees(),
+            1.0 - CHASSIS_RESERVE
+        )
+    };
+    let (lo, hi) = sb_control::trajectory::reserve_w_range(p, alpha, CHASSIS_RESERVE, 1001).ok_or_else(none)?;
+    let (a, b) = if w0 <= w1 { (w0.max(lo), w1.min(hi)) } else { (w0.min(hi), w1.max(lo)) };
+    if (w0 <= w1 && a > b) || (w0 > w1 && a < b) {
+        return Err(none());
+    }
+    Ok((a, b))
 }
 
 /// The outcome of a scenario: the run and what the summary table reports.
@@ -545,7 +585,8 @@ static BALANCE_DESIGNS: crate::memo::Memo<Design<f64>> = crate::memo::Memo::new(
 static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>)> = crate::memo::Memo::new();
 
 /// The parameters the run is designed with: the scenario's, or with the perch calibration
-/// ([`crate::calibration`]) the chassis moment measured at rest at the path's start. Kept
+/// ([`crate::calibration`]) the chassis moment measured at rest at the path's start (a climb's or
+/// descent's first point where the robot itself keeps [`CHASSIS_RESERVE`]). Kept
 /// nominal when calibration is off, for balance, when the plant has no balance at the start (it
 /// cannot be at rest there), when the correction is within the measurement's resolution, and
 /// when the calibrated robot could not fly the path (an unreachable point).
@@ -554,7 +595,18 @@ fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Re
         return Ok(*nominal);
     }
     let plant = s.build_plant_params()?;
-    let start = s.manifold_path(nominal)?.at(nominal, 0.0).map_err(|e| e.to_string())?;
+    let mut start = s.manifold_path(nominal)?.at(nominal, 0.0).map_err(|e| e.to_string())?;
+    if s.plan.is_none() && matches!(s.kind, Kind::Climb | Kind::Descend) {
+        // The robot perches at the path's first point where it keeps the chassis reserve itself
+        // (where the model's robot would start, unless this one has a few per cent less moment).
+        let end = s.manifold_path(nominal)?.at(nominal, 1.0).map_err(|e| e.to_string())?;
+        if let Ok((w, _)) = reserve_path(&plant, start.alpha, start.w, end.w) {
+            if w != start.w {
+                let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok(*nominal) };
+                start = perch;
+            }
+        }
+    }
     let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok(*nominal) };
     let imu = crate::sensors::SensorSettings::default().imu;
     let theta = crate::calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);

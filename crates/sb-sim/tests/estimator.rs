@@ -154,20 +154,22 @@ fn plant_draws_stay_within_the_spread_and_repeat() {
 /// A drawn robot starts at rest at its own balance (same w*, α* as the path's start, its own θ
 /// from eq 17), not at the model's pose, which would release it off balance; the nominal robot
 /// starts where it always did; a robot with no balance there (a chassis moment m_C L_C a few per
-/// cent short at the whole-tread climb's w* = 0, α* = 150°) starts at the model's pose.
+/// cent short at the whole-tread climb's w* = 0, α* = 150°) perches further up the tread.
 #[test]
 fn a_drawn_robot_starts_at_its_own_balance() {
     let mut nominal = preset(Kind::Climb);
     nominal.duration = 0.02;
     nominal.move_time = 0.02;
-    let first = |l_c_factor: f64| {
+    let first_with = |l_c_factor: f64, calibrate: bool| {
         let mut drawn = nominal;
+        drawn.calibrate_chassis = calibrate;
         let mut plant = nominal.params;
         plant.l_c *= l_c_factor;
         drawn.plant_params = Some(plant);
         let o = simulate(&drawn).unwrap();
         (o.run.trace.q[0], o.run.trace.qd[0], drawn.build_plant_params().unwrap())
     };
+    let first = |l_c_factor: f64| first_with(l_c_factor, true);
     let qa = simulate(&nominal).unwrap().run.trace.q[0];
     let p_nominal = nominal.build_params().unwrap();
     let start = sb_model::equilibrium::equilibrium_at_w(&p_nominal, qa[0], qa[2]).unwrap();
@@ -179,10 +181,18 @@ fn a_drawn_robot_starts_at_its_own_balance() {
     assert!((qb[3] - (own.theta + nominal.pitch0)).abs() < 1e-12, "theta {} vs own balance {}", qb[3], own.theta);
     assert!((own.theta - start.theta).abs() > 1e-3, "the drawn robot's balance differs: {} vs {}", own.theta, start.theta);
     assert!(qdb.iter().all(|v| *v == 0.0), "at rest");
-    // L_C 8 % short: eq (17) has no solution at the start point, so the model's pose it is.
-    let (qc, _, p_short) = first(0.92);
+    // L_C 8 % short: eq (17) has no solution at w* = 0. With the perch calibration (the default)
+    // it perches, and climbs from, the first point of the tread where it keeps the chassis
+    // reserve itself, at its own balance and at rest; without, it starts at the model's pose.
+    let (qc, qdc, p_short) = first(0.92);
     assert!(sb_model::equilibrium::equilibrium_at_w(&p_short, qa[0], qa[2]).is_err());
-    assert_eq!(qc, qa);
+    let own = sb_model::equilibrium::equilibrium_at_w(&p_short, qc[0], qc[2]).unwrap();
+    assert!(qc[0] > 0.005 && qc[0] < 0.03 && qc[2] == qa[2], "perched at w = {}", qc[0]);
+    assert!((qc[3] - (own.theta + nominal.pitch0)).abs() < 1e-12 && qdc.iter().all(|v| *v == 0.0));
+    let reserve = 1.0 - sb_sim::scenario::CHASSIS_RESERVE;
+    assert!(own.theta.sin().abs() <= reserve + 1e-3, "|sin theta| = {}", own.theta.sin().abs());
+    let (qd, _, _) = first_with(0.92, false);
+    assert_eq!(qd, qa, "without calibration: the model's pose at the model's start");
 }
 
 /// "Completed" is not "held": the Table I robot cannot hold a point of the descent's path
