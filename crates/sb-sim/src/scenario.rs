@@ -600,17 +600,37 @@ fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Re
         // The robot perches at the path's first point where it keeps the chassis reserve itself
         // (where the model's robot would start, unless this one has a few per cent less moment).
         let end = s.manifold_path(nominal)?.at(nominal, 1.0).map_err(|e| e.to_string())?;
-        if let Ok((w, _)) = reserve_path(&plant, start.alpha, start.w, end.w) {
-            if w != start.w {
-                let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok(*nominal) };
-                start = perch;
-            }
+        if let Ok((w, _)) = reserve_path(&plant, start.alpha, start.w, end.w)
+            && w != start.w
+        {
+            let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok(*nominal) };
+            start = perch;
         }
     }
     let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok(*nominal) };
     let imu = crate::sensors::SensorSettings::default().imu;
     let theta = crate::calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);
-    let Some(p) = crate::calibration::calibrated(&s.params, nominal, &start, theta) else { return Ok(*nominal) };
+    // A climb or descent: a second perch SECOND_PERCH further along the path (or at its end),
+    // and both moments from the two (calibration.rs); else, or where the robot cannot rest
+    // there, the chassis moment from the first alone.
+    let second = if matches!(s.kind, Kind::Climb | Kind::Descend) {
+        let path = s.manifold_path(nominal)?;
+        let far = (1..=96)
+            .filter_map(|k| path.at(nominal, f64::from(k) / 96.0).ok())
+            .find(|e| (e.w - start.w).abs() >= crate::calibration::SECOND_PERCH);
+        far.and_then(|e| sb_model::equilibrium::equilibrium_at_w(&plant, e.w, e.alpha).ok()).map(|own2| {
+            let seed = s.seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            crate::calibration::Perch { w: own2.w, alpha: own2.alpha, theta: crate::calibration::measured_theta(own2.theta, s.ideal_sensors, imu, seed) }
+        })
+    } else {
+        None
+    };
+    let first = crate::calibration::Perch { w: start.w, alpha: start.alpha, theta };
+    let calibrated = match second {
+        Some(second) => crate::calibration::calibrated_two(&s.params, nominal, first, second),
+        None => crate::calibration::calibrated(&s.params, nominal, &start, theta),
+    };
+    let Some(p) = calibrated else { return Ok(*nominal) };
     let flyable = s.manifold_path(&p).is_ok_and(|path| (0..=96).all(|k| path.at(&p, f64::from(k) / 96.0).is_ok()));
     Ok(if flyable { p } else { *nominal })
 }

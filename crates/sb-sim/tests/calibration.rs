@@ -79,3 +79,54 @@ fn the_models_robot_is_not_recalibrated_and_a_drawn_one_is() {
     assert!((x_ref0[2] - own.theta).abs() < 2e-3, "reference theta {} vs the robot's own {}", x_ref0[2], own.theta);
     assert!((u.run.trace.x_ref[0][2] - start.theta).abs() < 1e-12, "uncalibrated: the model's theta");
 }
+
+/// Two perches give back both moments of eq (17), m_C L_C and m_T L_T (per unit of total mass:
+/// statics sees no common scale), exactly from the robot's own balance, at one α or two; the
+/// model's robot at its own balance is not recalibrated; and the two-perch design balances where
+/// the robot does all along the path, where one perch matches only at the perch.
+#[test]
+fn two_perches_give_back_both_moments() {
+    use sb_sim::calibration::{Perch, calibrated_two, moments};
+    let nominal = preset(Kind::Climb);
+    let p = nominal.build_params().unwrap();
+    let perch = |q: &sb_model::Params<f64>, w: f64, alpha_deg: f64| {
+        let e = equilibrium_at_w(q, w, alpha_deg.to_radians()).unwrap();
+        Perch { w, alpha: e.alpha, theta: e.theta }
+    };
+    for k in 0..30 {
+        let f = f64::from(k) / 29.0;
+        let mut b = nominal.params;
+        b.m_t *= 0.92 + 0.16 * f;
+        b.l_t *= 1.05 - 0.1 * f;
+        b.l_c *= 0.97 + 0.06 * (1.0 - f);
+        b.m_s *= 0.95 + 0.1 * f;
+        let q = b.build().unwrap();
+        for (a1, a2) in [(150.0, 150.0), (150.0, 140.0)] {
+            let (x, y) = moments(&p, perch(&q, 0.05, a1), perch(&q, 0.15, a2)).unwrap();
+            let scale = p.m() / q.m();
+            assert!((x / (q.m_c() * q.l_c() * scale) - 1.0).abs() < 1e-10, "chassis moment, k = {k}");
+            assert!((y / (q.m_t() * q.l_t() * scale) - 1.0).abs() < 1e-10, "tread moment, k = {k}");
+        }
+    }
+    let (a, b) = (perch(&p, 0.0, 150.0), perch(&p, 0.1, 150.0));
+    assert!(calibrated_two(&nominal.params, &p, a, b).is_none(), "the model's robot");
+    assert!(moments(&p, a, a).is_none(), "one perch twice is no second equation");
+    // A heavier tread assembly: one perch puts its moment into L_C; two find it.
+    let mut heavy = nominal.params;
+    heavy.m_t *= 1.08;
+    let q = heavy.build().unwrap();
+    let (a, b) = (perch(&q, 0.02, 150.0), perch(&q, 0.12, 150.0));
+    let two = calibrated_two(&nominal.params, &p, a, b).unwrap();
+    let start = equilibrium_at_w(&p, a.w, a.alpha).unwrap();
+    let one = calibrated(&nominal.params, &p, &start, a.theta).unwrap();
+    let gap = |d: &sb_model::Params<f64>, w: f64| {
+        let own = equilibrium_at_w(&q, w, a.alpha).unwrap().theta.sin();
+        (equilibrium_at_w(d, w, a.alpha).unwrap().theta.sin() - own).abs()
+    };
+    // The robot's own total mass differs (m_T is part of it): the model's m scales both sides
+    // of eq (17) alike, so sin theta* matches exactly.
+    for w in [0.02, 0.08, 0.15, 0.22] {
+        assert!(gap(&two, w) < 1e-9, "two perches at w = {w}: {}", gap(&two, w));
+    }
+    assert!(gap(&one, 0.02) < 1e-9 && gap(&one, 0.22) > 1e-2, "one perch: {} at the end", gap(&one, 0.22));
+}
