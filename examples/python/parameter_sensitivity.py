@@ -27,8 +27,9 @@ What it showed (20 draws a row, +/-10 %, 2026-12-15):
   leaves none.
 - With the chassis reserve (`sb_sim::scenario::CHASSIS_RESERVE`: the path kept where the
   calibrated robot has |sin theta*| <= 0.98, so such a robot perches and starts ~2 cm up the
-  tread): every row holds 20/20, climb and descent, the 10 robots with no balance on the
-  paper's path included.
+  tread) and the two perches (`sb_sim::calibration::calibrated_two`: m_C L_C and m_T L_T from
+  the robot's balance at two points): every row holds 20/20, climb and descent, the 10 robots
+  with no balance on the paper's path included.
 - A second, smaller mechanism is visible on the Table I descent (which no Table I robot can
   hold, see the estimator table): the perch calibration measures the moment m_C L_C and puts all
   of it into L_C, so a heavier chassis is designed with the right moment but the wrong total

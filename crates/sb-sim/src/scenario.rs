@@ -20,7 +20,8 @@ use sb_control::{
 };
 use sb_estim::EstimatorKind;
 use sb_estim::sensor_model::EncoderImperfections;
-use sb_model::{Coords, Params, ParamsBuilder, horizontal_equilibrium};
+use sb_control::planner::PlanSettings;
+use sb_model::{Coords, Params, ParamsBuilder, Stair, horizontal_equilibrium};
 
 use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
 use crate::trace::Retention;
@@ -90,6 +91,10 @@ pub struct Scenario {
     /// A planned path (`switchblade plan`, [`sb_control::planner`]) for climb and descend
     /// (flown backwards): replaces `alpha`, `w_start`, `w_end` and the `rise` rule.
     pub plan: Option<Path<f64>>,
+    /// The stair and settings `plan` was made with, if known: with the perch calibration, a
+    /// robot measured to differ from its model gets the plan made again for it (the model's plan
+    /// can ask for a balance the robot does not have). `None`: the plan is flown as given.
+    pub replan: Option<(Stair<f64>, PlanSettings)>,
     /// Time to move from w_start to w_end \[s\] (0 for balance).
     pub move_time: f64,
     /// Total simulated time \[s\].
@@ -144,6 +149,7 @@ impl Scenario {
             w_end: f64::NAN,
             rise: None,
             plan: None,
+            replan: None,
             move_time: 0.0,
             duration: 10.0,
             pitch0: 0.05,
@@ -465,7 +471,15 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             ));
         }
     }
-    let p = calibrated_design_params(s, &s.build_params()?)?;
+    let (p, replanned) = calibrated_design_params(s, &s.build_params()?)?;
+    let with_plan;
+    let s = match replanned {
+        Some(path) => {
+            with_plan = Scenario { plan: Some(path), ..*s };
+            &with_plan
+        }
+        None => s,
+    };
     let plant = Plant::new(s.build_plant_params()?);
     let settings = DesignSettings::<f64>::default();
     let (a_s, b_s, a_t, b_t) = s.compensator;
@@ -589,10 +603,11 @@ static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64,
 /// descent's first point where the robot itself keeps [`CHASSIS_RESERVE`]). Kept
 /// nominal when calibration is off, for balance, when the plant has no balance at the start (it
 /// cannot be at rest there), when the correction is within the measurement's resolution, and
-/// when the calibrated robot could not fly the path (an unreachable point).
-fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Result<sb_model::Params<f64>, String> {
+/// when the calibrated robot could not fly the path (an unreachable point). With a plan whose
+/// stair is known (`replan`), also the plan made for the calibrated robot.
+fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Result<(sb_model::Params<f64>, Option<Path<f64>>), String> {
     if !s.calibrate_chassis || s.kind == Kind::Balance {
-        return Ok(*nominal);
+        return Ok((*nominal, None));
     }
     let plant = s.build_plant_params()?;
     let mut start = s.manifold_path(nominal)?.at(nominal, 0.0).map_err(|e| e.to_string())?;
@@ -603,11 +618,11 @@ fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Re
         if let Ok((w, _)) = reserve_path(&plant, start.alpha, start.w, end.w)
             && w != start.w
         {
-            let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok(*nominal) };
+            let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok((*nominal, None)) };
             start = perch;
         }
     }
-    let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok(*nominal) };
+    let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok((*nominal, None)) };
     let imu = crate::sensors::SensorSettings::default().imu;
     let theta = crate::calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);
     // A climb or descent: a second perch SECOND_PERCH further along the path (or at its end),
@@ -630,9 +645,12 @@ fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Re
         Some(second) => crate::calibration::calibrated_two(&s.params, nominal, first, second),
         None => crate::calibration::calibrated(&s.params, nominal, &start, theta),
     };
-    let Some(p) = calibrated else { return Ok(*nominal) };
-    let flyable = s.manifold_path(&p).is_ok_and(|path| (0..=96).all(|k| path.at(&p, f64::from(k) / 96.0).is_ok()));
-    Ok(if flyable { p } else { *nominal })
+    let Some(p) = calibrated else { return Ok((*nominal, None)) };
+    // A plan made for the model is made again for the measured robot, when the stair is known.
+    let replanned = s.replan.and_then(|(stair, settings)| sb_control::planner::plan(&p, &stair, &settings).ok()).map(|pl| pl.path);
+    let flown = Scenario { plan: replanned.or(s.plan), ..*s };
+    let flyable = flown.manifold_path(&p).is_ok_and(|path| (0..=96).all(|k| path.at(&p, f64::from(k) / 96.0).is_ok()));
+    Ok(if flyable { (p, replanned) } else { (*nominal, None) })
 }
 
 /// Where the simulated robot starts: at rest at the path's first equilibrium, and when the plant

@@ -209,8 +209,9 @@ pub fn planned_climb() -> Result<Scenario, String> {
     let params = preset(Kind::Climb).params;
     let stair = sb_model::Stair::residential();
     let p = params.build().map_err(|e| e.to_string())?;
-    let plan = sb_control::planner::plan(&p, &stair, &sb_control::planner::PlanSettings::default()).map_err(|e| e.to_string())?;
-    Ok(Scenario::planned_climb(params, plan.path, stair.rise))
+    let settings = sb_control::planner::PlanSettings::default();
+    let plan = sb_control::planner::plan(&p, &stair, &settings).map_err(|e| e.to_string())?;
+    Ok(Scenario { replan: Some((stair, settings)), ..Scenario::planned_climb(params, plan.path, stair.rise) })
 }
 
 /// The seeds × encoder-errors cell of `kind` with `sensing` (2 · `seeds` runs).

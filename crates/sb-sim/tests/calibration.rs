@@ -130,3 +130,39 @@ fn two_perches_give_back_both_moments() {
     }
     assert!(gap(&one, 0.02) < 1e-9 && gap(&one, 0.22) > 1e-2, "one perch: {} at the end", gap(&one, 0.22));
 }
+
+/// A plan made for the model can ask a drawn robot for a balance it does not have (the planned
+/// climb's end, w* ≈ 0.22 m, α* ≈ 138°, for a robot a few per cent short of chassis moment):
+/// flown as given, the design falls back to the model's and the robot falls; with its stair
+/// known (`replan`), the plan is made again for the measured robot and the climb is held.
+#[test]
+fn a_plan_is_made_again_for_the_measured_robot() {
+    let planned = sb_sim::study::planned_climb().unwrap();
+    assert!(planned.replan.is_some());
+    // The first draws that fall with the model's plan as given: each has a point of it where
+    // it cannot balance, and is held with the plan made again for it.
+    let path = planned.plan.unwrap();
+    let p = planned.build_params().unwrap();
+    let falls: Vec<_> = (1..=40)
+        .map(|seed| drawn_plant(&planned, seed, 0.1))
+        .filter(|d| !simulate(&sb_sim::scenario::Scenario { replan: None, ..*d }).unwrap().run.end.completed())
+        .take(2)
+        .collect();
+    assert_eq!(falls.len(), 2, "two drawn robots that fall with the model's plan");
+    for d in falls {
+        let q = d.build_plant_params().unwrap();
+        let unreachable = (0..=96).any(|k| {
+            let e = path.at(&p, f64::from(k) / 96.0).unwrap();
+            equilibrium_at_w(&q, e.w, e.alpha).is_err()
+        });
+        assert!(unreachable, "a point of the model's plan has no balance for the robot");
+        let o = simulate(&d).unwrap();
+        assert!(sb_sim::study::held(&o), "re-planned: {}", o.run.end);
+        assert_ne!(o.scenario.plan, planned.plan, "another plan");
+    }
+    // The model's robot keeps the model's plan.
+    let mut short = planned;
+    short.duration = 2.0;
+    short.move_time = 1.5;
+    assert_eq!(simulate(&short).unwrap().scenario.plan, planned.plan);
+}
