@@ -174,7 +174,8 @@ pub fn run(candidates: &[Vec<(&'static str, f64)>], s: &StudySettings, threads: 
             Ok((b, pl)) => {
                 result.margin = Ok(pl.worst_margin);
                 result.binding = pl.binding.name();
-                let base = Scenario::planned_climb(b, pl.path, stair.rise);
+                // A drawn robot flies the plan made for it as the perch calibration measures it.
+                let base = Scenario { replan: Some((stair, PlanSettings::default())), ..Scenario::planned_climb(b, pl.path, stair.rise) };
                 for run in verification_runs(&base, s.seeds) {
                     scenarios.push(run);
                     owner.push((k, false));
