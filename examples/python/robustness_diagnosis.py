@@ -6,7 +6,7 @@ drawn +/-10 % from the model (issue 12's robustness row), and what that says abo
 Each draw (numpy's generator, seed = draw index) scales the masses, inertias, mu_k, c_T,
 sigma_S, zeta_S and L_C uniformly within +/-spread; the controller and the filter keep the
 nominal design (``calibrate_chassis=False``; the last line gives the same draws with the perch
-calibration, the default, which designs for the chassis moment measured at rest). For each draw it prints how the climb ended with ideal sensors and with the
+calibration, the default, which designs for the moments measured at rest). For each draw it prints how the climb ended with ideal sensors and with the
 Kalman filter, and the spectral radius of the nominal gain closed around the drawn robot's
 linearization (at five points of the climb, the worst), and whether the drawn robot has a
 balance at all at the climb's start point (w* = 0, alpha* = 150 deg: eq 17's arcsin). The
@@ -33,8 +33,9 @@ the 57 failures come within 3 s of the start.
   the tread, 2 cm away, within half a second.
 - The nominal gain leaves the linearized loop unstable for 17 of 100 draws somewhere along
   the climb, and barely (worst radius 1.0035): not the cause.
-- With the perch calibration (the default), the same draws complete 63/100 with the Kalman
-  filter and 50/100 with ideal sensors.
+- With the perch calibration (the default: two perches, and the path kept where the measured
+  robot has a chassis moment reserve), the same draws complete 99/100 with the Kalman filter and
+  100/100 with ideal sensors (63/100 and 50/100 with the one-perch calibration alone).
 """
 
 import argparse
