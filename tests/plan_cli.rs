@@ -56,6 +56,30 @@ fn plan_names_what_makes_a_stair_impossible_or_a_plan_unreachable() {
     assert!(err.contains("max_slope"), "{err}");
 }
 
+/// The plan file keeps the planner settings it was made with, so a flown plan can be made again
+/// for a robot measured to differ from its model; a file without them reads as before.
+#[test]
+fn plan_files_keep_their_planner_settings() {
+    let file = temp("settings.toml");
+    let f = file.to_str().unwrap();
+    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--tilt-reserve", "0.06", "--max-chassis-angle", "78", "--out", f]);
+    assert_eq!(code, 0, "{out}{err}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let read = switchblade::sim::plan_file::parse(&text, sb_model::ParamsBuilder::default()).unwrap();
+    let settings = read.settings.expect("[planner] written");
+    assert_eq!(settings.tilt_reserve, 0.06);
+    assert!((settings.max_chassis_angle.to_degrees() - 78.0).abs() < 1e-12);
+    let defaults = sb_control::planner::PlanSettings::default();
+    assert_eq!((settings.alpha_steps, settings.w_steps, settings.max_slope), (defaults.alpha_steps, defaults.w_steps, defaults.max_slope));
+    // Without the table (a file from before): the same plan, no settings, flown as given.
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let mut old = table.clone();
+    old.remove("planner");
+    let old = switchblade::sim::plan_file::parse(&toml::to_string(&old).unwrap(), sb_model::ParamsBuilder::default()).unwrap();
+    assert_eq!((old.settings, old.knots, old.stair), (None, read.knots, read.stair));
+    std::fs::remove_file(&file).unwrap();
+}
+
 #[test]
 fn bad_plan_files_are_named() {
     let bad = temp("bad.toml");

@@ -51,6 +51,27 @@ def test_simulate_flies_the_plan_with_the_modelled_sensors():
     assert r["peak_u"][0] < 1.0  # never saturates the sprocket motor
 
 
+def test_a_robot_short_of_chassis_moment_flies_its_own_plan():
+    """The model's plan ends where a robot 8 % short of chassis moment has no balance (eq 17's
+    argument beyond 1): flown as given it falls; with the plan's "run" and "settings" the perch
+    calibration measures the robot and the plan is made again for it, and the climb completes."""
+    pl = sb.plan(STRONG)
+    assert pl["settings"] == {"tilt_reserve": 0.05, "max_chassis_angle_deg": 80.0, "max_slope": 2.0,
+                              "end_clearance": 0.02, "alpha_steps": 161, "w_steps": 45}
+    short = {"L_C": 0.92 * STRONG.L_C}
+    weak = sb.Params(sigma_S=8.0, **short)
+    assert max(abs(sb.sin_theta_star(weak, wi, ai)) for wi, ai in zip(pl["w"], pl["alpha"])) > 1.0
+    given = {k: v for k, v in pl.items() if k != "settings"}
+    as_given = sb.simulate("climb", params=STRONG, plan=given, plant_params=short, seed=3)
+    own = sb.simulate("climb", params=STRONG, plan=pl, plant_params=short, seed=3)
+    assert not as_given["completed"], as_given["end"]
+    assert own["completed"], own["end"]
+    with pytest.raises(TypeError, match="unknown setting"):
+        sb.simulate("climb", params=STRONG, plan={**pl, "settings": {"speed": 1.0}})
+    with pytest.raises(TypeError, match="must be the dict"):
+        sb.simulate("climb", params=STRONG, plan={**pl, "settings": 3})
+
+
 def test_plan_errors():
     with pytest.raises(sb.PlanError, match="more than the tread can span"):
         sb.plan(rise=0.5)

@@ -20,7 +20,9 @@ use crate::params::PyParams;
 /// Returns a dict: "feasible" (worst margin > 0), "worst_margin", "worst_w" [m], "worst_alpha"
 /// [rad], "binding" ("sprocket motor" or "tread-assembly motor"), "budget" (dict: feedforward,
 /// friction, reserve of the binding motor there), "mean_margin", "w", "alpha" (the knots, m and
-/// rad), "rise", "run". Pass it to `simulate("climb", plan=...)` to fly it.
+/// rad), "rise", "run", "settings" (dict: the planner settings above). Pass it to
+/// `simulate("climb", plan=...)` to fly it; with "run" and "settings" there, a robot the perch
+/// calibration measures to differ from its model flies the plan made again for it.
 ///
 /// Raises PlanError (a ValueError) for an impossible stair (a rise beyond what the tread
 /// spans, a non-positive run), bad settings, or no path (naming why).
@@ -66,6 +68,14 @@ fn plan<'py>(
     d.set_item("alpha", PyArray1::from_slice(py, planned.path.alpha()))?;
     d.set_item("rise", planned.stair.rise)?;
     d.set_item("run", planned.stair.run)?;
+    let given = PyDict::new(py);
+    given.set_item("tilt_reserve", settings.tilt_reserve)?;
+    given.set_item("max_chassis_angle_deg", max_chassis_angle_deg)?;
+    given.set_item("max_slope", settings.max_slope)?;
+    given.set_item("end_clearance", settings.end_clearance)?;
+    given.set_item("alpha_steps", settings.alpha_steps)?;
+    given.set_item("w_steps", settings.w_steps)?;
+    d.set_item("settings", given)?;
     Ok(d)
 }
 

@@ -141,6 +141,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
                     if let Some(r) = d.get_item("rise")? {
                         s.rise = Some(float("plan[\"rise\"]", &r)?);
                     }
+                    s.replan = replan_of(d)?;
                     plan_knots = Some(w.into_iter().zip(alpha).collect());
                 }
             }
@@ -190,7 +191,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
 /// velocity_estimator, plan (the dict `plan()` returns: climb flies its path, descend flies it
-/// backwards), plant_params (a dict {paper name: value} on top of `params`, or a Params:
+/// backwards; with its "run" and "settings", a robot the perch calibration measures to differ
+/// from its model flies the plan made again for it), plant_params (a dict {paper name: value} on top of `params`, or a Params:
 /// the simulated robot differs from the designed one), encoder_errors, seed, rtol, atol;
 /// `params` a Params (what the controller and the observer are designed with); `out` a path to
 /// write the MCAP log to, written while the run goes (a run killed at any moment leaves every
@@ -397,4 +399,30 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_rayon, m)?)?;
     m.add("MODE_NAMES", MODE_NAMES.to_vec())?;
     Ok(())
+}
+
+/// The stair and planner settings of a `plan()` dict ("rise", "run", "settings"), for making the
+/// plan again for a robot the perch calibration measures to differ from its model; `None` when
+/// the dict lacks them (a hand-made plan is flown as given).
+fn replan_of(d: &Bound<'_, PyDict>) -> PyResult<Option<(sb_model::Stair<f64>, sb_control::planner::PlanSettings)>> {
+    let (Some(rise), Some(run), Some(given)) = (d.get_item("rise")?, d.get_item("run")?, d.get_item("settings")?) else {
+        return Ok(None);
+    };
+    let given = given.cast::<PyDict>().map_err(|_| type_error("plan[\"settings\"] must be the dict plan() returns"))?;
+    let mut settings = sb_control::planner::PlanSettings::default();
+    for (k, v) in given.iter() {
+        let key: String = k.extract().map_err(|_| type_error("plan[\"settings\"] keys must be str"))?;
+        let name = format!("plan[\"settings\"][{key:?}]");
+        match key.as_str() {
+            "tilt_reserve" => settings.tilt_reserve = float(&name, &v)?,
+            "max_chassis_angle_deg" => settings.max_chassis_angle = float(&name, &v)?.to_radians(),
+            "max_slope" => settings.max_slope = float(&name, &v)?,
+            "end_clearance" => settings.end_clearance = float(&name, &v)?,
+            "alpha_steps" => settings.alpha_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
+            "w_steps" => settings.w_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
+            other => return Err(type_error(format!("plan[\"settings\"] has an unknown setting '{other}'"))),
+        }
+    }
+    let stair = sb_model::Stair { rise: float("plan[\"rise\"]", &rise)?, run: float("plan[\"run\"]", &run)? };
+    Ok(Some((stair, settings)))
 }

@@ -242,6 +242,7 @@ impl ScenarioArgs {
             let file = crate::plan_file::read(path, s.params)?;
             s.params = file.params;
             s.rise = Some(file.stair.0);
+            s.replan = file.settings.map(|settings| (sb_model::Stair { rise: file.stair.0, run: file.stair.1 }, settings));
             knots = Some((path.clone(), file.knots));
         }
         s.params = self.robot.apply(s.params)?;

@@ -72,7 +72,7 @@ pub fn run(a: &PlanArgs) -> ExitCode {
     );
     println!("mean margin         {:.3}", planned.mean_margin);
     if let Some(out) = &a.out {
-        let text = match crate::plan_file::format(&planned, &builder) {
+        let text = match crate::plan_file::format(&planned, &builder, &settings(a)) {
             Ok(t) => t,
             Err(e) => return fail(e),
         };

@@ -17,16 +17,23 @@
 //! w = [0.0213, 0.0248, ...]          # m
 //! alpha_deg = [133.0, 133.0, ...]
 //!
+//! [planner]                           # the settings it was made with
+//! alpha_min_deg = 95.0
+//! ...
+//!
 //! [params]                            # the robot the plan was made for
 //! sigma_S = 8.0
 //! ...
 //! ```
 //!
-//! `[verdict]` is for the reader; only `[stair]`, `[path]` and `[params]` are read back.
+//! `[verdict]` is for the reader; `[stair]`, `[path]`, `[planner]` and `[params]` are read back.
+//! With `[planner]` (files written since 2026-12-15) the stair and the settings let a flown plan
+//! be made again for a robot the perch calibration measures to differ from its model
+//! ([`crate::scenario::Scenario::replan`]); a file without it is flown as given.
 
 use std::path::Path as FsPath;
 
-use sb_control::planner::Plan;
+use sb_control::planner::{Plan, PlanSettings};
 use sb_model::ParamsBuilder;
 use serde::{Deserialize, Serialize};
 
@@ -55,17 +62,62 @@ struct PathTable {
     alpha_deg: Vec<f64>,
 }
 
+/// [`PlanSettings`] with its angles in degrees.
+#[derive(Serialize, Deserialize)]
+struct PlannerTable {
+    alpha_min_deg: f64,
+    alpha_max_deg: f64,
+    alpha_steps: usize,
+    w_steps: usize,
+    end_clearance: f64,
+    max_slope: f64,
+    tilt_reserve: f64,
+    max_chassis_angle_deg: f64,
+}
+
+impl From<&PlanSettings> for PlannerTable {
+    fn from(s: &PlanSettings) -> Self {
+        Self {
+            alpha_min_deg: s.alpha_min.to_degrees(),
+            alpha_max_deg: s.alpha_max.to_degrees(),
+            alpha_steps: s.alpha_steps,
+            w_steps: s.w_steps,
+            end_clearance: s.end_clearance,
+            max_slope: s.max_slope,
+            tilt_reserve: s.tilt_reserve,
+            max_chassis_angle_deg: s.max_chassis_angle.to_degrees(),
+        }
+    }
+}
+
+impl From<&PlannerTable> for PlanSettings {
+    fn from(t: &PlannerTable) -> Self {
+        Self {
+            alpha_min: t.alpha_min_deg.to_radians(),
+            alpha_max: t.alpha_max_deg.to_radians(),
+            alpha_steps: t.alpha_steps,
+            w_steps: t.w_steps,
+            end_clearance: t.end_clearance,
+            max_slope: t.max_slope,
+            tilt_reserve: t.tilt_reserve,
+            max_chassis_angle: t.max_chassis_angle_deg.to_radians(),
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct Written {
     stair: StairTable,
     verdict: Verdict,
     path: PathTable,
+    planner: PlannerTable,
 }
 
 #[derive(Deserialize)]
 struct Read {
     stair: StairTable,
     path: PathTable,
+    planner: Option<PlannerTable>,
 }
 
 /// What a plan file holds for a climb: the stair, the knots (w* \[m\], α* \[rad\]) and the robot.
@@ -77,6 +129,8 @@ pub struct PlanFile {
     pub knots: Vec<(f64, f64)>,
     /// The robot the plan was made for, on top of the base given to [`read`].
     pub params: ParamsBuilder,
+    /// The planner settings it was made with (`None`: a file from before they were written).
+    pub settings: Option<PlanSettings>,
 }
 
 /// The one-line verdict (also the file's first comment line).
@@ -95,11 +149,11 @@ pub fn verdict_line(plan: &Plan) -> String {
     )
 }
 
-/// The file text for `plan`, made for the robot `params`.
+/// The file text for `plan`, made for the robot `params` with `settings`.
 ///
 /// # Errors
 /// The TOML serializer's message (never expected for finite numbers).
-pub fn format(plan: &Plan, params: &ParamsBuilder) -> Result<String, String> {
+pub fn format(plan: &Plan, params: &ParamsBuilder, settings: &PlanSettings) -> Result<String, String> {
     let written = Written {
         stair: StairTable { rise: plan.stair.rise, run: plan.stair.run },
         verdict: Verdict {
@@ -114,6 +168,7 @@ pub fn format(plan: &Plan, params: &ParamsBuilder) -> Result<String, String> {
             mean_margin: plan.mean_margin,
         },
         path: PathTable { w: plan.path.w().to_vec(), alpha_deg: plan.path.alpha().iter().map(|a| a.to_degrees()).collect() },
+        planner: PlannerTable::from(settings),
     };
     let body = toml::to_string(&written).map_err(|e| e.to_string())?;
     let header = format!("switchblade plan: {}\nthe robot it was made for is [params]", verdict_line(plan));
@@ -148,5 +203,6 @@ pub fn parse(text: &str, base: ParamsBuilder) -> Result<PlanFile, String> {
         stair: (read.stair.rise, read.stair.run),
         knots: read.path.w.iter().zip(&read.path.alpha_deg).map(|(&w, &a)| (w, a.to_radians())).collect(),
         params,
+        settings: read.planner.as_ref().map(PlanSettings::from),
     })
 }

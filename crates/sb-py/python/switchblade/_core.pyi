@@ -699,8 +699,10 @@ def plan(
     """The climb of a stair (rise, run [m]) planned on the equilibrium manifold: the path of
     largest worst torque margin, by dynamic programming. Returns "feasible", "worst_margin",
     "worst_w", "worst_alpha", "binding", "budget" (feedforward, friction, reserve),
-    "mean_margin", "w", "alpha" (the knots), "rise", "run"; ``simulate("climb", plan=...)``
-    flies it. PlanError for an impossible stair, bad settings or no path."""
+    "mean_margin", "w", "alpha" (the knots), "rise", "run", "settings" (the planner settings);
+    ``simulate("climb", plan=...)`` flies it, and makes it again for a robot the perch
+    calibration measures to differ from its model. PlanError for an impossible stair, bad
+    settings or no path."""
 
 def decode_telemetry(
     capture: Union[str, "os.PathLike[str]"],
