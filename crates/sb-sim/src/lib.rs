@@ -15,14 +15,16 @@
 //! - [`closed_loop`]: sensors → estimator → controller → ZOH → plant, every 10 ms.
 //! - [`trace`]: what a run records, the end reason, Table II statistics.
 //! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
+//! - [`calibration`]: eq (17) solved for the moments a robot at rest measures; [`perch`]: the
+//!   perch procedure of a run (where it rests, what it measures, what it is designed for).
 //! - [`study`]: the estimator study (completion over seeds and plant draws), on rayon.
 //! - [`log`]: MCAP logs (JSON messages with JSON schemas) and reading them back.
 //! - [`plot`]: SVG charts of a run for the CLI.
 //! - [`cli`]: the scenario commands of the `switchblade` CLI; [`params_file`]: parameter files.
 #![warn(missing_docs)]
 
-pub mod cli;
 pub mod calibration;
+pub mod cli;
 pub mod closed_loop;
 pub mod design_study;
 pub mod hybrid;
@@ -30,6 +32,7 @@ pub mod integrator;
 pub mod log;
 pub mod memo;
 pub mod params_file;
+pub mod perch;
 pub mod plan_cli;
 pub mod plan_file;
 pub mod plant;

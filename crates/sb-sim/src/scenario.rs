@@ -471,7 +471,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             ));
         }
     }
-    let (p, replanned) = calibrated_design_params(s, &s.build_params()?)?;
+    let (p, replanned) = crate::perch::designed_for(s, &s.build_params()?)?;
     let with_plan;
     let s = match replanned {
         Some(path) => {
@@ -597,61 +597,6 @@ static SCHEDULES: crate::memo::Memo<(GainSchedule<f64, PAPER_POINTS>, Vec<Design
 static BALANCE_DESIGNS: crate::memo::Memo<Design<f64>> = crate::memo::Memo::new();
 /// The Kalman filters of the runs so far, by their inputs.
 static OBSERVERS: crate::memo::Memo<(Observer<f64, PAPER_POINTS>, Vec<(f64, f64, f64)>)> = crate::memo::Memo::new();
-
-/// The parameters the run is designed with: the scenario's, or with the perch calibration
-/// ([`crate::calibration`]) the chassis moment measured at rest at the path's start (a climb's or
-/// descent's first point where the robot itself keeps [`CHASSIS_RESERVE`]). Kept
-/// nominal when calibration is off, for balance, when the plant has no balance at the start (it
-/// cannot be at rest there), when the correction is within the measurement's resolution, and
-/// when the calibrated robot could not fly the path (an unreachable point). With a plan whose
-/// stair is known (`replan`), also the plan made for the calibrated robot.
-fn calibrated_design_params(s: &Scenario, nominal: &sb_model::Params<f64>) -> Result<(sb_model::Params<f64>, Option<Path<f64>>), String> {
-    if !s.calibrate_chassis || s.kind == Kind::Balance {
-        return Ok((*nominal, None));
-    }
-    let plant = s.build_plant_params()?;
-    let mut start = s.manifold_path(nominal)?.at(nominal, 0.0).map_err(|e| e.to_string())?;
-    if s.plan.is_none() && matches!(s.kind, Kind::Climb | Kind::Descend) {
-        // The robot perches at the path's first point where it keeps the chassis reserve itself
-        // (where the model's robot would start, unless this one has a few per cent less moment).
-        let end = s.manifold_path(nominal)?.at(nominal, 1.0).map_err(|e| e.to_string())?;
-        if let Ok((w, _)) = reserve_path(&plant, start.alpha, start.w, end.w)
-            && w != start.w
-        {
-            let Ok(perch) = sb_model::equilibrium::equilibrium_at_w(nominal, w, start.alpha) else { return Ok((*nominal, None)) };
-            start = perch;
-        }
-    }
-    let Ok(own) = sb_model::equilibrium::equilibrium_at_w(&plant, start.w, start.alpha) else { return Ok((*nominal, None)) };
-    let imu = crate::sensors::SensorSettings::default().imu;
-    let theta = crate::calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);
-    // A climb or descent: a second perch SECOND_PERCH further along the path (or at its end),
-    // and both moments from the two (calibration.rs); else, or where the robot cannot rest
-    // there, the chassis moment from the first alone.
-    let second = if matches!(s.kind, Kind::Climb | Kind::Descend) {
-        let path = s.manifold_path(nominal)?;
-        let far = (1..=96)
-            .filter_map(|k| path.at(nominal, f64::from(k) / 96.0).ok())
-            .find(|e| (e.w - start.w).abs() >= crate::calibration::SECOND_PERCH);
-        far.and_then(|e| sb_model::equilibrium::equilibrium_at_w(&plant, e.w, e.alpha).ok()).map(|own2| {
-            let seed = s.seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            crate::calibration::Perch { w: own2.w, alpha: own2.alpha, theta: crate::calibration::measured_theta(own2.theta, s.ideal_sensors, imu, seed) }
-        })
-    } else {
-        None
-    };
-    let first = crate::calibration::Perch { w: start.w, alpha: start.alpha, theta };
-    let calibrated = match second {
-        Some(second) => crate::calibration::calibrated_two(&s.params, nominal, first, second),
-        None => crate::calibration::calibrated(&s.params, nominal, &start, theta),
-    };
-    let Some(p) = calibrated else { return Ok((*nominal, None)) };
-    // A plan made for the model is made again for the measured robot, when the stair is known.
-    let replanned = s.replan.and_then(|(stair, settings)| sb_control::planner::plan(&p, &stair, &settings).ok()).map(|pl| pl.path);
-    let flown = Scenario { plan: replanned.or(s.plan), ..*s };
-    let flyable = flown.manifold_path(&p).is_ok_and(|path| (0..=96).all(|k| path.at(&p, f64::from(k) / 96.0).is_ok()));
-    Ok(if flyable { (p, replanned) } else { (*nominal, None) })
-}
 
 /// Where the simulated robot starts: at rest at the path's first equilibrium, and when the plant
 /// is not the robot the controller was designed for (`plant_params`, a robustness run), at the
