@@ -160,6 +160,26 @@ pub fn feasible_w_range<T: Real>(p: &Params<T>, alpha: T, samples: usize) -> Opt
 /// as far as it reaches; with `reserve` = 0.02 it could still balance 2 % more of the other
 /// bodies' moment about the edge than the model's robot needs there. Found like
 /// [`feasible_w_range`] (which is the case `reserve` = 0); `None` where no sample keeps it.
+///
+/// # Example
+///
+/// At α* = 150° the Table I robot balances on the whole tread, with |sin θ*| = 0.972 at w* = 0;
+/// a chassis 5 % shorter keeps the 2 % reserve only from a little way up the tread.
+///
+/// ```
+/// use sb_control::trajectory::{feasible_w_range, reserve_w_range};
+/// use sb_model::{Params, ParamsBuilder};
+///
+/// let alpha = 150f64.to_radians();
+/// let model = Params::<f64>::switchblade();
+/// assert_eq!(reserve_w_range(&model, alpha, 0.02, 1001), feasible_w_range(&model, alpha, 1001));
+/// let mut b = ParamsBuilder::default();
+/// b.l_c *= 0.95;
+/// let short = b.build::<f64>().unwrap();
+/// let (lo, hi) = reserve_w_range(&short, alpha, 0.02, 1001).unwrap();
+/// assert!(lo > 0.005 && lo < 0.03 && hi == short.tread_length());
+/// assert!(feasible_w_range(&short, alpha, 1001).unwrap().0 < lo);
+/// ```
 #[must_use]
 pub fn reserve_w_range<T: Real>(p: &Params<T>, alpha: T, reserve: T, samples: usize) -> Option<(T, T)> {
     w_range_within(p, alpha, T::one() - reserve, samples)

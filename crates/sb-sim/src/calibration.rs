@@ -104,6 +104,27 @@ pub struct Perch {
 /// r) at two perches: eq (17) at both, m_C L_C sin θᵢ + m_T L_T sin αᵢ = m (r cos αᵢ + wᵢ sin αᵢ),
 /// solved by Cramer's rule. `None` when the perches are too alike (determinant below 1e-6) or a
 /// moment comes out non-positive.
+///
+/// # Example
+///
+/// A robot whose tread assembly is 8 % heavier than its model, at rest at two points of the
+/// paper's path (α* = 150°): both of its moments come back, scaled by the model's total mass.
+///
+/// ```
+/// use sb_model::{Params, ParamsBuilder, equilibrium::equilibrium_at_w};
+/// use sb_sim::calibration::{Perch, moments};
+///
+/// let model = Params::<f64>::switchblade();
+/// let mut b = ParamsBuilder::default();
+/// b.m_t *= 1.08;
+/// let robot = b.build::<f64>().unwrap();
+/// let alpha = 150f64.to_radians();
+/// let perch = |w: f64| Perch { w, alpha, theta: equilibrium_at_w(&robot, w, alpha).unwrap().theta };
+/// let (chassis, tread) = moments(&model, perch(0.02), perch(0.12)).unwrap();
+/// let scale = model.m() / robot.m();
+/// assert!((chassis / (robot.m_c() * robot.l_c() * scale) - 1.0).abs() < 1e-12);
+/// assert!((tread / (robot.m_t() * robot.l_t() * scale) - 1.0).abs() < 1e-12);
+/// ```
 #[must_use]
 pub fn moments(p: &Params<f64>, first: Perch, second: Perch) -> Option<(f64, f64)> {
     let m = p.m();
