@@ -76,3 +76,16 @@ def test_discretised_weights_match_van_loan():
     for got, key in ((w[:8, :8], "QD_CONSISTENT"), (w[:8, 8:], "ND_CONSISTENT"), (w[8:, 8:] + h * rc, "RD_CONSISTENT")):
         ref = np.array(data[key])
         assert np.max(np.abs(got - ref)) <= 1e-10 * np.max(np.abs(ref)), key
+
+
+def test_floating_base_fixture_is_what_its_derivation_writes():
+    """tools/derive_floating_base.py derives the floating-base model from its energies, checks
+    symbolically that it is the edge model on the edge, and regenerates the fixture the Rust test
+    reads; a hand-edited or stale fixture fails here (the script's --check)."""
+    import subprocess
+    import sys
+
+    script = Path(__file__).resolve().parents[2] / "tools" / "derive_floating_base.py"
+    out = subprocess.run([sys.executable, str(script), "--check"], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "J^T M J = M_edge" in out.stdout and "fixture current" in out.stdout, out.stdout

@@ -25,6 +25,8 @@
 //! - [`reduced`]: the reduced state x = (φ, α, θ, φ̇, α̇, θ̇), f(x), Γ(x), f_l(x) (§III, eq 19).
 //! - [`equilibrium`](mod@equilibrium): the static equilibrium manifold (eqs 13–17).
 //! - [`stair`]: a step's rise and run, and where the climb of one edge starts and ends.
+//! - [`floating_base`]: the same bodies as a planar floating base z = (x, y, α, φ, θ), with no
+//!   contact (issue 16's first part), and the map from the edge coordinates into it.
 //!
 //! Everything is `no_std`, allocation-free and generic over the scalar (`f32` or `f64`) through
 //! the [`Real`] bound.
@@ -35,6 +37,7 @@ pub mod bias;
 pub mod constraints;
 pub mod energy;
 pub mod equilibrium;
+pub mod floating_base;
 pub mod friction;
 pub mod input;
 pub mod kinematics;
