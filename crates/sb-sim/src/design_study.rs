@@ -175,7 +175,7 @@ pub fn run(candidates: &[Vec<(&'static str, f64)>], s: &StudySettings, threads: 
                 result.margin = Ok(pl.worst_margin);
                 result.binding = pl.binding.name();
                 // A drawn robot flies the plan made for it as the perch calibration measures it.
-                let base = Scenario { replan: Some((stair, PlanSettings::default())), ..Scenario::planned_climb(b, pl.path, stair.rise) };
+                let base = Scenario::planned_climb(b, &pl, PlanSettings::default());
                 for run in verification_runs(&base, s.seeds) {
                     scenarios.push(run);
                     owner.push((k, false));

@@ -21,6 +21,7 @@
 //! parameters, and the measurement adds the IMU model's noise.
 
 use sb_control::Path;
+use sb_estim::sensor_model::ImuModelConfig;
 use sb_model::Params;
 use sb_model::equilibrium::equilibrium_at_w;
 
@@ -38,11 +39,12 @@ pub fn designed_for(s: &Scenario, nominal: &Params<f64>) -> Result<(Params<f64>,
     }
     let plant = s.build_plant_params()?;
     let climb = matches!(s.kind, Kind::Climb | Kind::Descend);
-    let Some(start) = first_perch(s, nominal, &plant)? else { return model };
-    let Ok(own) = equilibrium_at_w(&plant, start.w, start.alpha) else { return model };
+    let path = s.manifold_path(nominal)?;
     let imu = crate::sensors::SensorSettings::default().imu;
+    let Some(start) = first_perch(s, nominal, &plant, &path)? else { return model };
+    let Ok(own) = equilibrium_at_w(&plant, start.w, start.alpha) else { return model };
     let theta = calibration::measured_theta(own.theta + s.pitch0, s.ideal_sensors, imu, s.seed);
-    let second = if climb { second_perch(s, nominal, &plant, start.w)? } else { None };
+    let second = if climb { second_perch(s, nominal, &plant, &path, start.w, imu) } else { None };
     let first = Perch { w: start.w, alpha: start.alpha, theta };
     let calibrated = match second {
         Some(second) => calibration::calibrated_two(&s.params, nominal, first, second),
@@ -59,8 +61,7 @@ pub fn designed_for(s: &Scenario, nominal: &Params<f64>) -> Result<(Params<f64>,
 /// climb or descent the first point where the robot `plant` keeps
 /// [`CHASSIS_RESERVE`](crate::scenario::CHASSIS_RESERVE). `None`
 /// when the model has no balance there.
-fn first_perch(s: &Scenario, nominal: &Params<f64>, plant: &Params<f64>) -> Result<Option<sb_model::Equilibrium<f64>>, String> {
-    let path = s.manifold_path(nominal)?;
+fn first_perch(s: &Scenario, nominal: &Params<f64>, plant: &Params<f64>, path: &Path<f64>) -> Result<Option<sb_model::Equilibrium<f64>>, String> {
     let start = path.at(nominal, 0.0).map_err(|e| e.to_string())?;
     if s.plan.is_some() || !matches!(s.kind, Kind::Climb | Kind::Descend) {
         return Ok(Some(start));
@@ -72,19 +73,17 @@ fn first_perch(s: &Scenario, nominal: &Params<f64>, plant: &Params<f64>) -> Resu
     })
 }
 
-/// The second perch: the first point of the model's path at least [`calibration::SECOND_PERCH`]
-/// from the first (in w), measured with an IMU seed of its own; `None` when the path is shorter
-/// or the robot has no balance there.
-fn second_perch(s: &Scenario, nominal: &Params<f64>, plant: &Params<f64>, w1: f64) -> Result<Option<Perch>, String> {
-    let path = s.manifold_path(nominal)?;
+/// The second perch: the first point of the model's `path` at least
+/// [`calibration::SECOND_PERCH`] from the first (in w), measured with an IMU seed of its own;
+/// `None` when the path is shorter or the robot has no balance there.
+fn second_perch(s: &Scenario, nominal: &Params<f64>, plant: &Params<f64>, path: &Path<f64>, w1: f64, imu: ImuModelConfig) -> Option<Perch> {
     let far = (1..=96)
         .filter_map(|k| path.at(nominal, f64::from(k) / 96.0).ok())
         .find(|e| (e.w - w1).abs() >= calibration::SECOND_PERCH);
-    let imu = crate::sensors::SensorSettings::default().imu;
     let seed = s.seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    Ok(far.and_then(|e| equilibrium_at_w(plant, e.w, e.alpha).ok()).map(|own| Perch {
+    far.and_then(|e| equilibrium_at_w(plant, e.w, e.alpha).ok()).map(|own| Perch {
         w: own.w,
         alpha: own.alpha,
         theta: calibration::measured_theta(own.theta, s.ideal_sensors, imu, seed),
-    }))
+    })
 }

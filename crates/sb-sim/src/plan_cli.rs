@@ -83,7 +83,7 @@ pub fn run(a: &PlanArgs) -> ExitCode {
     }
     let mut ok = planned.feasible();
     if let Some(n) = a.verify {
-        let runs = crate::design_study::verification_runs(&Scenario::planned_climb(builder, planned.path, stair.rise), n);
+        let runs = crate::design_study::verification_runs(&Scenario::planned_climb(builder, &planned, settings(a)), n);
         let results = match crate::sweep::run(&runs, None) {
             Ok(r) => r,
             Err(e) => return fail(e),

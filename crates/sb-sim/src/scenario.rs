@@ -20,7 +20,7 @@ use sb_control::{
 };
 use sb_estim::EstimatorKind;
 use sb_estim::sensor_model::EncoderImperfections;
-use sb_control::planner::PlanSettings;
+use sb_control::planner::{Plan, PlanSettings};
 use sb_model::{Coords, Params, ParamsBuilder, Stair, horizontal_equilibrium};
 
 use crate::closed_loop::{LoopSettings, Run, Sensing, run_with_progress};
@@ -194,11 +194,19 @@ impl Scenario {
         }
     }
 
-    /// A climb of `rise` along a planned `path`, designed for the robot `params` (the climb
-    /// preset otherwise).
+    /// The climb of `plan` (the planner's path for its stair, made with `settings`), designed
+    /// for the robot `params` (the climb preset otherwise). The stair and the settings are kept
+    /// (`replan`), so a robot the perch calibration measures to differ from `params` flies the
+    /// plan made again for it.
     #[must_use]
-    pub fn planned_climb(params: ParamsBuilder, path: Path<f64>, rise: f64) -> Self {
-        Self { params, plan: Some(path), rise: Some(rise), ..Self::preset(Kind::Climb) }
+    pub fn planned_climb(params: ParamsBuilder, plan: &Plan, settings: PlanSettings) -> Self {
+        Self {
+            params,
+            plan: Some(plan.path),
+            rise: Some(plan.stair.rise),
+            replan: Some((plan.stair, settings)),
+            ..Self::preset(Kind::Climb)
+        }
     }
 
     /// The validated parameters.

@@ -211,7 +211,7 @@ pub fn planned_climb() -> Result<Scenario, String> {
     let p = params.build().map_err(|e| e.to_string())?;
     let settings = sb_control::planner::PlanSettings::default();
     let plan = sb_control::planner::plan(&p, &stair, &settings).map_err(|e| e.to_string())?;
-    Ok(Scenario { replan: Some((stair, settings)), ..Scenario::planned_climb(params, plan.path, stair.rise) })
+    Ok(Scenario::planned_climb(params, &plan, settings))
 }
 
 /// The seeds × encoder-errors cell of `kind` with `sensing` (2 · `seeds` runs).
