@@ -62,12 +62,6 @@ def balances_along(extra, drawn):
     return own is not None and own[0] <= lo + 1e-9 and own[1] >= hi - 1e-9
 
 
-def held(r):
-    """Completed and near the reference at the last instant (sb_sim::study::held)."""
-    q, x = r["q"][-1], r["x_ref"][-1]
-    return bool(r["completed"]) and abs(q[2] - x[1]) <= 0.1 and abs(q[3] - x[2]) <= 0.2
-
-
 def row(kind, extra, names, draws, spread):
     p0 = sb.Params(**extra)
     done, infeasible, infeasible_failed, failed_factors = 0, 0, 0, []
@@ -75,7 +69,7 @@ def row(kind, extra, names, draws, spread):
         f = factors(seed, spread)
         drawn = {n: getattr(p0, n) * f[n] for n in names}
         r = sb.simulate(kind, params=p0, plant_params=drawn, seed=seed)
-        ok = held(r)
+        ok = bool(r["held"])
         feasible = balances_along(extra, drawn)
         done += ok
         infeasible += not feasible

@@ -79,6 +79,7 @@ def test_climb_reports_the_fall_and_a_stronger_robot_climbs():
     assert not weak["completed"] and "left the model's domain" in weak["end"]
     strong = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True)
     assert strong["completed"], strong["end"]
+    assert strong["held"] and not weak["held"]
     assert strong["q"][-1, 0] > 0.24  # the contact point reached the far end of the tread
     assert strong["margins"].shape == (5, 2) and np.all(strong["margins"][:, 1] > 0.5)
 
@@ -132,3 +133,14 @@ def test_kalman_filter_climbs_and_the_plant_can_differ_from_the_design():
         sb.simulate("balance", plant_params=3)
     with pytest.raises(ValueError, match="estimator"):
         sb.simulate("balance", estimator="magic")
+
+
+def test_the_table_i_descent_completes_without_being_held():
+    """"held" is the estimator table's count: the Table I descent ends its 2 s hold still tipping
+    (completed, not held); its last instant is further than 0.1 rad from alpha*. The sigma_S = 8
+    robot holds the same descent."""
+    weak = sb.simulate("descend")
+    assert weak["completed"] and not weak["held"]
+    assert abs(weak["q"][-1, 2] - weak["x_ref"][-1, 1]) > 0.1
+    strong = sb.simulate("descend", params=sb.Params(sigma_S=8.0))
+    assert strong["completed"] and strong["held"]

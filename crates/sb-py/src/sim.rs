@@ -208,7 +208,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// "watchdog" (n,) (an encoder watchdog had tripped), and "observer_radius" (k, 3) (φ*, the
 /// estimator's and the output-feedback loop's spectral radius at each scheduled point; no rows
 /// unless the Kalman filter ran),
-/// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "table2"
+/// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "held"
+/// (bool: completed and near the reference at the end, as the estimator table counts), "table2"
 /// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
 /// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".
 #[pyfunction]
@@ -264,6 +265,7 @@ fn simulate<'py>(
     d.set_item("events", events)?;
     d.set_item("end", outcome.run.end.to_string())?;
     d.set_item("completed", outcome.run.end.completed())?;
+    d.set_item("held", sb_sim::study::held(&outcome))?;
     let t2 = tr.table_two();
     let table = PyDict::new(py);
     table.set_item("rms_tread_error", t2.rms_tread_error)?;

@@ -675,7 +675,8 @@ def simulate(
     """Runs a scenario of sb-sim (the GIL released) and returns its recording: arrays "t", "q",
     "qd", "mode", "x_hat", "x_ref", "u", "u_feedback", "u_friction", "u_ref", "fault", "energy",
     (modelled sensors) "stuck", "friction_hat", "watchdog", "observer_radius",
-    and "events", "end", "completed", "table2", "peak_u", "mode_time", "switches",
+    and "events", "end", "completed", "held" (completed and near the reference at the end),
+    "table2", "peak_u", "mode_time", "switches",
     "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log".
     ``out`` is written while the run goes (a killed run leaves every finished chunk);
     ``keep_in_memory=False`` (needs ``out``) keeps only the final instant in the arrays, for
