@@ -192,8 +192,9 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
 /// velocity_estimator, plan (the dict `plan()` returns: climb flies its path, descend flies it
 /// backwards; with its "run" and "settings", a robot the perch calibration measures to differ
-/// from its model flies the plan made again for it), plant_params (a dict {paper name: value} on top of `params`, or a Params:
-/// the simulated robot differs from the designed one), encoder_errors, seed, rtol, atol;
+/// from its model flies the plan made again for it), plant_params (a dict {paper name: value}
+/// on top of `params`, or a Params: the simulated robot differs from the designed one),
+/// encoder_errors, seed, rtol, atol;
 /// `params` a Params (what the controller and the observer are designed with); `out` a path to
 /// write the MCAP log to, written while the run goes (a run killed at any moment leaves every
 /// finished chunk, which `read_log` recovers); `keep_in_memory` (default True): False keeps only
