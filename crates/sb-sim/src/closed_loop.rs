@@ -240,7 +240,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         let (x_hat, readings, safe, extra) = match sensors.as_mut() {
             None => (x_true, None, false, None),
             Some(chain) => {
-                let qdd = plant.evaluate(&hybrid.contacts, &q, &qd, &u_prev).map_or(Coords::zeros(), |e| e.qdd);
+                let qdd = hybrid.evaluation(&u_prev).map_or(Coords::zeros(), |e| e.qdd);
                 let a = chassis_acceleration(plant.params(), &q, &qd, &qdd);
                 let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];

@@ -70,6 +70,15 @@ impl<'a> Hybrid<'a> {
         split(&self.y)
     }
 
+    /// The plant's evaluation at the current state under command `u` (q̈, constraint forces,
+    /// powers), through the evaluation cache: at the end of a period held at `u` it is the
+    /// integrator's last stage, not a new evaluation. `None` for a non-finite state.
+    #[must_use]
+    pub fn evaluation(&self, u: &Input<f64>) -> Option<crate::plant::Evaluation> {
+        let (q, qd) = split(&self.y);
+        self.plant.evaluate_cached(&self.cache, &self.contacts, &q, &qd, u)
+    }
+
     /// Integrator counters.
     #[must_use]
     pub fn stats(&self) -> crate::integrator::Stats {
