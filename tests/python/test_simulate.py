@@ -144,3 +144,20 @@ def test_the_table_i_descent_completes_without_being_held():
     assert abs(weak["q"][-1, 2] - weak["x_ref"][-1, 1]) > 0.1
     strong = sb.simulate("descend", params=sb.Params(sigma_S=8.0))
     assert strong["completed"] and strong["held"]
+
+
+def test_the_floating_base_flies_the_edge_models_balance():
+    """Issue 16: the floating-base plant held on the edge reproduces the edge model's closed
+    loop (ideal sensors), reports what the edge carried, and the edge model reports nothing."""
+    edge = sb.simulate("balance", duration=3.0, ideal_sensors=True)
+    floating = sb.simulate("balance", duration=3.0, ideal_sensors=True, floating_base=True)
+    assert edge["completed"] and floating["completed"]
+    assert np.max(np.abs(floating["q"] - edge["q"])) < 1e-6
+    assert [(e["kind"], e["mode"]) for e in floating["events"]] == [(e["kind"], e["mode"]) for e in edge["events"]]
+    assert edge["edge_load"] is None
+    load = floating["edge_load"]
+    # The edge pushes with about the robot's weight and rolling needs little friction.
+    assert 0.0 < load["min_normal_force"] and 0.0 < load["max_friction_ratio"] < 0.5
+    assert abs(floating["energy_residual"]) < 1e-8
+    with pytest.raises(TypeError):
+        sb.simulate("balance", duration=0.1, floating_base="yes")

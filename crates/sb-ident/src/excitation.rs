@@ -367,6 +367,7 @@ pub fn run_supported(p: &Params<f64>, s: &ExciteSettings) -> Result<Run, String>
         stats: integrator.stats(),
         edge_errors,
         scene: None,
+        edge_load: None,
     })
 }
 

@@ -27,6 +27,8 @@
 //! - [`stair`]: a step's rise and run, and where the climb of one edge starts and ends.
 //! - [`floating_base`]: the same bodies as a planar floating base z = (x, y, α, φ, θ), with no
 //!   contact (issue 16's first part), and the map from the edge coordinates into it.
+//! - [`edge_contact`]: the treads' straight run on a step-edge cylinder in those coordinates:
+//!   gap, rolling condition, their Jacobian rows (the edge model is this contact held shut).
 //!
 //! Everything is `no_std`, allocation-free and generic over the scalar (`f32` or `f64`) through
 //! the [`Real`] bound.
@@ -35,6 +37,7 @@
 
 pub mod bias;
 pub mod constraints;
+pub mod edge_contact;
 pub mod energy;
 pub mod equilibrium;
 pub mod floating_base;

@@ -91,6 +91,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
             "phi_gain_scale" => s.phi_gain_scale = float(&key, &v)?,
             "constant_gain_norm" => s.constant_gain_norm = flag(&key, &v)?,
             "ideal_sensors" => s.ideal_sensors = flag(&key, &v)?,
+            "floating_base" => s.floating_base = flag(&key, &v)?,
             "estimator" => {
                 let name: String = v.extract().map_err(|_| type_error("setting estimator must be a str"))?;
                 match name.as_str() {
@@ -188,6 +189,8 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, calibrate_chassis (the
 /// perch calibration of the chassis moment, on by default), a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
+/// floating_base (fly the floating-base plant held on the edge, issue 16, instead of the edge
+/// model),
 /// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
 /// velocity_estimator, plan (the dict `plan()` returns: climb flies its path, descend flies it
@@ -212,7 +215,9 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// "energy" (n,); and "events" (list of dicts), "end" (str), "completed" (bool), "held"
 /// (bool: completed and near the reference at the end, as the estimator table counts), "table2"
 /// (dict), "peak_u", "mode_time" (NS, T, C, TC [s]), "switches", "energy_residual" [J], "work",
-/// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log".
+/// "impact_loss", "margins" (k, 2), "steps", "rhs_evals", "summary" (the CLI's table), "log",
+/// "edge_load" (floating_base only, else None: {"min_normal_force" [N], "max_friction_ratio"},
+/// what the edge contact carried).
 #[pyfunction]
 #[pyo3(signature = (scenario, *, params = None, out = None, keep_in_memory = true, **settings))]
 fn simulate<'py>(
@@ -279,6 +284,15 @@ fn simulate<'py>(
     d.set_item("energy_residual", tr.energy_residual())?;
     d.set_item("work", PyArray1::from_slice(py, &tr.work))?;
     d.set_item("impact_loss", tr.impact_loss)?;
+    match outcome.run.edge_load {
+        Some(load) => {
+            let e = PyDict::new(py);
+            e.set_item("min_normal_force", load.min_normal_force)?;
+            e.set_item("max_friction_ratio", load.max_friction_ratio)?;
+            d.set_item("edge_load", e)?;
+        }
+        None => d.set_item("edge_load", py.None())?,
+    }
     let margins: Vec<[f64; 2]> = outcome.margins.iter().map(|(phi, m)| [*phi, *m]).collect();
     d.set_item("margins", rows(py, &margins))?;
     d.set_item("steps", outcome.run.stats.steps)?;

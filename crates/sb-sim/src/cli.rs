@@ -164,6 +164,9 @@ pub struct ScenarioArgs {
     /// The controller sees the true state
     #[arg(long, help_heading = "Sensors")]
     pub ideal_sensors: bool,
+    /// Fly the floating-base plant held on the edge (issue 16) instead of the edge model
+    #[arg(long, help_heading = "Plant")]
+    pub floating_base: bool,
     /// kalman (default: the gain-scheduled Kalman filter with friction states and stiction
     /// detection) or paper (the paper's chain, SS IV-C); a velocity estimator's name selects the
     /// paper's chain with it
@@ -288,6 +291,7 @@ impl ScenarioArgs {
         set(&mut s.phi_gain_scale, self.phi_gain_scale);
         s.constant_gain_norm |= self.constant_gain_norm;
         s.ideal_sensors |= self.ideal_sensors;
+        s.floating_base |= self.floating_base;
         if let Some((state, velocity)) = self.estimator {
             s.state_estimator = state;
             if let Some(v) = velocity {

@@ -8,9 +8,9 @@ use sb_model::kinematics::chassis_acceleration;
 use sb_model::reduced::reduced_state;
 use sb_model::{Coords, Input};
 
-use crate::hybrid::{AdvanceError, Hybrid};
+use crate::hybrid::{AdvanceError, Flown, Hybrid};
 use crate::integrator::{Stats, Tolerances};
-use crate::plant::{Contacts, Plant};
+use crate::plant::{Contacts, Plant, join};
 use crate::sensors::{SensorChain, SensorError, SensorSettings, StateEstimator};
 use crate::trace::{EndReason, Retention, StepSink, Trace};
 
@@ -148,6 +148,9 @@ pub struct Run {
     pub edge_errors: u64,
     /// The picture of the run for its log, from [`LoopSettings::scene`].
     pub scene: Option<crate::scene::Scene>,
+    /// What the edge contact carried, when the plant was the floating base
+    /// ([`crate::floating`]); `None` for the edge model, whose contact has no normal force.
+    pub edge_load: Option<crate::floating::EdgeLoad>,
 }
 
 /// Runs the closed loop from rest-or-motion state (q0, q̇0) in contact state `contacts`, with
@@ -187,19 +190,65 @@ pub fn run_with_progress<const N: usize, const M: usize>(
     qd0: &Coords<f64>,
     contacts: Contacts,
     controller: &mut Controller<f64, N>,
-    mut observer: Option<&mut Observer<f64, M>>,
+    observer: Option<&mut Observer<f64, M>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
     progress: &mut dyn FnMut(f64),
-    mut sink: Option<&mut dyn StepSink>,
+    sink: Option<&mut dyn StepSink>,
 ) -> Result<Run, LoopError> {
+    check(settings)?;
+    let hybrid = Hybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
+    fly(hybrid, controller, observer, reference, settings, progress, sink)
+}
+
+/// [`run_with_progress`] on the floating base held on an edge (issue 16): the same loop, the
+/// same controller, observer and sensor models, flying [`crate::floating::FloatingHybrid`]
+/// from the edge model's (q0, q̇0) embedded on the plant's edge.
+///
+/// # Errors
+/// As [`run`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_floating<const N: usize, const M: usize>(
+    plant: &crate::floating::FloatingPlant,
+    q0: &Coords<f64>,
+    qd0: &Coords<f64>,
+    contacts: Contacts,
+    controller: &mut Controller<f64, N>,
+    observer: Option<&mut Observer<f64, M>>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+    progress: &mut dyn FnMut(f64),
+    sink: Option<&mut dyn StepSink>,
+) -> Result<Run, LoopError> {
+    check(settings)?;
+    let hybrid = crate::floating::FloatingHybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
+    fly(hybrid, controller, observer, reference, settings, progress, sink)
+}
+
+/// The settings [`fly`] cannot start without.
+fn check(settings: &LoopSettings) -> Result<(), LoopError> {
     if !(settings.duration.is_finite() && settings.duration >= 0.0) {
         return Err(LoopError::Setting("duration must be finite and non-negative"));
     }
     if !(settings.h.is_finite() && settings.h > 0.0) {
         return Err(LoopError::Setting("control period h must be positive"));
     }
-    let mut hybrid = Hybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
+    Ok(())
+}
+
+/// The loop itself, on any [`Flown`] plant.
+#[allow(clippy::too_many_arguments)]
+fn fly<H: Flown, const N: usize, const M: usize>(
+    mut hybrid: H,
+    controller: &mut Controller<f64, N>,
+    mut observer: Option<&mut Observer<f64, M>>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+    progress: &mut dyn FnMut(f64),
+    mut sink: Option<&mut dyn StepSink>,
+) -> Result<Run, LoopError> {
+    let (q0, _) = hybrid.state();
+    let q0 = &q0;
     let mut sensors = match settings.sensing {
         Sensing::Ideal => None,
         Sensing::Models(s) => {
@@ -218,7 +267,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         Retention::All => Trace::with_capacity(steps.saturating_add(1)),
         Retention::Latest => Trace::latest_only(),
     };
-    trace.energy0 = plant.energy(q0, qd0);
+    trace.energy0 = hybrid.energy();
     let mut u_prev: Input<f64> = Input::zeros();
     let mut u_star_prev: Input<f64> = Input::zeros();
     let watchdog = EncoderWatchdog::new(settings.watchdog_steps).map_err(|_| LoopError::Setting("watchdog_steps must be > 0"))?;
@@ -240,8 +289,8 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         let (x_hat, readings, safe, extra) = match sensors.as_mut() {
             None => (x_true, None, false, None),
             Some(chain) => {
-                let qdd = hybrid.evaluation(&u_prev).map_or(Coords::zeros(), |e| e.qdd);
-                let a = chassis_acceleration(plant.params(), &q, &qd, &qdd);
+                let qdd = hybrid.acceleration(&u_prev).unwrap_or_else(Coords::zeros);
+                let a = chassis_acceleration(hybrid.params(), &q, &qd, &qdd);
                 let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))
@@ -263,20 +312,20 @@ pub fn run_with_progress<const N: usize, const M: usize>(
         if let Some(obs) = observer.as_deref_mut() {
             obs.predict(&cmd.u);
         }
-        trace.push(t, &hybrid.y, &hybrid.contacts, &x_hat, &r, &cmd, plant.energy(&q, &qd), readings.as_ref());
+        trace.push(t, &join(&q, &qd), hybrid.contacts(), &x_hat, &r, &cmd, hybrid.energy(), readings.as_ref());
         if let Some(e) = extra {
             trace.stuck.push(e.stuck);
             trace.friction_hat.push(e.friction);
             trace.watchdog.push(e.watchdog);
         }
         if let Some(sink) = sink.as_deref_mut() {
-            if let Err(message) = sink.instant(&trace, &hybrid.events) {
+            if let Err(message) = sink.instant(&trace, hybrid.events()) {
                 end = EndReason::LogFailed { t, message };
                 break 'control;
             }
         }
         u_star_prev = r.u;
-        if let Some(reason) = fallen(plant, &q, &r, &settings.limits, t) {
+        if let Some(reason) = fallen(hybrid.params(), &q, &r, &settings.limits, t) {
             end = reason;
             break 'control;
         }
@@ -292,7 +341,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
                 let dt = chain.settings().edge_sample_dt;
                 hybrid.advance_sampled(&cmd.u, t_next, settings.max_events_per_step, Some((dt, chain)))
             }
-            None => hybrid.advance(&cmd.u, t_next, settings.max_events_per_step),
+            None => hybrid.advance_sampled(&cmd.u, t_next, settings.max_events_per_step, None),
         };
         match advanced {
             Ok(_) => {}
@@ -306,14 +355,14 @@ pub fn run_with_progress<const N: usize, const M: usize>(
             }
         }
     }
-    trace.work = [hybrid.y[8], hybrid.y[9], hybrid.y[10]];
-    trace.impact_loss = hybrid.contacts.impact_loss;
-    let (q, qd) = hybrid.state();
-    trace.energy_end = plant.energy(&q, &qd);
-    trace.mode_time = hybrid.mode_time;
-    let stats = hybrid.stats();
-    trace.events = hybrid.events;
-    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()), scene: settings.scene })
+    trace.work = hybrid.work();
+    trace.impact_loss = hybrid.contacts().impact_loss;
+    trace.energy_end = hybrid.energy();
+    let edge_load = hybrid.edge_load();
+    let (events, mode_time, stats) = hybrid.finish();
+    trace.mode_time = mode_time;
+    trace.events = events;
+    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()), scene: settings.scene, edge_load })
 }
 
 /// What a modelled-sensor step records besides the trace's common columns.
@@ -325,13 +374,13 @@ struct StepExtra {
 
 /// A fall: the model's domain left (α ∉ (0, π), where eq (2)'s normal force m g / sin α is
 /// undefined), the contact point off the tread, or |θ − θ*|, |α − α*| past their limits.
-fn fallen(plant: &Plant, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
+fn fallen(params: &sb_model::Params<f64>, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
     let alpha = q[2];
     if !(alpha > 0.0 && alpha < core::f64::consts::PI) {
         return Some(EndReason::OutOfDomain { t, alpha });
     }
     let w = q[0];
-    let len = plant.params().tread_length();
+    let len = params.tread_length();
     if w < -limits.tread_margin || w > len + limits.tread_margin {
         return Some(EndReason::LeftTread { t, w });
     }

@@ -219,3 +219,76 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
         }
     }
 }
+
+/// What the closed loop flies ([`crate::closed_loop`]): a hybrid plant seen through the edge
+/// model's coordinates q = (w, φ, α, θ). The edge model ([`Hybrid`]) and the floating base on an
+/// edge ([`crate::floating::FloatingHybrid`]) both are one.
+pub trait Flown {
+    /// Robot parameters.
+    fn params(&self) -> &sb_model::Params<f64>;
+    /// (q, q̇) now.
+    fn state(&self) -> (Coords<f64>, Coords<f64>);
+    /// The contacts now.
+    fn contacts(&self) -> &Contacts;
+    /// q̈ now under command `u` (`None` for a non-finite state).
+    fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>>;
+    /// Mechanical energy T + V now \[J\].
+    fn energy(&self) -> f64;
+    /// The work integrals (W_in, W_fric, W_emf) so far \[J\].
+    fn work(&self) -> [f64; 3];
+    /// The mode changes so far.
+    fn events(&self) -> &[EventRecord];
+    /// What the edge contact carried so far, for a plant whose contact has forces (the floating
+    /// base). Default: `None`.
+    fn edge_load(&self) -> Option<crate::floating::EdgeLoad> {
+        None
+    }
+    /// Integrates to `t_stop` with `u` held ([`Hybrid::advance_sampled`]).
+    ///
+    /// # Errors
+    /// [`AdvanceError`].
+    fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError>;
+    /// The mode changes so far, the time in each mode \[s\] and the integrator's counters, taken
+    /// at the end of a run.
+    fn finish(self) -> (Vec<EventRecord>, [f64; 4], crate::integrator::Stats);
+}
+
+impl Flown for Hybrid<'_> {
+    fn params(&self) -> &sb_model::Params<f64> {
+        self.plant.params()
+    }
+
+    fn state(&self) -> (Coords<f64>, Coords<f64>) {
+        Hybrid::state(self)
+    }
+
+    fn contacts(&self) -> &Contacts {
+        &self.contacts
+    }
+
+    fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>> {
+        self.evaluation(u).map(|e| e.qdd)
+    }
+
+    fn energy(&self) -> f64 {
+        let (q, qd) = Hybrid::state(self);
+        self.plant.energy(&q, &qd)
+    }
+
+    fn work(&self) -> [f64; 3] {
+        [self.y[8], self.y[9], self.y[10]]
+    }
+
+    fn events(&self) -> &[EventRecord] {
+        &self.events
+    }
+
+    fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError> {
+        Hybrid::advance_sampled(self, u, t_stop, max_events, sampler)
+    }
+
+    fn finish(self) -> (Vec<EventRecord>, [f64; 4], crate::integrator::Stats) {
+        let stats = self.stats();
+        (self.events, self.mode_time, stats)
+    }
+}

@@ -27,6 +27,7 @@ pub mod calibration;
 pub mod cli;
 pub mod closed_loop;
 pub mod design_study;
+pub mod floating;
 pub mod hybrid;
 pub mod integrator;
 pub mod log;

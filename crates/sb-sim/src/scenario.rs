@@ -130,6 +130,10 @@ pub struct Scenario {
     pub tread_encoder_fails_at: Option<f64>,
     /// Encoder watchdog window \[control periods\] (default 20).
     pub watchdog_steps: u32,
+    /// Fly the floating base held on the edge ([`crate::floating`], issue 16) instead of the
+    /// edge model: the same robot, controller and sensors, the bodies in z = (x, y, α, φ, θ) with
+    /// the edge contact's constraint forces (default false).
+    pub floating_base: bool,
     /// Integrator relative tolerance (default 1e-8, [`crate::closed_loop::simulation_tolerances`]).
     pub rtol: f64,
     /// Integrator absolute tolerance (default 1e-11).
@@ -166,6 +170,7 @@ impl Scenario {
             seed: 1,
             tread_encoder_fails_at: None,
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
+            floating_base: false,
             rtol: crate::closed_loop::simulation_tolerances().rtol,
             atol: crate::closed_loop::simulation_tolerances().atol,
         };
@@ -575,18 +580,14 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         ),
         None => None,
     };
-    let run = run_with_progress(
-        &plant,
-        &q0,
-        &Coords::zeros(),
-        contacts,
-        &mut controller,
-        observer.as_mut(),
-        &mut *reference,
-        &loop_settings,
-        progress,
-        stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink),
-    )
+    let sink = stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink);
+    let run = if s.floating_base {
+        let floating = crate::floating::FloatingPlant::new(*plant.params());
+        let (q, qd, c) = (&q0, &Coords::zeros(), contacts);
+        crate::closed_loop::run_floating(&floating, q, qd, c, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
+    } else {
+        run_with_progress(&plant, &q0, &Coords::zeros(), contacts, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
+    }
     .map_err(|e| e.to_string())?;
     let mut outcome = Outcome { scenario: *s, run, margins, schedule: table, observer_radius, logged: None };
     if let (Some(stream), Some(path)) = (stream, recording.log) {

@@ -663,6 +663,7 @@ def simulate(
     phi_gain_scale: float = ...,
     constant_gain_norm: bool = ...,
     ideal_sensors: bool = ...,
+    floating_base: bool = ...,
     estimator: Literal["kalman", "paper", "like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     velocity_estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     plant_params: Optional[Union[Dict[str, float], Params]] = ...,
@@ -677,7 +678,9 @@ def simulate(
     (modelled sensors) "stuck", "friction_hat", "watchdog", "observer_radius",
     and "events", "end", "completed", "held" (completed and near the reference at the end),
     "table2", "peak_u", "mode_time", "switches",
-    "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log".
+    "energy_residual", "work", "impact_loss", "margins", "steps", "rhs_evals", "summary", "log",
+    "edge_load" (with ``floating_base=True``, the floating-base plant held on the edge, issue 16:
+    {"min_normal_force" [N], "max_friction_ratio"}; else None).
     ``out`` is written while the run goes (a killed run leaves every finished chunk);
     ``keep_in_memory=False`` (needs ``out``) keeps only the final instant in the arrays, for
     runs too long for memory; a kept run above ~7 simulated hours is refused (ValueError).

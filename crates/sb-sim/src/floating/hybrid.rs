@@ -1,0 +1,277 @@
+//! The floating plant stepped in time, as [`crate::hybrid::Hybrid`] steps the edge model:
+//! integrate with a held command, switching the Coulomb contacts at located events.
+
+use sb_model::floating_base::FbCoords;
+use sb_model::{Coords, Input};
+
+use super::plant::{FB_DIM, FbY, FloatingPlant, fb_join, fb_split};
+use crate::hybrid::{AdvanceError, Sampler};
+use crate::integrator::{Crossing, DenseOutput, EventFunctions, Integrator, Ode, Outcome, Stats, ToleranceError, Tolerances};
+use crate::plant::Contacts;
+use crate::trace::{EventKind, EventRecord};
+
+/// The right-hand side and event functions for fixed contacts and command.
+#[derive(Clone, Copy, Debug)]
+struct FbSegment<'a> {
+    plant: &'a FloatingPlant,
+    contacts: Contacts,
+    u: Input<f64>,
+}
+
+impl Ode<FB_DIM> for FbSegment<'_> {
+    fn rhs(&mut self, _t: f64, y: &FbY) -> FbY {
+        let (z, zd) = fb_split(y);
+        let mut out = FbY::repeat(f64::NAN);
+        if let Some(e) = self.plant.evaluate(&self.contacts, &z, &zd, &self.u) {
+            out.fixed_rows_mut::<5>(0).copy_from(&zd);
+            out.fixed_rows_mut::<5>(5).copy_from(&e.zdd);
+            out[10] = e.input_power;
+            out[11] = e.friction_loss;
+            out[12] = e.emf_loss;
+        }
+        out
+    }
+}
+
+impl EventFunctions<FB_DIM, 2> for FbSegment<'_> {
+    fn values(&mut self, _t: f64, y: &FbY) -> [f64; 2] {
+        let (z, zd) = fb_split(y);
+        self.plant.contact_events(&self.contacts, &z, &zd, &self.u)
+    }
+}
+
+/// The segment's events plus the encoder model's samples on a fixed time grid: the sampler sees
+/// the edge model's q, its angles straight from z (w from the contact, which the encoders do not
+/// read).
+struct FbSampled<'s, 'p> {
+    segment: FbSegment<'p>,
+    dt: f64,
+    sampler: &'s mut dyn Sampler,
+}
+
+impl EventFunctions<FB_DIM, 2> for FbSampled<'_, '_> {
+    fn values(&mut self, t: f64, y: &FbY) -> [f64; 2] {
+        self.segment.values(t, y)
+    }
+
+    fn on_step(&mut self, dense: &DenseOutput<FB_DIM>, t_from: f64, t_to: f64) {
+        let mut k = (t_from / self.dt).floor() + 1.0;
+        loop {
+            let t = k * self.dt;
+            if t > t_to {
+                break;
+            }
+            let z: FbCoords<f64> = dense.eval_head::<5>(t);
+            let (q, _) = self.segment.plant.edge_state(&z, &FbCoords::zeros());
+            self.sampler.sample(t, &q);
+            k += 1.0;
+        }
+    }
+}
+
+/// The floating plant's state, contacts and integrator at time `t`.
+#[derive(Clone, Debug)]
+pub struct FloatingHybrid<'a> {
+    plant: &'a FloatingPlant,
+    /// Contacts (mode, slip directions, impact losses).
+    pub contacts: Contacts,
+    /// (z, ż, work integrals).
+    pub y: FbY,
+    /// Time \[s\].
+    pub t: f64,
+    integrator: Integrator,
+    /// Mode changes so far.
+    pub events: Vec<EventRecord>,
+    /// Time spent in NS, T, C, TC \[s\].
+    pub mode_time: [f64; 4],
+    /// The edge contact's loads seen so far (at the end of every integration segment: each
+    /// control instant and each mode change).
+    pub edge_load: EdgeLoad,
+}
+
+/// What the held edge contact had to carry: the unilateral contact and Coulomb friction it
+/// stands for hold only while λ₀ > 0 and |λ₁| ≤ μ λ₀.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeLoad {
+    /// Smallest normal force λ₀ \[N\] (> 0: the edge always pushed).
+    pub min_normal_force: f64,
+    /// Largest friction ratio |λ₁| / λ₀ [-]: the least edge friction coefficient that rolls.
+    pub max_friction_ratio: f64,
+}
+
+impl Default for EdgeLoad {
+    fn default() -> Self {
+        Self { min_normal_force: f64::INFINITY, max_friction_ratio: 0.0 }
+    }
+}
+
+impl<'a> FloatingHybrid<'a> {
+    /// Starts at t = 0 from the edge model's (q, q̇), embedded on the plant's edge.
+    ///
+    /// # Errors
+    /// Invalid tolerances.
+    pub fn new(plant: &'a FloatingPlant, q: &Coords<f64>, qd: &Coords<f64>, contacts: Contacts, tol: Tolerances) -> Result<Self, ToleranceError> {
+        let (z, zd) = plant.floating_state(q, qd);
+        Ok(Self {
+            plant,
+            contacts,
+            y: fb_join(&z, &zd),
+            t: 0.0,
+            integrator: Integrator::new(tol)?,
+            events: Vec::new(),
+            mode_time: [0.0; 4],
+            edge_load: EdgeLoad::default(),
+        })
+    }
+
+    /// The plant.
+    #[must_use]
+    pub fn plant(&self) -> &'a FloatingPlant {
+        self.plant
+    }
+
+    /// (z, ż) now.
+    #[must_use]
+    pub fn floating_state(&self) -> (FbCoords<f64>, FbCoords<f64>) {
+        fb_split(&self.y)
+    }
+
+    /// Integrator counters.
+    #[must_use]
+    pub fn stats(&self) -> Stats {
+        self.integrator.stats()
+    }
+
+    /// Integrates to `t_stop` with `u` held, as [`crate::hybrid::Hybrid::advance_sampled`]:
+    /// breakaway, sticking and reversal located by the root finder, the encoder model fed on
+    /// its grid when a sampler is given. Returns the number of mode events.
+    ///
+    /// # Errors
+    /// [`AdvanceError`]: more than `max_events` events, or an integrator failure.
+    pub fn advance_sampled(
+        &mut self,
+        u: &Input<f64>,
+        t_stop: f64,
+        max_events: usize,
+        mut sampler: Option<(f64, &mut dyn Sampler)>,
+    ) -> Result<usize, AdvanceError> {
+        let plant = self.plant;
+        let mut count = 0;
+        if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
+            self.events.push(EventRecord { t: self.t, kind: EventKind::Breakaway, mode: self.contacts.mode });
+            count += 1;
+        }
+        while self.t < t_stop {
+            let mut sys = FbSegment { plant, contacts: self.contacts, u: *u };
+            let mode = self.contacts.mode;
+            let outcome = match sampler.as_mut() {
+                None => {
+                    let mut ev = sys;
+                    self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
+                }
+                Some((dt, f)) => {
+                    let mut ev = FbSampled { segment: sys, dt: *dt, sampler: &mut **f };
+                    self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
+                }
+            }
+            .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
+            self.mode_time[mode.index()] += (outcome.t() - self.t).max(0.0);
+            let (z, zd) = fb_split(outcome.y());
+            if let Some(e) = plant.evaluate(&self.contacts, &z, &zd, u) {
+                let load = &mut self.edge_load;
+                load.min_normal_force = load.min_normal_force.min(e.normal_force);
+                load.max_friction_ratio = load.max_friction_ratio.max(e.edge_friction.abs() / e.normal_force.max(0.0));
+            }
+            match outcome {
+                Outcome::Reached { t, y } => {
+                    self.t = t;
+                    self.y = y;
+                }
+                // Only falling crossings switch (as the edge model's loop).
+                Outcome::Event(hit) if hit.direction == Crossing::Rising => {
+                    self.t = hit.t;
+                    self.y = hit.y;
+                }
+                Outcome::Event(hit) => {
+                    self.t = hit.t;
+                    let (next, y) = plant.transition(&self.contacts, hit.index, &hit.y, u);
+                    let kind = if mode.tread_stiction() && !next.mode.tread_stiction()
+                        || mode.chassis_stiction() && !next.mode.chassis_stiction()
+                    {
+                        EventKind::Breakaway
+                    } else if next.mode != mode {
+                        EventKind::Stick
+                    } else {
+                        EventKind::Reversal
+                    };
+                    self.contacts = next;
+                    self.y = y;
+                    plant.settle(&mut self.contacts, &mut self.y, u);
+                    self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.mode });
+                    self.integrator.forget_step();
+                    count += 1;
+                    if count > max_events {
+                        return Err(AdvanceError::Chattering { t: self.t });
+                    }
+                }
+            }
+        }
+        Ok(count)
+    }
+}
+
+impl crate::hybrid::Flown for FloatingHybrid<'_> {
+    fn params(&self) -> &sb_model::Params<f64> {
+        self.plant.params()
+    }
+
+    fn state(&self) -> (Coords<f64>, Coords<f64>) {
+        let (z, zd) = fb_split(&self.y);
+        self.plant.edge_state(&z, &zd)
+    }
+
+    fn contacts(&self) -> &Contacts {
+        &self.contacts
+    }
+
+    /// q̈ in the edge model's coordinates: the angles' from z̈, ẅ the second derivative of
+    /// w = −d·p along the motion, α̈ n·p + α̇² d·p + 2 α̇ n·ṗ − d·p̈.
+    fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>> {
+        let (z, zd) = fb_split(&self.y);
+        let e = self.plant.evaluate(&self.contacts, &z, &zd, u)?;
+        let (sa, ca) = z[2].sin_cos();
+        let (px, py) = (z[0] - self.plant.edge.0, z[1] - self.plant.edge.1);
+        let n_p = -ca * px + sa * py;
+        let d_p = sa * px + ca * py;
+        let n_v = -ca * zd[0] + sa * zd[1];
+        let d_a = sa * e.zdd[0] + ca * e.zdd[1];
+        let w_acc = e.zdd[2] * n_p + zd[2] * zd[2] * d_p + 2.0 * zd[2] * n_v - d_a;
+        Some(Coords::new(w_acc, e.zdd[3], e.zdd[2], e.zdd[4]))
+    }
+
+    fn energy(&self) -> f64 {
+        let (z, zd) = fb_split(&self.y);
+        self.plant.energy(&z, &zd)
+    }
+
+    fn work(&self) -> [f64; 3] {
+        [self.y[10], self.y[11], self.y[12]]
+    }
+
+    fn events(&self) -> &[EventRecord] {
+        &self.events
+    }
+
+    fn edge_load(&self) -> Option<EdgeLoad> {
+        Some(self.edge_load)
+    }
+
+    fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError> {
+        FloatingHybrid::advance_sampled(self, u, t_stop, max_events, sampler)
+    }
+
+    fn finish(self) -> (Vec<EventRecord>, [f64; 4], Stats) {
+        let stats = self.stats();
+        (self.events, self.mode_time, stats)
+    }
+}
