@@ -17,6 +17,15 @@ crates/sb-model/tests/floating_base.rs compares with sb_model::floating_base to 
 
     .venv/bin/python tools/derive_floating_base.py [--check]
 
+The second part is the contact of the treads' straight run with a step-edge cylinder (radius rho,
+centre e), sb_model::edge_contact: the gap g = n.(p_S - e) - (r + rho), the contact position
+w = -d.(p_S - e), the normal row J_n = dg/dz, the rolling row J_t from the velocity of the belt's
+material point at the contact (carried by the tread assembly, driven along the run by the
+sprocket's rim), and both rows' rate terms J' z'. It checks symbolically that the normal velocity
+of that belt point is g', and that on the edge g = 0, J_n J = 0 and J_t J = -a1 (the no-slip row
+(1, r, -(r + rho), 0) of eq 9), and writes the contact at fixed states to the same fixture
+(crates/sb-model/tests/edge_contact.rs compares).
+
 --check regenerates the fixture in memory and exits 1 if the committed file differs.
 """
 
@@ -102,6 +111,79 @@ def edge_check(p, z, zd, M_fb, h_fb):
     return all(sp.simplify(x) == 0 for x in dM) and all(sp.simplify(x) == 0 for x in dF)
 
 
+def edge_contact(p, z, zd):
+    """The straight run on the edge cylinder centred at e: gap, w, w', J_n, J_t, J_n' z', J_t' z',
+    from the geometry and the belt point's velocity; and the symbols of e."""
+    ex, ey = sp.symbols("e_x e_y", real=True)
+    a, ad, phid = z[2], zd[2], zd[3]
+    d = sp.Matrix([sp.sin(a), sp.cos(a)])
+    n = sp.Matrix([-sp.cos(a), sp.sin(a)])
+    rel = sp.Matrix([z[0] - ex, z[1] - ey])
+    v_s = sp.Matrix([zd[0], zd[1]])
+    gap = n.dot(rel) - (p["r"] + p["rho"])
+    w = -d.dot(rel)
+    # d/dt along the motion (z' only: no z'' appears in a position or rate function here).
+    dt = lambda e: e.jacobian(z) * zd if isinstance(e, sp.MatrixBase) else sum(sp.diff(e, z[j]) * zd[j] for j in range(5))
+    # A point of the tread assembly at fixed local coordinates (a_n, b_d) from p_S moves at
+    # v_s + a_n n' + b_d d'; the sprocket's rim point at -r n moves at v_s + r phi' (cos, -sin)
+    # (phi + pi/2): the rim drives the belt, so the belt's speed along the run relative to the
+    # assembly is d.(v_rim - v_assembly(-r, 0)).
+    v_assembly = lambda a_n, b_d: v_s + a_n * dt(n) + b_d * dt(d)
+    v_rim = v_s + p["r"] * phid * sp.Matrix([sp.cos(a + sp.pi / 2), -sp.sin(a + sp.pi / 2)])
+    belt = d.dot(v_rim - v_assembly(-p["r"], 0))
+    v_point = v_assembly(-p["r"], w) + belt * d
+    v_t = sp.simplify(d.dot(v_point))
+    v_n = sp.simplify(n.dot(v_point))
+    assert sp.simplify(v_n - dt(gap)) == 0, "the belt point's normal velocity is g'"
+    J_n = sp.Matrix([[sp.diff(gap, zi) for zi in z]])
+    J_t = sp.Matrix([[sp.diff(v_t, zdi) for zdi in zd]])
+    assert sp.simplify(v_t - (J_t * zd)[0]) == 0, "the slip rate is linear in z'"
+    rate = lambda J: sp.simplify(sum(sp.diff((J * zd)[0], z[j]) * zd[j] for j in range(5)))
+    out = {"gap": gap, "w": w, "w_rate": sp.simplify(dt(w)), "normal": J_n, "tangent": J_t,
+           "normal_rate": rate(J_n), "tangent_rate": rate(J_t)}
+    return (ex, ey), out
+
+
+def edge_contact_check(p, z, zd, c, e_syms):
+    """On the edge (e = 0): g = 0, J_n J = 0, J_t J = -a1."""
+    q = sp.Matrix(sp.symbols("w phi_e alpha_e theta_e", real=True))
+    w, ph, a, th = q
+    R = p["r"] + p["rho"]
+    p_s = R * sp.Matrix([-sp.cos(a), sp.sin(a)]) - w * sp.Matrix([sp.sin(a), sp.cos(a)])
+    z_of_q = sp.Matrix([p_s[0], p_s[1], a, ph, th])
+    J = z_of_q.jacobian(q)
+    subs = dict(zip(list(z), list(z_of_q)))
+    subs.update({e_syms[0]: 0, e_syms[1]: 0})
+    a1 = sp.Matrix([[1, p["r"], -R, 0]])
+    ok = sp.simplify(c["gap"].subs(subs)) == 0 and sp.simplify(c["w"].subs(subs) - w) == 0
+    ok &= all(sp.simplify(x) == 0 for x in c["normal"].subs(subs) * J)
+    ok &= all(sp.simplify(x) == 0 for x in c["tangent"].subs(subs) * J + a1)
+    return ok
+
+
+def edge_cases(rng):
+    out = []
+    for k in range(N_CASES):
+        e = [rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2)]
+        z = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-3, 3), rng.uniform(-9, 9), rng.uniform(-3, 3)]
+        zd = [rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-5, 5), rng.uniform(-30, 30), rng.uniform(-5, 5)]
+        rho = 0.0 if k == N_CASES - 1 else TABLE_I["rho"]
+        out.append((rho, e, z, zd))
+    return out
+
+
+def evaluate_edge(p, z, zd, e_syms, c, case):
+    rho, ev, zv, zdv = case
+    vals = {p[k]: sp.Float(v, 30) for k, v in TABLE_I.items()}
+    vals[p["rho"]] = sp.Float(rho, 30)
+    vals.update({s: sp.Float(v, 30) for s, v in zip(list(z) + list(zd) + list(e_syms), zv + zdv + ev)})
+    num = lambda x: float(sp.N(x.subs(vals), 30))
+    row = {k: num(c[k]) for k in ("gap", "w", "w_rate", "normal_rate", "tangent_rate")}
+    row.update({"normal": [num(x) for x in c["normal"]], "tangent": [num(x) for x in c["tangent"]]})
+    row.update({"rho": rho, "edge": ev, "z": zv, "zd": zdv})
+    return row
+
+
 def cases(rng):
     out = []
     for k in range(N_CASES):
@@ -129,7 +211,44 @@ def rs(v):
     return "[" + ", ".join(repr(float(x)) for x in v) + "]"
 
 
-def fixture_text(rows):
+def edge_fixture_lines(rows):
+    lines = [
+        "",
+        "// The straight run on the edge cylinder (centre edge, radius rho) at fixed states: gap, w, w',",
+        "// the normal and rolling rows and their rate terms, from the geometry and the belt point's",
+        "// velocity (sb_model::edge_contact).",
+        "",
+        "#[derive(Debug, Clone, Copy)]",
+        "pub struct EdgeCase {",
+        "    pub rho: f64,",
+        "    pub edge: [f64; 2],",
+        "    pub z: [f64; 5],",
+        "    pub zd: [f64; 5],",
+        "    pub gap: f64,",
+        "    pub w: f64,",
+        "    pub w_rate: f64,",
+        "    pub normal: [f64; 5],",
+        "    pub tangent: [f64; 5],",
+        "    pub normal_rate: f64,",
+        "    pub tangent_rate: f64,",
+        "}",
+        "",
+        "#[rustfmt::skip]",
+        "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]",
+        "pub const EDGE_CASES: &[EdgeCase] = &[",
+    ]
+    for r in rows:
+        lines += ["    EdgeCase {", f"        rho: {float(r['rho'])!r},", f"        edge: {rs(r['edge'])},",
+                  f"        z: {rs(r['z'])},", f"        zd: {rs(r['zd'])},"]
+        lines += [f"        {k}: {r[k]!r}," for k in ("gap", "w", "w_rate")]
+        lines += [f"        normal: {rs(r['normal'])},", f"        tangent: {rs(r['tangent'])},"]
+        lines += [f"        {k}: {r[k]!r}," for k in ("normal_rate", "tangent_rate")]
+        lines.append("    },")
+    lines.append("];")
+    return lines
+
+
+def fixture_text(rows, edge_rows):
     lines = [
         "// generated by tools/derive_floating_base.py; do not edit",
         "//",
@@ -165,6 +284,7 @@ def fixture_text(rows):
             "    },",
         ]
     lines.append("];")
+    lines += edge_fixture_lines(edge_rows)
     return "\n".join(lines) + "\n"
 
 
@@ -181,14 +301,23 @@ def main() -> int:
     print("on the edge: J^T M J = M_edge and J^T (M J' q' + h) = F_edge (symbolic)")
     print("M =", M)
     print("h =", h.T)
-    rows = [evaluate(p, z, zd, M, h, T, V, c) for c in cases(np.random.default_rng(SEED))]
-    text = fixture_text(rows)
+    e_syms, contact = edge_contact(p, z, zd)
+    if not edge_contact_check(p, z, zd, contact, e_syms):
+        print("FAIL: the edge contact on the edge is not the edge model's rolling", file=sys.stderr)
+        return 1
+    print("edge contact: g' = n.v_belt; on the edge g = 0, J_n J = 0, J_t J = -a1 (symbolic)")
+    print("J_n =", contact["normal"], " J_t =", contact["tangent"])
+    print("J_n' z' =", contact["normal_rate"], " J_t' z' =", contact["tangent_rate"])
+    rng = np.random.default_rng(SEED)
+    rows = [evaluate(p, z, zd, M, h, T, V, c) for c in cases(rng)]
+    edge_rows = [evaluate_edge(p, z, zd, e_syms, contact, c) for c in edge_cases(rng)]
+    text = fixture_text(rows, edge_rows)
     if args.check:
         same = FIXTURE.exists() and FIXTURE.read_text() == text
         print("fixture", "current" if same else "differs")
         return 0 if same else 1
     FIXTURE.write_text(text)
-    print(f"wrote {FIXTURE.relative_to(ROOT)} ({len(rows)} cases)")
+    print(f"wrote {FIXTURE.relative_to(ROOT)} ({len(rows)} model cases, {len(edge_rows)} contact cases)")
     return 0
 
 

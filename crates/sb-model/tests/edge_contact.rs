@@ -86,3 +86,26 @@ proptest! {
         prop_assert!((qd_back - qd).amax() < 1e-13 * (1.0 + qd.amax()));
     }
 }
+
+#[allow(dead_code)]
+mod fixture {
+    include!("../../../tests/fixtures/floating_base_reference.rs");
+}
+
+/// `tools/derive_floating_base.py` derives the contact from the geometry and the belt point's
+/// velocity (sympy, 30 digits); the implementation agrees to 1e-12.
+#[test]
+fn agrees_with_the_sympy_derivation() {
+    assert!(fixture::EDGE_CASES.len() >= 6 && fixture::EDGE_CASES.iter().any(|c| c.rho == 0.0));
+    for (i, c) in fixture::EDGE_CASES.iter().enumerate() {
+        let p = robot(c.rho);
+        let (z, zd) = (FbCoords::from(c.z), FbCoords::from(c.zd));
+        let got = edge_contact(&p, (c.edge[0], c.edge[1]), &z, &zd);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        assert!(close(got.gap, c.gap) && close(got.w, c.w) && close(got.w_rate, c.w_rate), "case {i}: gap, w, w'");
+        assert!(close(got.normal_rate, c.normal_rate) && close(got.tangent_rate, c.tangent_rate), "case {i}: rate terms");
+        for k in 0..5 {
+            assert!(close(got.normal[k], c.normal[k]) && close(got.tangent[k], c.tangent[k]), "case {i}: rows, column {k}");
+        }
+    }
+}
