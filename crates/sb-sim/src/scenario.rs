@@ -679,6 +679,13 @@ impl Outcome {
         );
         let _ = writeln!(s, "mode switches       {}", tr.switches());
         let _ = writeln!(s, "energy balance      {:.2e} J (dE - work + losses)", tr.energy_residual());
+        if let Some(load) = self.run.edge_load {
+            let _ = writeln!(
+                s,
+                "edge contact        normal force >= {:.2} N, friction <= {:.4} x normal (floating base)",
+                load.min_normal_force, load.max_friction_ratio
+            );
+        }
         let st = self.run.stats;
         let _ = writeln!(s, "integrator          {} steps, {} rejected, {} rhs evaluations", st.steps, st.rejected, st.rhs_evals);
         let _ = writeln!(s, "torque margin 1 - max|u*| at the scheduled points:");
