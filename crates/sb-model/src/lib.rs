@@ -29,6 +29,7 @@
 //!   contact (issue 16's first part), and the map from the edge coordinates into it.
 //! - [`edge_contact`]: the treads' straight run on a step-edge cylinder in those coordinates:
 //!   gap, rolling condition, their Jacobian rows (the edge model is this contact held shut).
+//! - [`floor_contact`]: the sprockets (with the belt) and the chassis wheel on a horizontal face.
 //!
 //! Everything is `no_std`, allocation-free and generic over the scalar (`f32` or `f64`) through
 //! the [`Real`] bound.
@@ -41,6 +42,7 @@ pub mod edge_contact;
 pub mod energy;
 pub mod equilibrium;
 pub mod floating_base;
+pub mod floor_contact;
 pub mod friction;
 pub mod input;
 pub mod kinematics;
