@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use sb_model::constraints::basis_columns;
 use sb_model::{Coords, Input, Mode, Params, horizontal_equilibrium};
-use sb_sim::floating::{FloatingHybrid, FloatingPlant};
+use sb_sim::floating::{FbContacts, FloatingHybrid, FloatingPlant};
 use sb_sim::hybrid::Flown;
 use sb_sim::integrator::Tolerances;
 use sb_sim::plant::{Contacts, Plant};
@@ -55,7 +55,7 @@ proptest! {
         let scale = edge.qdd.amax().max(1.0);
         prop_assert!((qdd - edge.qdd).amax() <= 1e-9 * scale, "q̈ {:?} vs {:?}", qdd, edge.qdd);
         let (z, zd) = floating.floating_state();
-        let e = floating_plant.evaluate(&c, &z, &zd, &u).unwrap();
+        let e = floating_plant.evaluate(&FbContacts::on_edge(c), &z, &zd, &u).unwrap();
         let fscale = edge.tread_force.abs().max(edge.chassis_force.abs()).max(1.0);
         prop_assert!((e.tread_force - edge.tread_force).abs() <= 1e-9 * fscale);
         prop_assert!((e.chassis_force - edge.chassis_force).abs() <= 1e-9 * fscale);
@@ -71,8 +71,9 @@ fn at_a_balance_point_the_edge_carries_the_weight() {
     let e = horizontal_equilibrium(&p).unwrap();
     let plant = FloatingPlant::new(p);
     let (z, zd) = plant.floating_state(&e.coords(), &Coords::zeros());
-    let ev = plant.evaluate(&Contacts::stuck(), &z, &zd, &e.u).unwrap();
-    assert!(ev.zdd.amax() < 1e-12, "z̈ at rest on balance: {:?}", ev.zdd);
+    let ev = plant.evaluate(&FbContacts::on_edge(Contacts::stuck()), &z, &zd, &e.u).unwrap();
+    // At rest, up to the regularization of the held rows (they give way by δ D λ ≈ 1e-11 m/s²).
+    assert!(ev.zdd.amax() < 1e-10, "z̈ at rest on balance: {:?}", ev.zdd);
     let c = plant.contact(&z, &zd);
     let force = c.normal * ev.normal_force + c.tangent * ev.edge_friction;
     let weight = p.m() * p.g();

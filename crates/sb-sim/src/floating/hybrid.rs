@@ -4,7 +4,7 @@
 use sb_model::floating_base::FbCoords;
 use sb_model::{Coords, Input};
 
-use super::plant::{FB_DIM, FbY, FloatingPlant, fb_join, fb_split};
+use super::plant::{EDGE, FB_DIM, FB_EVENTS, FbContacts, FbY, FloatingPlant, POINTS, Touch, fb_join, fb_split};
 use crate::hybrid::{AdvanceError, Sampler};
 use crate::integrator::{Crossing, DenseOutput, EventFunctions, Integrator, Ode, Outcome, Stats, ToleranceError, Tolerances};
 use crate::plant::Contacts;
@@ -14,7 +14,7 @@ use crate::trace::{EventKind, EventRecord};
 #[derive(Clone, Copy, Debug)]
 struct FbSegment<'a> {
     plant: &'a FloatingPlant,
-    contacts: Contacts,
+    contacts: FbContacts,
     u: Input<f64>,
 }
 
@@ -33,10 +33,10 @@ impl Ode<FB_DIM> for FbSegment<'_> {
     }
 }
 
-impl EventFunctions<FB_DIM, 2> for FbSegment<'_> {
-    fn values(&mut self, _t: f64, y: &FbY) -> [f64; 2] {
+impl EventFunctions<FB_DIM, FB_EVENTS> for FbSegment<'_> {
+    fn values(&mut self, _t: f64, y: &FbY) -> [f64; FB_EVENTS] {
         let (z, zd) = fb_split(y);
-        self.plant.contact_events(&self.contacts, &z, &zd, &self.u)
+        self.plant.events(&self.contacts, &z, &zd, &self.u)
     }
 }
 
@@ -49,8 +49,8 @@ struct FbSampled<'s, 'p> {
     sampler: &'s mut dyn Sampler,
 }
 
-impl EventFunctions<FB_DIM, 2> for FbSampled<'_, '_> {
-    fn values(&mut self, t: f64, y: &FbY) -> [f64; 2] {
+impl EventFunctions<FB_DIM, FB_EVENTS> for FbSampled<'_, '_> {
+    fn values(&mut self, t: f64, y: &FbY) -> [f64; FB_EVENTS] {
         self.segment.values(t, y)
     }
 
@@ -69,19 +69,34 @@ impl EventFunctions<FB_DIM, 2> for FbSampled<'_, '_> {
     }
 }
 
+/// A change of a stair contact (touchdown, lift-off, slip, stick) at time `t`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TouchEvent {
+    /// When \[s\].
+    pub t: f64,
+    /// Which contact ([`super::plant::POINTS`]).
+    pub point: usize,
+    /// Its state before.
+    pub from: Touch,
+    /// Its state after (after the settling that followed).
+    pub to: Touch,
+}
+
 /// The floating plant's state, contacts and integrator at time `t`.
 #[derive(Clone, Debug)]
 pub struct FloatingHybrid<'a> {
     plant: &'a FloatingPlant,
-    /// Contacts (mode, slip directions, impact losses).
-    pub contacts: Contacts,
+    /// Contacts: the joints (mode, slip directions, impact losses) and the stair's.
+    pub contacts: FbContacts,
     /// (z, ż, work integrals).
     pub y: FbY,
     /// Time \[s\].
     pub t: f64,
     integrator: Integrator,
-    /// Mode changes so far.
+    /// The joints' mode changes so far (as the edge model's).
     pub events: Vec<EventRecord>,
+    /// The stair contacts' changes so far.
+    pub touches: Vec<TouchEvent>,
     /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
     /// The edge contact's loads seen so far (at the end of every integration segment: each
@@ -106,19 +121,28 @@ impl Default for EdgeLoad {
 }
 
 impl<'a> FloatingHybrid<'a> {
-    /// Starts at t = 0 from the edge model's (q, q̇), embedded on the plant's edge.
+    /// Starts at t = 0 from the edge model's (q, q̇), embedded on the plant's edge, rolling on it.
     ///
     /// # Errors
     /// Invalid tolerances.
     pub fn new(plant: &'a FloatingPlant, q: &Coords<f64>, qd: &Coords<f64>, contacts: Contacts, tol: Tolerances) -> Result<Self, ToleranceError> {
         let (z, zd) = plant.floating_state(q, qd);
+        Self::from_state(plant, &z, &zd, FbContacts::on_edge(contacts), tol)
+    }
+
+    /// Starts at t = 0 from (z, ż) in contact state `contacts`.
+    ///
+    /// # Errors
+    /// Invalid tolerances.
+    pub fn from_state(plant: &'a FloatingPlant, z: &FbCoords<f64>, zd: &FbCoords<f64>, contacts: FbContacts, tol: Tolerances) -> Result<Self, ToleranceError> {
         Ok(Self {
             plant,
             contacts,
-            y: fb_join(&z, &zd),
+            y: fb_join(z, zd),
             t: 0.0,
             integrator: Integrator::new(tol)?,
             events: Vec::new(),
+            touches: Vec::new(),
             mode_time: [0.0; 4],
             edge_load: EdgeLoad::default(),
         })
@@ -157,13 +181,21 @@ impl<'a> FloatingHybrid<'a> {
     ) -> Result<usize, AdvanceError> {
         let plant = self.plant;
         let mut count = 0;
+        let before = self.contacts;
         if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
-            self.events.push(EventRecord { t: self.t, kind: EventKind::Breakaway, mode: self.contacts.mode });
+            if before.joints.mode != self.contacts.joints.mode {
+                self.events.push(EventRecord { t: self.t, kind: EventKind::Breakaway, mode: self.contacts.joints.mode });
+            }
+            for point in 0..POINTS {
+                if before.touch[point] != self.contacts.touch[point] {
+                    self.touches.push(TouchEvent { t: self.t, point, from: before.touch[point], to: self.contacts.touch[point] });
+                }
+            }
             count += 1;
         }
         while self.t < t_stop {
             let mut sys = FbSegment { plant, contacts: self.contacts, u: *u };
-            let mode = self.contacts.mode;
+            let mode = self.contacts.joints.mode;
             let outcome = match sampler.as_mut() {
                 None => {
                     let mut ev = sys;
@@ -177,7 +209,7 @@ impl<'a> FloatingHybrid<'a> {
             .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
             self.mode_time[mode.index()] += (outcome.t() - self.t).max(0.0);
             let (z, zd) = fb_split(outcome.y());
-            if let Some(e) = plant.evaluate(&self.contacts, &z, &zd, u) {
+            if let Some(e) = plant.evaluate(&self.contacts, &z, &zd, u).filter(|_| self.contacts.touch[EDGE].closed()) {
                 let load = &mut self.edge_load;
                 load.min_normal_force = load.min_normal_force.min(e.normal_force);
                 load.max_friction_ratio = load.max_friction_ratio.max(e.edge_friction.abs() / e.normal_force.max(0.0));
@@ -194,20 +226,26 @@ impl<'a> FloatingHybrid<'a> {
                 }
                 Outcome::Event(hit) => {
                     self.t = hit.t;
+                    let before = self.contacts;
                     let (next, y) = plant.transition(&self.contacts, hit.index, &hit.y, u);
-                    let kind = if mode.tread_stiction() && !next.mode.tread_stiction()
-                        || mode.chassis_stiction() && !next.mode.chassis_stiction()
-                    {
-                        EventKind::Breakaway
-                    } else if next.mode != mode {
-                        EventKind::Stick
-                    } else {
-                        EventKind::Reversal
-                    };
                     self.contacts = next;
                     self.y = y;
-                    plant.settle(&mut self.contacts, &mut self.y, u);
-                    self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.mode });
+                    if hit.index < 2 {
+                        let (old, new) = (before.joints.mode, next.joints.mode);
+                        let kind = if old.tread_stiction() && !new.tread_stiction() || old.chassis_stiction() && !new.chassis_stiction() {
+                            EventKind::Breakaway
+                        } else if new != old {
+                            EventKind::Stick
+                        } else {
+                            EventKind::Reversal
+                        };
+                        plant.settle(&mut self.contacts, &mut self.y, u);
+                        self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.joints.mode });
+                    } else {
+                        let point = (hit.index - 2) / 2;
+                        plant.settle(&mut self.contacts, &mut self.y, u);
+                        self.touches.push(TouchEvent { t: self.t, point, from: before.touch[point], to: next.touch[point] });
+                    }
                     self.integrator.forget_step();
                     count += 1;
                     if count > max_events {
@@ -231,7 +269,7 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
     }
 
     fn contacts(&self) -> &Contacts {
-        &self.contacts
+        &self.contacts.joints
     }
 
     /// q̈ in the edge model's coordinates: the angles' from z̈, ẅ the second derivative of
@@ -240,7 +278,8 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         let (z, zd) = fb_split(&self.y);
         let e = self.plant.evaluate(&self.contacts, &z, &zd, u)?;
         let (sa, ca) = z[2].sin_cos();
-        let (px, py) = (z[0] - self.plant.edge.0, z[1] - self.plant.edge.1);
+        let edge = self.plant.terrain.edge.unwrap_or((0.0, 0.0));
+        let (px, py) = (z[0] - edge.0, z[1] - edge.1);
         let n_p = -ca * px + sa * py;
         let d_p = sa * px + ca * py;
         let n_v = -ca * zd[0] + sa * zd[1];

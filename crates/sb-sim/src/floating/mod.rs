@@ -1,8 +1,9 @@
 //! The robot as a planar floating base in contact with the stair (issue 16): the bodies of
 //! [`sb_model::floating_base`] with contacts instead of the edge model's coordinates.
 //!
-//! - [`plant`]: the floating plant held on one step edge (normal and rolling rows, with the
-//!   edge model's two Coulomb contacts), its evaluation, events and impacts;
+//! - [`plant`]: the floating plant with unilateral Coulomb contacts on the stair (the tread's
+//!   run on the edge; the sprockets and the chassis wheel on the floor) and the edge model's two
+//!   joints, its evaluation, events, impacts and contact changes;
 //! - [`hybrid`]: it stepped in time with events, as [`crate::hybrid`] steps the edge model.
 //!
 //! The closed loop ([`crate::closed_loop::run_floating`]) flies either plant with the same
@@ -11,5 +12,5 @@
 pub mod hybrid;
 pub mod plant;
 
-pub use hybrid::{EdgeLoad, FloatingHybrid};
-pub use plant::{FB_DIM, FbEvaluation, FbY, FloatingPlant};
+pub use hybrid::{EdgeLoad, FloatingHybrid, TouchEvent};
+pub use plant::{ContactModel, FB_DIM, FbContacts, FbEvaluation, FbY, FloatingPlant, POINTS, Terrain, Touch};

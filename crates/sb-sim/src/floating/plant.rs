@@ -1,41 +1,51 @@
-//! The floating-base plant on a step edge (issue 16): the bodies of
-//! [`sb_model::floating_base`] in z = (x, y, α, φ, θ), held on the edge cylinder by the contact
-//! of [`sb_model::edge_contact`], with the edge model's two Coulomb contacts (treads on their
-//! assemblies, chassis on the assemblies) stuck or sliding.
+//! The floating-base plant (issue 16): the bodies of [`sb_model::floating_base`] in
+//! z = (x, y, α, φ, θ), touching the stair at points, with the edge model's two Coulomb contacts
+//! inside the robot (treads on their assemblies, chassis on the assemblies) stuck or sliding.
 //!
 //! State y = (z, ż, W_in, W_fric, W_emf) ∈ R¹³: as [`crate::plant`]'s, with z for q.
 //!
-//! **Dynamics.** M(z) z̈ + h(z, ż) = Q + Aᵀλ with the active rows A of
-//! 0. the edge's normal row J_n (the treads pressed on the edge: λ₀ the normal force \[N\]),
-//! 1. its tangent row J_t (rolling without slip: λ₁ the friction force along the run \[N\]),
-//! 2. tread stiction φ̇ − α̇ = 0 (λ₂ \[N·m\], the edge model's λ₂),
-//! 3. chassis stiction α̇ − θ̇ = 0 (λ₃ \[N·m\], the edge model's λ₃),
+//! **Contacts with the stair** ([`Terrain`], [`POINTS`] of them): the tread's lower run on the
+//! step edge ([`sb_model::edge_contact`]) and, on the floor, the drive sprocket, the idler and
+//! the chassis's passive wheel ([`sb_model::floor_contact`]). Each is [`Touch::Open`],
+//! [`Touch::Rolling`] (no slip: its normal and tangent rows held) or [`Touch::Sliding`] (its
+//! normal row held, Coulomb friction −μ s λ_n along the tangent). The wheel is free to roll: it
+//! has no tangent row, Rolling means only closed.
 //!
-//! imposed at the acceleration level, A z̈ = −J̇ż − 2ω (A ż) − ω² g (Baumgarte, ω =
-//! [`FloatingPlant::stabilization`]; the g term only on the gap): the terms vanish on the
-//! constraint manifold, so they change no motion that satisfies the constraints, and they pull
-//! the integrator's drift (~rtol) back to it. With M's Cholesky factor, z̈_free = M⁻¹(Q − h),
-//! λ = (A M⁻¹ Aᵀ)⁻¹ (rhs − A z̈_free) and z̈ = z̈_free + M⁻¹ Aᵀ λ: the Gauss principle solved by
-//! its multipliers, 5 + 4 unknowns instead of a basis per mode. Inactive rows get λ = 0
-//! (their diagonal of A M⁻¹ Aᵀ set to 1).
+//! **Dynamics.** M(z) z̈ + h(z, ż) = Q + Wᵀλ, A z̈ = rhs, with A the held rows
+//! (closed contacts' normals, rolling contacts' tangents, the stuck joints φ̇ − α̇ = 0 and
+//! α̇ − θ̇ = 0) and W the directions their forces act in (a sliding contact's normal force acts
+//! along J_n − μ s J_t). The rows are imposed at the acceleration level with Baumgarte terms,
+//! rhs = −J̇ż − 2ω (A ż) − ω² g (the g term on normals only, ω =
+//! [`ContactModel::stabilization`]); they vanish on the constraint manifold, so they change no
+//! motion that keeps the constraints, and pull the integrator's drift (~rtol) back to it.
+//! λ = (A M⁻¹ Wᵀ)⁻¹ (rhs − A z̈_free), z̈ = z̈_free + M⁻¹ Wᵀ λ, z̈_free = M⁻¹(Q − h); rows not
+//! held get λ = 0.
 //!
-//! Q holds the same generalized forces as the edge model (eqs 2–5 on the angles: Bσu, −B Z(ż),
-//! the sliding contacts' kinetic friction), so on the edge embedding J the edge model's eq (12)
-//! is this system projected by Jᵀ: `tests/floating_edge.rs` checks that point by point and over
-//! a closed-loop run.
+//! Q holds the edge model's generalized forces (eqs 2–5 on the angles: Bσu, −B Z(ż), the joints'
+//! kinetic friction). On the edge embedding J, with the edge contact rolling, the edge model's
+//! eq (12) is this system projected by Jᵀ: `tests/floating_edge.rs` checks that point by point
+//! and over closed-loop runs.
 //!
-//! **Contact changes** are the edge model's (breakaway when |λ| reaches the static bound,
-//! sticking as an inelastic impact, `crate::plant`'s docs), with the impact done in z: the
-//! rates are projected M-orthogonally onto the new mode's constraint set, which on the edge is
-//! the edge model's projection (Jᵀ M J = M(q)). The edge contact itself is held (bilateral):
-//! its normal force and friction are reported ([`FbEvaluation::normal_force`],
-//! [`FbEvaluation::edge_friction`]) for the check that it never pulls (λ₀ > 0) and how much
-//! friction rolling needs; lift-off and slip at the edge are the next contact changes to add.
+//! **Contact changes** are events (zero crossings located by the integrator), each handled by a
+//! rule and followed by [`FloatingPlant::settle`]:
+//! - an open contact whose gap falls to 0 **touches down**: a plastic impact (the rates are
+//!   projected M-orthogonally onto the held rows, as a sticking joint's are); a contact whose
+//!   normal impulse would pull lets go, one whose friction impulse leaves the cone slides;
+//! - a closed contact whose normal force falls to 0 **lifts off**;
+//! - a rolling contact whose friction reaches μ λ_n **slips** (s = −sgn λ_t), a sliding one
+//!   whose slip rate crosses 0 **sticks** if the cone holds it (else slides the other way);
+//! - the joints break away and stick as in the edge model (`crate::plant`), their sticking
+//!   impacts with the stair contacts held.
+//!
+//! This is the event-driven scheme with the complementarity conditions checked one contact at
+//! a time (the contacts change one at a time here, apart from a touchdown's impact); a
+//! simultaneous change of several contacts would need the LCP over all of them.
 
 use nalgebra::{SMatrix, SVector};
 use sb_model::Mode;
-use sb_model::edge_contact::{EdgeContact, edge_contact, edge_coordinates};
+use sb_model::edge_contact::{edge_contact, edge_coordinates};
 use sb_model::floating_base::{FbCoords, fb_bias, fb_kinetic_energy, fb_mass_matrix, fb_potential_energy};
+use sb_model::floor_contact::{ChassisWheel, RoundPart, face_contact};
 use sb_model::friction::{tread_friction_bound, tread_static_mu};
 use sb_model::{Coords, Input, Params};
 
@@ -45,6 +55,15 @@ use crate::plant::Contacts;
 pub const FB_DIM: usize = 13;
 /// The integrated state (z, ż, W_in, W_fric, W_emf).
 pub type FbY = SVector<f64, FB_DIM>;
+/// Contact points with the stair: 0 the tread's lower run on the edge, 1 the drive sprocket,
+/// 2 the idler and 3 the chassis wheel on the floor.
+pub const POINTS: usize = 4;
+/// Index of the edge contact.
+pub const EDGE: usize = 0;
+/// Rows of the constraint system: a normal and a tangent per point, then the two joints.
+const ROWS: usize = 2 * POINTS + 2;
+/// Event functions: the two joints', then two per point.
+pub const FB_EVENTS: usize = 2 + 2 * POINTS;
 
 /// Split y into (z, ż).
 #[must_use]
@@ -61,18 +80,120 @@ pub fn fb_join(z: &FbCoords<f64>, zd: &FbCoords<f64>) -> FbY {
     y
 }
 
+/// An open contact this close \[m\] and closing is touching ([`FloatingPlant::settle`]).
+pub const TOUCH_TOLERANCE: f64 = 1e-9;
+/// Rates this small \[m/s\] count as zero when a contact's state is chosen (after a plastic
+/// impact the held rows' rates are zero to rounding).
+pub const REST_RATE: f64 = 1e-9;
+/// Forces \[N\] and accelerations \[m/s²\] this small count as zero in the consistency checks.
+const SLACK: f64 = 1e-9;
+/// Relative regularization of the held rows' system. Redundant rows (a level tread's two
+/// sprockets both rolling on the floor give the same tangent row) make A M⁻¹ Wᵀ singular; with
+/// its diagonal scaled by 1 + δ the statically indeterminate forces share the load (MuJoCo
+/// regularizes its contacts the same way), and a held row gives way by δ × its own compliance
+/// × its force: at rest a gap of δ D λ / ω² ≈ 1e-14 m.
+pub const REGULARIZATION: f64 = 1e-12;
+
 /// Rows of the tread and chassis stiction constraints in z: φ̇ − α̇ and α̇ − θ̇.
 const TREAD_ROW: [f64; 5] = [0.0, 0.0, -1.0, 1.0, 0.0];
 const CHASSIS_ROW: [f64; 5] = [0.0, 0.0, 1.0, 0.0, -1.0];
+
+/// What the stair offers to touch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Terrain {
+    /// Centre of the step edge's cylinder (x, y) \[m\]; (0, 0) is the edge model's frame.
+    pub edge: Option<(f64, f64)>,
+    /// Height of the floor \[m\].
+    pub floor: Option<f64>,
+}
+
+/// The contact laws and the parts that are not in Table I.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactModel {
+    /// Coulomb coefficient of the tread belt on the step edge [-].
+    pub mu_edge: f64,
+    /// Coulomb coefficient of the tread belt on the floor [-].
+    pub mu_floor: f64,
+    /// The chassis's passive wheel.
+    pub wheel: ChassisWheel<f64>,
+    /// Baumgarte rate ω \[1/s\].
+    pub stabilization: f64,
+}
+
+impl Default for ContactModel {
+    /// Rubber on wood or carpet (μ = 0.8, ours), the wheel at the chassis's far end (2 L_C of
+    /// Table I = 0.244 m, radius 25 mm, ours), ω = 20/s (well inside the 10 ms control period's
+    /// bandwidth and far above the drift's time scale).
+    fn default() -> Self {
+        Self { mu_edge: 0.8, mu_floor: 0.8, wheel: ChassisWheel { offset: 0.244, radius: 0.025 }, stabilization: 20.0 }
+    }
+}
+
+/// The state of one point contact with the stair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Touch {
+    /// Apart (or touching without force): nothing held.
+    Open,
+    /// Closed without slip: normal and tangent rows held (the wheel: normal only).
+    Rolling,
+    /// Closed and sliding in direction s = ±1 of the tangent: normal row held, friction −μ s λ_n.
+    Sliding(f64),
+}
+
+impl Touch {
+    /// Whether the normal row is held.
+    #[must_use]
+    pub fn closed(self) -> bool {
+        !matches!(self, Self::Open)
+    }
+}
+
+/// The contact state of the floating plant: the joints' (as the edge model's) and the stair's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FbContacts {
+    /// The two Coulomb joints inside the robot, and the impact losses so far.
+    pub joints: Contacts,
+    /// The stair contacts, indexed as [`POINTS`].
+    pub touch: [Touch; POINTS],
+}
+
+impl FbContacts {
+    /// On the edge, rolling, nothing else touching: the edge model's situation.
+    #[must_use]
+    pub fn on_edge(joints: Contacts) -> Self {
+        let mut touch = [Touch::Open; POINTS];
+        touch[EDGE] = Touch::Rolling;
+        Self { joints, touch }
+    }
+}
+
+/// Per stair contact, the normal and tangential impulse of an impact \[N·s\].
+pub type Impulses = [(f64, f64); POINTS];
+
+/// One point contact's gap, rows and rate terms, and its friction coefficient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointRows {
+    /// Gap \[m\].
+    pub gap: f64,
+    /// Normal row and J̇_n ż.
+    pub normal: (FbCoords<f64>, f64),
+    /// Tangent row and J̇_t ż (`None`: the free wheel).
+    pub tangent: Option<(FbCoords<f64>, f64)>,
+    /// Coulomb coefficient [-].
+    pub mu: f64,
+}
 
 /// One evaluation of the floating plant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FbEvaluation {
     /// z̈.
     pub zdd: FbCoords<f64>,
-    /// λ₀, the edge's normal force on the treads \[N\] (> 0 pushes them off the edge).
+    /// Per stair contact: the normal force λ_n \[N\] (> 0 pushes) and the friction force along
+    /// the tangent λ_t \[N\] (−μ s λ_n when sliding); zeros when open.
+    pub points: [(f64, f64); POINTS],
+    /// The edge's normal force (`points[EDGE].0`) \[N\].
     pub normal_force: f64,
-    /// λ₁, the edge's friction force along the run that keeps the treads rolling \[N\].
+    /// The edge's friction force along the run (`points[EDGE].1`) \[N\].
     pub edge_friction: f64,
     /// λ₂, the tread stiction torque (0 when sliding) \[N·m\].
     pub tread_force: f64,
@@ -80,32 +201,41 @@ pub struct FbEvaluation {
     pub chassis_force: f64,
     /// Power of the motors' Σu \[W\].
     pub input_power: f64,
-    /// Friction dissipation (≥ 0) \[W\].
+    /// Friction dissipation (≥ 0): the joints' and the sliding stair contacts' \[W\].
     pub friction_loss: f64,
     /// Back-EMF dissipation (≥ 0) \[W\].
     pub emf_loss: f64,
 }
 
-/// The floating-base plant on one edge: parameters, the edge's centre and the constraint
-/// stabilization.
+/// The held rows of a contact state: A, W, rhs, and which rows are held.
+struct Rows {
+    held: [bool; ROWS],
+    a: SMatrix<f64, ROWS, 5>,
+    w: SMatrix<f64, ROWS, 5>,
+    rhs: SVector<f64, ROWS>,
+}
+
+/// The floating-base plant: parameters, what it can touch, and the contact laws.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloatingPlant {
     params: Params<f64>,
-    /// Centre of the edge cylinder (x, y) \[m\]; (0, 0) is the edge model's frame.
-    pub edge: (f64, f64),
-    /// Baumgarte rate ω \[1/s\] (default [`FloatingPlant::DEFAULT_STABILIZATION`]).
-    pub stabilization: f64,
+    /// What the stair offers.
+    pub terrain: Terrain,
+    /// Contact laws and the parts Table I does not give.
+    pub model: ContactModel,
 }
 
 impl FloatingPlant {
-    /// ω = 20/s: well inside the 10 ms control period's bandwidth and far above the drift's
-    /// time scale, so the constraint error stays at the integrator's tolerance.
-    pub const DEFAULT_STABILIZATION: f64 = 20.0;
-
-    /// A plant on the edge at the origin (the edge model's frame).
+    /// A plant on the edge at the origin (the edge model's frame), no floor.
     #[must_use]
     pub fn new(params: Params<f64>) -> Self {
-        Self { params, edge: (0.0, 0.0), stabilization: Self::DEFAULT_STABILIZATION }
+        Self { params, terrain: Terrain { edge: Some((0.0, 0.0)), floor: None }, model: ContactModel::default() }
+    }
+
+    /// A plant over the floor at height `floor` \[m\], no edge.
+    #[must_use]
+    pub fn on_floor(params: Params<f64>, floor: f64) -> Self {
+        Self { params, terrain: Terrain { edge: None, floor: Some(floor) }, model: ContactModel::default() }
     }
 
     /// Robot parameters.
@@ -114,28 +244,50 @@ impl FloatingPlant {
         &self.params
     }
 
-    /// The edge contact at (z, ż).
-    #[must_use]
-    pub fn contact(&self, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> EdgeContact<f64> {
-        edge_contact(&self.params, self.edge, z, zd)
+    fn edge_centre(&self) -> (f64, f64) {
+        self.terrain.edge.unwrap_or((0.0, 0.0))
     }
 
-    /// The edge model's (q, q̇) of a floating state on the edge.
+    /// The edge contact at (z, ż) (the edge at the origin when the terrain has none).
+    #[must_use]
+    pub fn contact(&self, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> sb_model::edge_contact::EdgeContact<f64> {
+        edge_contact(&self.params, self.edge_centre(), z, zd)
+    }
+
+    /// Stair contact `i` at (z, ż), `None` when the terrain does not offer it.
+    #[must_use]
+    pub fn point(&self, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
+        if i == EDGE {
+            let c = edge_contact(&self.params, self.terrain.edge?, z, zd);
+            return Some(PointRows {
+                gap: c.gap,
+                normal: (c.normal, c.normal_rate),
+                tangent: Some((c.tangent, c.tangent_rate)),
+                mu: self.model.mu_edge,
+            });
+        }
+        let part = [RoundPart::DriveSprocket, RoundPart::Idler, RoundPart::Wheel][i - 1];
+        let c = face_contact(&self.params, &self.model.wheel, part, self.terrain.floor?, z, zd);
+        Some(PointRows { gap: c.gap, normal: (c.normal, c.normal_rate), tangent: c.tangent, mu: self.model.mu_floor })
+    }
+
+    /// The edge model's (q, q̇) of a floating state (w measured on the edge's run).
     #[must_use]
     pub fn edge_state(&self, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> (Coords<f64>, Coords<f64>) {
-        edge_coordinates(&self.params, self.edge, z, zd)
+        edge_coordinates(&self.params, self.edge_centre(), z, zd)
     }
 
     /// The floating state of the edge model's (q, q̇) (the edge embedding, moved to the edge).
     #[must_use]
     pub fn floating_state(&self, q: &Coords<f64>, qd: &Coords<f64>) -> (FbCoords<f64>, FbCoords<f64>) {
         let (mut z, j, _) = sb_model::floating_base::edge_embedding(&self.params, q, qd);
-        z[0] += self.edge.0;
-        z[1] += self.edge.1;
+        let e = self.edge_centre();
+        z[0] += e.0;
+        z[1] += e.1;
         (z, j * qd)
     }
 
-    /// Mechanical energy T + V \[J\] (V zero at the height of the edge model's edge centre).
+    /// Mechanical energy T + V \[J\] (V zero at height 0).
     #[must_use]
     pub fn energy(&self, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> f64 {
         fb_kinetic_energy(&self.params, z, zd) + fb_potential_energy(&self.params, z)
@@ -153,34 +305,70 @@ impl FloatingPlant {
         sb_model::friction::chassis_static_bound(&self.params)
     }
 
-    /// The active constraint rows of `mode` (edge rows always) and their right-hand sides
-    /// A z̈ = rhs (module docs).
-    fn rows(&self, mode: Mode, contact: &EdgeContact<f64>, zd: &FbCoords<f64>) -> ([bool; 4], SMatrix<f64, 4, 5>, SVector<f64, 4>) {
-        let active = [true, true, mode.tread_stiction(), mode.chassis_stiction()];
-        let mut a = SMatrix::<f64, 4, 5>::zeros();
-        let rows = [contact.normal.into(), contact.tangent.into(), TREAD_ROW, CHASSIS_ROW];
-        for (i, row) in rows.iter().enumerate() {
-            if active[i] {
-                for k in 0..5 {
-                    a[(i, k)] = row[k];
+    /// The held rows of contact state `c` at (z, ż) (module docs).
+    fn rows(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Rows {
+        let mut r = Rows { held: [false; ROWS], a: SMatrix::zeros(), w: SMatrix::zeros(), rhs: SVector::zeros() };
+        let om = self.model.stabilization;
+        let put = |r: &mut Rows, k: usize, row: &FbCoords<f64>, force: &FbCoords<f64>, rhs: f64| {
+            r.held[k] = true;
+            for j in 0..5 {
+                r.a[(k, j)] = row[j];
+                r.w[(k, j)] = force[j];
+            }
+            r.rhs[k] = rhs;
+        };
+        for i in 0..POINTS {
+            let touch = c.touch[i];
+            if !touch.closed() {
+                continue;
+            }
+            let Some(pt) = self.point(i, z, zd) else { continue };
+            let (jn, jn_rate) = pt.normal;
+            let vn = jn.dot(zd);
+            let rhs_n = -jn_rate - 2.0 * om * vn - om * om * pt.gap;
+            match (touch, pt.tangent) {
+                (Touch::Sliding(s), Some((jt, _))) => put(&mut r, 2 * i, &jn, &(jn - jt * (pt.mu * s)), rhs_n),
+                (_, tangent) => {
+                    put(&mut r, 2 * i, &jn, &jn, rhs_n);
+                    if let (Touch::Rolling, Some((jt, jt_rate))) = (touch, tangent) {
+                        put(&mut r, 2 * i + 1, &jt, &jt, -jt_rate - 2.0 * om * jt.dot(zd));
+                    }
                 }
             }
         }
-        let w = self.stabilization;
-        let rate = a * zd;
-        let rhs = SVector::<f64, 4>::new(
-            -contact.normal_rate - 2.0 * w * rate[0] - w * w * contact.gap,
-            -contact.tangent_rate - 2.0 * w * rate[1],
-            if active[2] { -2.0 * w * rate[2] } else { 0.0 },
-            if active[3] { -2.0 * w * rate[3] } else { 0.0 },
-        );
-        (active, a, rhs)
+        let joints = [(c.joints.mode.tread_stiction(), TREAD_ROW), (c.joints.mode.chassis_stiction(), CHASSIS_ROW)];
+        for (k, (stuck, row)) in joints.into_iter().enumerate() {
+            if stuck {
+                let row = FbCoords::from(row);
+                put(&mut r, 2 * POINTS + k, &row, &row, -2.0 * om * row.dot(zd));
+            }
+        }
+        r
     }
 
-    /// z̈, constraint forces and powers in contact state `c` with held command `u`. `None` only
-    /// for a non-finite state (M or A M⁻¹ Aᵀ not positive definite).
+    /// Solves (A M⁻¹ Wᵀ + δ D) x = b over the held rows (x = 0 on the others), D its diagonal on
+    /// the stair's rows, δ = [`REGULARIZATION`].
+    fn solve_held(r: &Rows, minv_wt: &SMatrix<f64, 5, ROWS>, b: &SVector<f64, ROWS>) -> Option<SVector<f64, ROWS>> {
+        let mut s = r.a * minv_wt;
+        let mut b = *b;
+        for k in 0..ROWS {
+            if r.held[k] {
+                // Only the stair's rows can be redundant (the joints' two never are).
+                if k < 2 * POINTS {
+                    s[(k, k)] *= 1.0 + REGULARIZATION;
+                }
+            } else {
+                s[(k, k)] = 1.0;
+                b[k] = 0.0;
+            }
+        }
+        s.lu().solve(&b)
+    }
+
+    /// z̈, contact forces and powers in contact state `c` with held command `u`. `None` only
+    /// for a non-finite state (M not positive definite, or the held rows singular).
     #[must_use]
-    pub fn evaluate(&self, c: &Contacts, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> Option<FbEvaluation> {
+    pub fn evaluate(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> Option<FbEvaluation> {
         let p = &self.params;
         let m = fb_mass_matrix(p, z);
         let h = fb_bias(p, z, zd);
@@ -192,131 +380,352 @@ impl FloatingPlant {
         let drive = FbCoords::new(0.0, 0.0, -tau_t, -tau_s, tau_s + tau_t);
         let emf = FbCoords::new(0.0, 0.0, -emf_t, -emf_s, emf_s + emf_t);
         let mut friction = FbCoords::zeros();
-        if !c.mode.tread_stiction() {
-            let f = tread_friction_bound(p, z[2], p.mu_k()) * c.tread_slip;
+        let j = &c.joints;
+        if !j.mode.tread_stiction() {
+            let f = tread_friction_bound(p, z[2], p.mu_k()) * j.tread_slip;
             friction[3] = -f;
             friction[2] = f;
         }
-        if !c.mode.chassis_stiction() {
-            let f = p.c_t() * c.chassis_slip;
+        if !j.mode.chassis_stiction() {
+            let f = p.c_t() * j.chassis_slip;
             friction[2] -= f;
             friction[4] = f;
         }
         let chol = m.cholesky()?;
         let zdd_free = chol.solve(&(drive + emf + friction - h));
-        let contact = self.contact(z, zd);
-        let (active, a, rhs) = self.rows(c.mode, &contact, zd);
-        let minv_at = chol.solve(&a.transpose());
-        let mut s = a * minv_at;
-        for (i, &on) in active.iter().enumerate() {
-            if !on {
-                s[(i, i)] = 1.0;
-            }
-        }
-        let lambda = s.cholesky()?.solve(&(rhs - a * zdd_free));
-        let zdd = zdd_free + minv_at * lambda;
+        let rows = self.rows(c, z, zd);
+        let minv_wt = chol.solve(&rows.w.transpose());
+        let lambda = Self::solve_held(&rows, &minv_wt, &(rows.rhs - rows.a * zdd_free))?;
+        let zdd = zdd_free + minv_wt * lambda;
         if !zdd.iter().all(|v| v.is_finite()) {
             return None;
         }
+        let mut points = [(0.0, 0.0); POINTS];
+        let mut sliding_loss = 0.0;
+        for (i, pt) in points.iter_mut().enumerate() {
+            let (n, t) = (lambda[2 * i], lambda[2 * i + 1]);
+            *pt = match c.touch[i] {
+                Touch::Sliding(s) => {
+                    let Some(rows) = self.point(i, z, zd) else { continue };
+                    let ft = -rows.mu * s * n;
+                    if let Some((jt, _)) = rows.tangent {
+                        sliding_loss -= ft * jt.dot(zd);
+                    }
+                    (n, ft)
+                }
+                _ => (n, t),
+            };
+        }
         Some(FbEvaluation {
             zdd,
-            normal_force: lambda[0],
-            edge_friction: lambda[1],
-            tread_force: lambda[2],
-            chassis_force: lambda[3],
+            points,
+            normal_force: points[EDGE].0,
+            edge_friction: points[EDGE].1,
+            tread_force: lambda[2 * POINTS],
+            chassis_force: lambda[2 * POINTS + 1],
             input_power: drive.dot(zd),
-            friction_loss: -friction.dot(zd),
+            friction_loss: -friction.dot(zd) + sliding_loss,
             emf_loss: -emf.dot(zd),
         })
     }
 
-    /// Event functions of the two Coulomb contacts, as [`crate::plant::Plant::contact_events`]:
-    /// [tread, chassis]; stuck: static bound − |λ|, sliding: s · relative rate.
+    /// The event functions (module docs): [tread joint, chassis joint] as
+    /// [`crate::plant::Plant::contact_events`], then for each stair contact two: open,
+    /// [gap + [`TOUCH_TOLERANCE`], 1];
+    /// rolling, [λ_n, μ λ_n − |λ_t|]; sliding, [λ_n, s · slip rate]. A contact the terrain does
+    /// not offer reads [1, 1]. Crossings from + to − are the events.
     #[must_use]
-    pub fn contact_events(&self, c: &Contacts, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> [f64; 2] {
+    pub fn events(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> [f64; FB_EVENTS] {
         let e = self.evaluate(c, z, zd, u);
+        let mut g = [1.0; FB_EVENTS];
+        let j = &c.joints;
         let (lt, lc) = e.map_or((0.0, 0.0), |e| (e.tread_force, e.chassis_force));
-        let tread = if c.mode.tread_stiction() { self.tread_static_bound(z[2]) - lt.abs() } else { c.tread_slip * (zd[3] - zd[2]) };
-        let chassis = if c.mode.chassis_stiction() { self.chassis_static_bound() - lc.abs() } else { c.chassis_slip * (zd[2] - zd[4]) };
-        [tread, chassis]
+        g[0] = if j.mode.tread_stiction() { self.tread_static_bound(z[2]) - lt.abs() } else { j.tread_slip * (zd[3] - zd[2]) };
+        g[1] = if j.mode.chassis_stiction() { self.chassis_static_bound() - lc.abs() } else { j.chassis_slip * (zd[2] - zd[4]) };
+        for i in 0..POINTS {
+            let Some(pt) = self.point(i, z, zd) else { continue };
+            let (n, t) = e.map_or((0.0, 0.0), |e| e.points[i]);
+            let (a, b) = match c.touch[i] {
+                // Offset by the touch tolerance: a contact let go at a gap of −1e-14 (the
+                // stabilization's rest) starts positive, so its next touchdown is a crossing.
+                Touch::Open => (pt.gap + TOUCH_TOLERANCE, 1.0),
+                Touch::Rolling if pt.tangent.is_some() => (n, pt.mu * n - t.abs()),
+                Touch::Rolling => (n, 1.0),
+                Touch::Sliding(s) => (n, pt.tangent.map_or(1.0, |(jt, _)| s * jt.dot(zd))),
+            };
+            g[2 + 2 * i] = a;
+            g[3 + 2 * i] = b;
+        }
+        g
     }
 
-    /// The rates after sticking into `mode`: ż projected M-orthogonally onto the mode's
-    /// constraint set (the edge rows included), ż − M⁻¹Aᵀ (A M⁻¹ Aᵀ)⁻¹ A ż. `None` for a
-    /// non-finite state.
+    /// A plastic impact into contact state `c`: ż projected onto the held rows,
+    /// ż⁺ = ż − M⁻¹Wᵀ (A M⁻¹ Wᵀ)⁻¹ A ż, and the impulses (per held row: −that multiplier).
+    /// `None` for a non-finite state.
     #[must_use]
-    pub fn impact(&self, mode: Mode, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<FbCoords<f64>> {
+    pub fn impact(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<(FbCoords<f64>, Impulses)> {
         let chol = fb_mass_matrix(&self.params, z).cholesky()?;
-        let contact = self.contact(z, zd);
-        let (active, a, _) = self.rows(mode, &contact, zd);
-        let minv_at = chol.solve(&a.transpose());
-        let mut s = a * minv_at;
-        for (i, &on) in active.iter().enumerate() {
-            if !on {
-                s[(i, i)] = 1.0;
+        let rows = self.rows(c, z, zd);
+        let minv_wt = chol.solve(&rows.w.transpose());
+        let mu = Self::solve_held(&rows, &minv_wt, &(rows.a * zd))?;
+        let mut impulses = [(0.0, 0.0); POINTS];
+        for (i, imp) in impulses.iter_mut().enumerate() {
+            *imp = (-mu[2 * i], -mu[2 * i + 1]);
+            if let (Touch::Sliding(s), Some(pt)) = (c.touch[i], self.point(i, z, zd)) {
+                imp.1 = -pt.mu * s * imp.0;
             }
         }
-        let mu = s.cholesky()?.solve(&(a * zd));
-        Some(zd - minv_at * mu)
+        Some((zd - minv_wt * mu, impulses))
     }
 
-    /// Handles the crossing of contact event `index` (0 tread, 1 chassis) at state y, as
-    /// [`crate::plant::Plant::transition`]: breakaway, or sticking with the inelastic impact
-    /// (or, if the stuck contact could not hold, sliding the other way).
+    /// The states stair contact `i` may take at (z, ż) (first the likeliest): apart or leaving,
+    /// only open; touching at rest, closed (rolling, sliding either way) or open; touching and
+    /// slipping, sliding that way or open; touching and closing in (before its impact: `impact`
+    /// true), closed or open.
+    fn options(&self, i: usize, current: Touch, z: &FbCoords<f64>, zd: &FbCoords<f64>, impact: bool) -> [Option<Touch>; 4] {
+        let none = [None; 4];
+        let Some(pt) = self.point(i, z, zd) else { return [Some(current), None, None, None] };
+        let vn = pt.normal.0.dot(zd);
+        if pt.gap > TOUCH_TOLERANCE || vn > REST_RATE || (vn < -REST_RATE && !impact) {
+            return [Some(Touch::Open), None, None, None];
+        }
+        let Some((jt, _)) = pt.tangent else { return [Some(Touch::Rolling), Some(Touch::Open), None, None] };
+        let vt = jt.dot(zd);
+        if impact || vt.abs() <= REST_RATE {
+            let s = if vt >= 0.0 { 1.0 } else { -1.0 };
+            return [Some(Touch::Rolling), Some(Touch::Sliding(s)), Some(Touch::Sliding(-s)), Some(Touch::Open)];
+        }
+        let mut o = none;
+        o[0] = Some(Touch::Sliding(vt.signum()));
+        o[1] = Some(Touch::Open);
+        o
+    }
+
+    /// Every combination of the contacts' options, `proposed` first, then in order (closed
+    /// before open); `accept` picks the first it takes.
+    fn first_consistent<R>(
+        &self,
+        base: &FbContacts,
+        proposed: Option<&FbContacts>,
+        options: &[[Option<Touch>; 4]; POINTS],
+        mut accept: impl FnMut(&FbContacts) -> Option<R>,
+    ) -> Option<(FbContacts, R)> {
+        if let Some((p, r)) = proposed.and_then(|p| accept(p).map(|r| (*p, r))) {
+            return Some((p, r));
+        }
+        let counts: [usize; POINTS] = core::array::from_fn(|i| options[i].iter().filter(|o| o.is_some()).count().max(1));
+        let total: usize = counts.iter().product();
+        for n in 0..total {
+            let mut c = *base;
+            let mut k = n;
+            for i in 0..POINTS {
+                if let Some(t) = options[i][k % counts[i]] {
+                    c.touch[i] = t;
+                }
+                k /= counts[i];
+            }
+            if let Some(r) = accept(&c) {
+                return Some((c, r));
+            }
+        }
+        None
+    }
+
+    /// The stair contacts consistent at the acceleration level (Signorini and Coulomb as
+    /// inequalities on forces and accelerations), `proposed` tried first: closed contacts push
+    /// (λ_n ≥ 0), rolling ones stay in their cone, a contact starting to slide accelerates the
+    /// way it slides, and a touching open one does not accelerate into the stair. `None` when no
+    /// combination is (then the caller keeps what it has).
+    fn resolve(&self, c: &FbContacts, proposed: Option<&FbContacts>, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> Option<FbContacts> {
+        let options: [[Option<Touch>; 4]; POINTS] = core::array::from_fn(|i| self.options(i, c.touch[i], z, zd, false));
+        let check = |cand: &FbContacts| -> Option<()> {
+            let e = self.evaluate(cand, z, zd, u)?;
+            for i in 0..POINTS {
+                let Some(pt) = self.point(i, z, zd) else { continue };
+                let (n, t) = e.points[i];
+                let accel = |row: &(FbCoords<f64>, f64)| row.0.dot(&e.zdd) + row.1;
+                let ok = match cand.touch[i] {
+                    Touch::Rolling => n >= -SLACK && pt.tangent.is_none_or(|_| t.abs() <= pt.mu * n + SLACK),
+                    Touch::Sliding(s) => {
+                        let starting = pt.tangent.is_some_and(|(jt, _)| jt.dot(zd).abs() <= REST_RATE);
+                        n >= -SLACK && (!starting || pt.tangent.is_some_and(|row| s * accel(&row) >= -SLACK))
+                    }
+                    Touch::Open => pt.gap > TOUCH_TOLERANCE || pt.normal.0.dot(zd) > REST_RATE || accel(&pt.normal) >= -SLACK,
+                };
+                if !ok {
+                    return None;
+                }
+            }
+            Some(())
+        };
+        self.first_consistent(c, proposed, &options, check).map(|(c, ())| c)
+    }
+
+    /// A touchdown: the plastic impact over the contacts touching (the one that touched down,
+    /// the closed ones, any other touching and closing in), each closed (rolling, or sliding in
+    /// its slip direction) or let go, the first consistent combination taken: closed contacts'
+    /// normal impulses push, rolling ones stay in the impulse cone, let-go ones leave (v_n⁺ ≥ 0),
+    /// and the kinetic energy does not rise. Returns the contacts and rates after it (unchanged
+    /// when no combination is consistent).
+    fn touch_down(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> (FbContacts, FbCoords<f64>) {
+        let options: [[Option<Touch>; 4]; POINTS] = core::array::from_fn(|i| {
+            // An impact's sliding option slides the way the contact was slipping (o[1]).
+            let o = self.options(i, c.touch[i], z, zd, true);
+            if o[3].is_some() { [o[0], o[1], o[3], None] } else { o }
+        });
+        let t0 = fb_kinetic_energy(&self.params, z, zd);
+        let check = |cand: &FbContacts| -> Option<FbCoords<f64>> {
+            let (after, imp) = self.impact(cand, z, zd)?;
+            if fb_kinetic_energy(&self.params, z, &after) > t0 * (1.0 + 1e-12) {
+                return None;
+            }
+            for (i, &(pn, pt_)) in imp.iter().enumerate() {
+                let Some(pt) = self.point(i, z, zd) else { continue };
+                let ok = match cand.touch[i] {
+                    Touch::Rolling => pn >= -SLACK && pt.tangent.is_none_or(|_| pt_.abs() <= pt.mu * pn + SLACK),
+                    Touch::Sliding(_) => pn >= -SLACK,
+                    Touch::Open => pt.gap > TOUCH_TOLERANCE || pt.normal.0.dot(&after) >= -REST_RATE,
+                };
+                if !ok {
+                    return None;
+                }
+            }
+            Some(after)
+        };
+        match self.first_consistent(c, None, &options, check) {
+            Some((mut next, after)) => {
+                next.joints.impact_loss += (t0 - fb_kinetic_energy(&self.params, z, &after)).max(0.0);
+                (next, after)
+            }
+            None => (*c, *zd),
+        }
+    }
+
+    /// Handles the crossing of event `index` (see [`FloatingPlant::events`]) at state y with
+    /// command `u`. Returns the new contacts and y.
     #[must_use]
-    pub fn transition(&self, c: &Contacts, index: usize, y: &FbY, u: &Input<f64>) -> (Contacts, FbY) {
+    pub fn transition(&self, c: &FbContacts, index: usize, y: &FbY, u: &Input<f64>) -> (FbContacts, FbY) {
         let (z, zd) = fb_split(y);
+        let mut next = *c;
+        let mut y_next = *y;
+        if index < 2 {
+            return self.joint_transition(c, index, y, u);
+        }
+        let i = (index - 2) / 2;
+        let first = (index - 2).is_multiple_of(2);
+        if c.touch[i] == Touch::Open {
+            if first {
+                let (nc, after) = self.touch_down(c, &z, &zd);
+                next = nc;
+                y_next.fixed_rows_mut::<5>(5).copy_from(&after);
+            }
+            return (next, y_next);
+        }
+        // Lift-off, slip or stick: the event's own next state proposed, the consistent one taken.
+        let mut proposed = *c;
+        proposed.touch[i] = match (c.touch[i], first) {
+            (_, true) => Touch::Open,
+            (Touch::Rolling, false) => {
+                let t = self.evaluate(c, &z, &zd, u).map_or(0.0, |e| e.points[i].1);
+                Touch::Sliding(if t > 0.0 { -1.0 } else { 1.0 })
+            }
+            (_, false) => Touch::Rolling,
+        };
+        if proposed.touch[i] == Touch::Rolling {
+            // Sticking: the slip rate is 0 to the root finder's tolerance; take it out exactly.
+            if let Some((after, _)) = self.impact(&proposed, &z, &zd) {
+                let loss = (fb_kinetic_energy(&self.params, &z, &zd) - fb_kinetic_energy(&self.params, &z, &after)).max(0.0);
+                y_next.fixed_rows_mut::<5>(5).copy_from(&after);
+                proposed.joints.impact_loss += loss;
+            }
+        }
+        let (_, zd_next) = fb_split(&y_next);
+        next = self.resolve(&proposed, Some(&proposed), &z, &zd_next, u).unwrap_or(proposed);
+        if next.touch[i] != Touch::Rolling && proposed.touch[i] == Touch::Rolling {
+            // The stick did not hold: no impact either.
+            y_next = *y;
+            next.joints.impact_loss = c.joints.impact_loss;
+        }
+        (next, y_next)
+    }
+
+    /// The joints' events as [`crate::plant::Plant::transition`]: breakaway, or sticking with
+    /// the inelastic impact (the stair contacts held through it), or sliding the other way.
+    fn joint_transition(&self, c: &FbContacts, index: usize, y: &FbY, u: &Input<f64>) -> (FbContacts, FbY) {
+        let (z, zd) = fb_split(y);
+        let j = &c.joints;
         let tread = index == 0;
-        let stuck_now = if tread { c.mode.tread_stiction() } else { c.mode.chassis_stiction() };
+        let stuck_now = if tread { j.mode.tread_stiction() } else { j.mode.chassis_stiction() };
         let mut next = *c;
         let mut y_next = *y;
         if stuck_now {
             let lambda = self.evaluate(c, &z, &zd, u).map_or(0.0, |e| if tread { e.tread_force } else { e.chassis_force });
             let slip = if lambda > 0.0 { -1.0 } else { 1.0 };
             if tread {
-                next.tread_slip = slip;
-                next.mode = Mode::from_stiction(false, c.mode.chassis_stiction());
+                next.joints.tread_slip = slip;
+                next.joints.mode = Mode::from_stiction(false, j.mode.chassis_stiction());
             } else {
-                next.chassis_slip = slip;
-                next.mode = Mode::from_stiction(c.mode.tread_stiction(), false);
+                next.joints.chassis_slip = slip;
+                next.joints.mode = Mode::from_stiction(j.mode.tread_stiction(), false);
             }
             return (next, y_next);
         }
-        let mode = if tread { Mode::from_stiction(true, c.mode.chassis_stiction()) } else { Mode::from_stiction(c.mode.tread_stiction(), true) };
-        let Some(zd_after) = self.impact(mode, &z, &zd) else { return (next, y_next) };
-        let candidate = Contacts { mode, ..*c };
+        let mode = if tread { Mode::from_stiction(true, j.mode.chassis_stiction()) } else { Mode::from_stiction(j.mode.tread_stiction(), true) };
+        let mut candidate = *c;
+        candidate.joints.mode = mode;
+        let Some((zd_after, _)) = self.impact(&candidate, &z, &zd) else { return (next, y_next) };
         let holds = self.evaluate(&candidate, &z, &zd_after, u).is_some_and(|e| {
             if tread { e.tread_force.abs() <= self.tread_static_bound(z[2]) } else { e.chassis_force.abs() <= self.chassis_static_bound() }
         });
         if holds {
-            next.mode = mode;
-            next.impact_loss += (fb_kinetic_energy(&self.params, &z, &zd) - fb_kinetic_energy(&self.params, &z, &zd_after)).max(0.0);
+            next.joints.mode = mode;
+            next.joints.impact_loss += (fb_kinetic_energy(&self.params, &z, &zd) - fb_kinetic_energy(&self.params, &z, &zd_after)).max(0.0);
             y_next.fixed_rows_mut::<5>(5).copy_from(&zd_after);
             if tread {
-                next.tread_slip = 0.0;
+                next.joints.tread_slip = 0.0;
             } else {
-                next.chassis_slip = 0.0;
+                next.joints.chassis_slip = 0.0;
             }
         } else if tread {
-            next.tread_slip = -c.tread_slip;
+            next.joints.tread_slip = -j.tread_slip;
         } else {
-            next.chassis_slip = -c.chassis_slip;
+            next.joints.chassis_slip = -j.chassis_slip;
         }
         (next, y_next)
     }
 
-    /// Makes the contacts consistent with the state and the (new) command before integrating,
-    /// as [`crate::plant::Plant::settle`]. Returns the number of changes.
-    pub fn settle(&self, c: &mut Contacts, y: &mut FbY, u: &Input<f64>) -> usize {
+    /// Makes the contacts consistent with the state and the (new) command before integrating:
+    /// a stuck joint past its bound breaks away, a closed contact that would pull opens, a
+    /// rolling one past its cone slides, an open one touching ([`TOUCH_TOLERANCE`]) and
+    /// closing touches down. Returns the number of changes (at most 2 + 2 × POINTS).
+    pub fn settle(&self, c: &mut FbContacts, y: &mut FbY, u: &Input<f64>) -> usize {
         let mut changes = 0;
-        while changes < 4 {
+        while changes < FB_EVENTS {
             let (z, zd) = fb_split(y);
-            let g = self.contact_events(c, &z, &zd, u);
-            let stuck = [c.mode.tread_stiction(), c.mode.chassis_stiction()];
-            let Some(i) = (0..2).find(|&i| stuck[i] && g[i] < 0.0) else { break };
-            let (nc, ny) = self.transition(c, i, y, u);
+            let g = self.events(c, &z, &zd, u);
+            let joints = [c.joints.mode.tread_stiction(), c.joints.mode.chassis_stiction()];
+            // The joints first, as the edge model settles them.
+            if let Some(k) = (0..2).find(|&k| joints[k] && g[k] < 0.0) {
+                let (nc, ny) = self.transition(c, k, y, u);
+                if nc == *c && ny == *y {
+                    break;
+                }
+                *c = nc;
+                *y = ny;
+                changes += 1;
+                continue;
+            }
+            // The stair: a contact touching and closing in lands; then the consistent states.
+            let landing = (0..POINTS).any(|i| {
+                c.touch[i] == Touch::Open && self.point(i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
+            });
+            let (nc, nzd) = if landing { self.touch_down(c, &z, &zd) } else { (*c, zd) };
+            let nc = self.resolve(&nc, Some(&nc), &z, &nzd, u).unwrap_or(nc);
+            if nc == *c && nzd == zd {
+                break;
+            }
             *c = nc;
-            *y = ny;
+            y.fixed_rows_mut::<5>(5).copy_from(&nzd);
             changes += 1;
         }
         changes
