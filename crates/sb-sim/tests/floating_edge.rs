@@ -125,13 +125,15 @@ fn the_balance_run_is_the_edge_models_with_ideal_sensors() {
     assert!(simulate(&s).unwrap().run.edge_load.is_none(), "the edge model has no normal force to report");
 }
 
-/// With the modelled sensors the two runs part at the first control period, not because the
-/// plants differ: the encoder model starts with each shaft exactly on an edge boundary (angle 0,
-/// A↑), and with the treads stuck the shaft angle is 0 up to rounding, so the two plants'
-/// rounding (1e-16 rad) makes different spurious edges there (the edge model's first reading
-/// carries the estimator's REPEATED_TIMESTAMP and INVALID_TRANSITION faults, the floating
-/// plant's does not). From then on each is its own closed loop; what must agree is the outcome,
-/// over seeds.
+/// With the modelled sensors the two runs part early, not because the plants differ: the
+/// encoders stamp each edge with the next tick of their clock, so a crossing that the two plants
+/// place 1e-12 s apart lands on different ticks once in a while, and the loop carries the
+/// difference on. Here it happens in the first period: the encoder model starts each shaft
+/// exactly on an edge boundary (angle 0, A↑), and with the treads stuck the shaft angle is 0 up
+/// to rounding, so the two plants' rounding (1e-16 rad) makes different spurious edges (the edge
+/// model's first reading carries the estimator's REPEATED_TIMESTAMP and INVALID_TRANSITION
+/// faults). Started mid-cell instead, the runs part at 0.69 s, on one tick of a like-edge
+/// timing. What must agree is the outcome, over seeds.
 #[test]
 fn the_balance_runs_hold_alike_with_the_modelled_sensors() {
     let (mut held, mut rms) = ([0usize; 2], [0.0f64; 2]);
