@@ -368,6 +368,7 @@ pub fn run_supported(p: &Params<f64>, s: &ExciteSettings) -> Result<Run, String>
         edge_errors,
         scene: None,
         edge_load: None,
+        stair: None,
     })
 }
 

@@ -151,6 +151,8 @@ pub struct Run {
     /// What the edge contact carried, when the plant was the floating base
     /// ([`crate::floating`]); `None` for the edge model, whose contact has no normal force.
     pub edge_load: Option<crate::floating::EdgeLoad>,
+    /// Every stair contact's loads and how often they changed, for the floating base.
+    pub stair: Option<crate::floating::StairRecord>,
 }
 
 /// Runs the closed loop from rest-or-motion state (q0, q̇0) in contact state `contacts`, with
@@ -223,6 +225,27 @@ pub fn run_floating<const N: usize, const M: usize>(
     check(settings)?;
     let hybrid = crate::floating::FloatingHybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
     fly(hybrid, controller, observer, reference, settings, progress, sink)
+}
+
+/// [`run_floating`] from a floating state (z0, ż0) in contact state `contacts`: the robot
+/// anywhere on the stair, e.g. perched on the floor ([`crate::floating::floor_perch`]).
+///
+/// # Errors
+/// As [`run`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_floating_from<const N: usize, const M: usize>(
+    plant: &crate::floating::FloatingPlant,
+    z0: &sb_model::floating_base::FbCoords<f64>,
+    zd0: &sb_model::floating_base::FbCoords<f64>,
+    contacts: crate::floating::FbContacts,
+    controller: &mut Controller<f64, N>,
+    observer: Option<&mut Observer<f64, M>>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+) -> Result<Run, LoopError> {
+    check(settings)?;
+    let hybrid = crate::floating::FloatingHybrid::from_state(plant, z0, zd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
+    fly(hybrid, controller, observer, reference, settings, &mut |_| {}, None)
 }
 
 /// The settings [`fly`] cannot start without.
@@ -325,7 +348,7 @@ fn fly<H: Flown, const N: usize, const M: usize>(
             }
         }
         u_star_prev = r.u;
-        if let Some(reason) = fallen(hybrid.params(), &q, &r, &settings.limits, t) {
+        if let Some(reason) = fallen(hybrid.params(), &q, hybrid.tread_position(), &r, &settings.limits, t) {
             end = reason;
             break 'control;
         }
@@ -358,11 +381,11 @@ fn fly<H: Flown, const N: usize, const M: usize>(
     trace.work = hybrid.work();
     trace.impact_loss = hybrid.contacts().impact_loss;
     trace.energy_end = hybrid.energy();
-    let edge_load = hybrid.edge_load();
+    let (edge_load, stair) = (hybrid.edge_load(), hybrid.stair());
     let (events, mode_time, stats) = hybrid.finish();
     trace.mode_time = mode_time;
     trace.events = events;
-    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()), scene: settings.scene, edge_load })
+    Ok(Run { trace, end, stats, edge_errors: sensors.map_or(0, |s| s.edge_errors()), scene: settings.scene, edge_load, stair })
 }
 
 /// What a modelled-sensor step records besides the trace's common columns.
@@ -374,14 +397,13 @@ struct StepExtra {
 
 /// A fall: the model's domain left (α ∉ (0, π), where eq (2)'s normal force m g / sin α is
 /// undefined), the contact point off the tread, or |θ − θ*|, |α − α*| past their limits.
-fn fallen(params: &sb_model::Params<f64>, q: &Coords<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
+fn fallen(params: &sb_model::Params<f64>, q: &Coords<f64>, w: Option<f64>, r: &Reference<f64>, limits: &FallLimits, t: f64) -> Option<EndReason> {
     let alpha = q[2];
     if !(alpha > 0.0 && alpha < core::f64::consts::PI) {
         return Some(EndReason::OutOfDomain { t, alpha });
     }
-    let w = q[0];
     let len = params.tread_length();
-    if w < -limits.tread_margin || w > len + limits.tread_margin {
+    if let Some(w) = w.filter(|&w| w < -limits.tread_margin || w > len + limits.tread_margin) {
         return Some(EndReason::LeftTread { t, w });
     }
     let theta_err = q[3] - r.x[2];

@@ -238,9 +238,20 @@ pub trait Flown {
     fn work(&self) -> [f64; 3];
     /// The mode changes so far.
     fn events(&self) -> &[EventRecord];
+    /// Where along the tread run the edge touches, w \[m\], when the robot is on an edge
+    /// (the fall check's "left the tread"); `None` when it is not (perched on the floor).
+    /// Default: q's w.
+    fn tread_position(&self) -> Option<f64> {
+        Some(self.state().0[0])
+    }
     /// What the edge contact carried so far, for a plant whose contact has forces (the floating
     /// base). Default: `None`.
     fn edge_load(&self) -> Option<crate::floating::EdgeLoad> {
+        None
+    }
+    /// The stair contacts' loads and changes so far, for a plant that has them (the floating
+    /// base). Default: `None`.
+    fn stair(&self) -> Option<crate::floating::StairRecord> {
         None
     }
     /// Integrates to `t_stop` with `u` held ([`Hybrid::advance_sampled`]).

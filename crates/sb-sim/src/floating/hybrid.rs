@@ -99,25 +99,37 @@ pub struct FloatingHybrid<'a> {
     pub touches: Vec<TouchEvent>,
     /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
-    /// The edge contact's loads seen so far (at the end of every integration segment: each
-    /// control instant and each mode change).
-    pub edge_load: EdgeLoad,
+    /// What each stair contact carried so far while closed (read at the end of every
+    /// integration segment: each control instant and each mode change).
+    pub loads: [ContactLoad; POINTS],
 }
 
-/// What the held edge contact had to carry: the unilateral contact and Coulomb friction it
-/// stands for hold only while λ₀ > 0 and |λ₁| ≤ μ λ₀.
+/// What a closed stair contact had to carry: the unilateral contact and Coulomb friction it
+/// stands for hold only while λ_n > 0 and |λ_t| ≤ μ λ_n.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EdgeLoad {
-    /// Smallest normal force λ₀ \[N\] (> 0: the edge always pushed).
+pub struct ContactLoad {
+    /// Smallest normal force λ_n \[N\] (> 0: the stair always pushed; ∞ if never closed).
     pub min_normal_force: f64,
-    /// Largest friction ratio |λ₁| / λ₀ [-]: the least edge friction coefficient that rolls.
+    /// Largest friction ratio |λ_t| / λ_n [-]: the least friction coefficient that holds it.
     pub max_friction_ratio: f64,
 }
 
-impl Default for EdgeLoad {
+/// The edge's [`ContactLoad`] (the name the closed loop's [`crate::closed_loop::Run`] reports it by).
+pub type EdgeLoad = ContactLoad;
+
+impl Default for ContactLoad {
     fn default() -> Self {
         Self { min_normal_force: f64::INFINITY, max_friction_ratio: 0.0 }
     }
+}
+
+/// The stair contacts over a run: their loads and how often they changed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StairRecord {
+    /// Per contact ([`super::plant::POINTS`]).
+    pub loads: [ContactLoad; POINTS],
+    /// Touchdowns, lift-offs, slips and sticks.
+    pub changes: usize,
 }
 
 impl<'a> FloatingHybrid<'a> {
@@ -144,7 +156,7 @@ impl<'a> FloatingHybrid<'a> {
             events: Vec::new(),
             touches: Vec::new(),
             mode_time: [0.0; 4],
-            edge_load: EdgeLoad::default(),
+            loads: [ContactLoad::default(); POINTS],
         })
     }
 
@@ -209,10 +221,12 @@ impl<'a> FloatingHybrid<'a> {
             .map_err(|error| AdvanceError::Integration { t: self.t, error })?;
             self.mode_time[mode.index()] += (outcome.t() - self.t).max(0.0);
             let (z, zd) = fb_split(outcome.y());
-            if let Some(e) = plant.evaluate(&self.contacts, &z, &zd, u).filter(|_| self.contacts.touch[EDGE].closed()) {
-                let load = &mut self.edge_load;
-                load.min_normal_force = load.min_normal_force.min(e.normal_force);
-                load.max_friction_ratio = load.max_friction_ratio.max(e.edge_friction.abs() / e.normal_force.max(0.0));
+            if let Some(e) = plant.evaluate(&self.contacts, &z, &zd, u) {
+                for (i, load) in self.loads.iter_mut().enumerate().filter(|(i, _)| self.contacts.touch[*i].closed()) {
+                    let (n, t) = e.points[i];
+                    load.min_normal_force = load.min_normal_force.min(n);
+                    load.max_friction_ratio = load.max_friction_ratio.max(t.abs() / n.max(0.0));
+                }
             }
             match outcome {
                 Outcome::Reached { t, y } => {
@@ -301,8 +315,16 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         &self.events
     }
 
+    fn tread_position(&self) -> Option<f64> {
+        self.contacts.touch[EDGE].closed().then(|| self.state().0[0])
+    }
+
     fn edge_load(&self) -> Option<EdgeLoad> {
-        Some(self.edge_load)
+        Some(self.loads[EDGE])
+    }
+
+    fn stair(&self) -> Option<StairRecord> {
+        Some(StairRecord { loads: self.loads, changes: self.touches.len() })
     }
 
     fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError> {

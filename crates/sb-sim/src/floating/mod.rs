@@ -4,13 +4,16 @@
 //! - [`plant`]: the floating plant with unilateral Coulomb contacts on the stair (the tread's
 //!   run on the edge; the sprockets and the chassis wheel on the floor) and the edge model's two
 //!   joints, its evaluation, events, impacts and contact changes;
-//! - [`hybrid`]: it stepped in time with events, as [`crate::hybrid`] steps the edge model.
+//! - [`hybrid`]: it stepped in time with events, as [`crate::hybrid`] steps the edge model;
+//! - [`floor_perch`]: balanced on the idler on the floor (the approach's perch), its
+//!   equilibrium and the paper's design path at it.
 //!
 //! The closed loop ([`crate::closed_loop::run_floating`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
 
+pub mod floor_perch;
 pub mod hybrid;
 pub mod plant;
 
-pub use hybrid::{EdgeLoad, FloatingHybrid, TouchEvent};
+pub use hybrid::{ContactLoad, EdgeLoad, FloatingHybrid, StairRecord, TouchEvent};
 pub use plant::{ContactModel, FB_DIM, FbContacts, FbEvaluation, FbY, FloatingPlant, POINTS, Terrain, Touch};

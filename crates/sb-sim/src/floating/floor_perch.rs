@@ -1,0 +1,166 @@
+//! Perched on the floor (issue 16, the sequence's first phase): the robot balanced on the idler
+//! at the far end of its tread assemblies, the belt rolling on the floor, as §I describes the
+//! approach to the first step.
+//!
+//! **Coordinates.** With the idler rolling on the floor at height h, the floating base keeps
+//! three degrees of freedom, the edge model's reduced state x = (φ, α, θ, φ̇, α̇, θ̇): the gap
+//! y + ℓ cos α − r − h = 0 and the rolling ẋ + ℓ cos α α̇ − r φ̇ = 0 give
+//! x_S = r φ − ℓ sin α (up to a constant), y_S = h + r − ℓ cos α ([`floor_state`]).
+//!
+//! **Balance.** At rest the floor's force passes through the total centre of mass, which must
+//! stand over the idler's contact, ℓ sin α ahead of the sprocket axis:
+//! m_T L_T sin α + m_C L_C sin θ = m ℓ sin α, so sin θ* = (m ℓ − m_T L_T) sin α* / (m_C L_C)
+//! (the chassis up, θ* ∈ (−90°, 90°)). For Table I that needs |sin α*| ≤ 0.38: the assemblies
+//! steep, the idler below the sprocket (α* ≥ 158°). u* holds the joints there; it is solved from
+//! the floating plant (z̈ = 0, two torques for three angles, consistent only at θ*:
+//! [`FloorPerch::residual`]).
+//!
+//! **Design.** The paper's path (§III-C–E) at that equilibrium: A, B by central differences of
+//! the floating plant in x (Richardson-extrapolated, as `sb_control::linearize`), the integral
+//! states of eq (21), c2d with discretized weights, the discrete LQR, the paper's Bryson
+//! weights. The joints are free in the linearization (mode NS, friction compensated), as in
+//! the paper's.
+
+use nalgebra::{Matrix6, Matrix6x2, SMatrix};
+use sb_control::augment::augment;
+use sb_control::c2d::c2d;
+use sb_control::linearize::Linearization;
+use sb_control::riccati::{dare_residual, dlqr, spectral_radius};
+use sb_control::{Design, DesignError, DesignSettings};
+use sb_model::floating_base::FbCoords;
+use sb_model::{Equilibrium, Input, Mode, Params, State};
+
+use super::plant::{FbContacts, FloatingPlant, POINTS, Touch};
+use crate::plant::Contacts;
+
+/// Index of the idler's floor contact.
+pub const IDLER: usize = 2;
+
+/// The floating state of reduced state `x` perched on the floor at height `h`.
+#[must_use]
+pub fn floor_state(p: &Params<f64>, h: f64, x: &State<f64>) -> (FbCoords<f64>, FbCoords<f64>) {
+    let (phi, alpha, theta) = (x[0], x[1], x[2]);
+    let (phid, alphad, thetad) = (x[3], x[4], x[5]);
+    let (sa, ca) = alpha.sin_cos();
+    let (l, r) = (p.tread_length(), p.r());
+    let z = FbCoords::new(r * phi - l * sa, h + r - l * ca, alpha, phi, theta);
+    let zd = FbCoords::new(r * phid - l * ca * alphad, l * sa * alphad, alphad, phid, thetad);
+    (z, zd)
+}
+
+/// Perched on the idler, joints free (mode NS, no Coulomb friction: the linearization's).
+#[must_use]
+pub fn perched_contacts(joints: Contacts) -> FbContacts {
+    let mut touch = [Touch::Open; POINTS];
+    touch[IDLER] = Touch::Rolling;
+    FbContacts { joints, touch }
+}
+
+fn free_joints() -> Contacts {
+    Contacts { mode: Mode::NoSlip, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 }
+}
+
+/// A balance perched on the floor: the equilibrium and the plant it holds on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloorPerch {
+    /// The floating plant (its terrain's floor is the one perched on).
+    pub plant: FloatingPlant,
+    /// x* = (0, α*, θ*, 0, 0, 0) and u*, as an [`Equilibrium`] (its w is 0: no edge).
+    pub equilibrium: Equilibrium<f64>,
+}
+
+impl FloorPerch {
+    /// The balance at tread angle `alpha` \[rad\] on `plant`'s floor.
+    ///
+    /// # Errors
+    /// No floor, or no balance at this α (|sin θ*| would exceed 1).
+    pub fn new(plant: FloatingPlant, alpha: f64) -> Result<Self, String> {
+        if plant.terrain.floor.is_none() {
+            return Err("perching on the floor needs a floor".into());
+        }
+        let p = plant.params();
+        let s = (p.m() * p.tread_length() - p.m_t() * p.l_t()) * alpha.sin() / (p.m_c() * p.l_c());
+        if !(s.abs() < 1.0) {
+            return Err(format!("no balance on the idler at alpha* = {:.1} deg: sin theta* would be {s:.3}", alpha.to_degrees()));
+        }
+        let mut perch = Self { plant, equilibrium: Equilibrium { phi: 0.0, alpha, theta: s.asin(), w: 0.0, u: Input::zeros() } };
+        // u*: z̈'s angular rows are affine in u; zero them in least squares (consistent at θ*).
+        let x = perch.equilibrium.state();
+        let f0 = perch.rates(&x, &Input::zeros()).ok_or("the floating plant cannot be evaluated there")?;
+        let mut g = SMatrix::<f64, 3, 2>::zeros();
+        for k in 0..2 {
+            let mut u = Input::zeros();
+            u[k] = 1.0;
+            let f = perch.rates(&x, &u).ok_or("the floating plant cannot be evaluated there")?;
+            for i in 0..3 {
+                g[(i, k)] = f[3 + i] - f0[3 + i];
+            }
+        }
+        let rhs = -nalgebra::Vector3::new(f0[3], f0[4], f0[5]);
+        let u = (g.transpose() * g).try_inverse().ok_or("the motors cannot hold this balance")? * g.transpose() * rhs;
+        perch.equilibrium.u = Input::new(u[0], u[1]);
+        Ok(perch)
+    }
+
+    /// ẋ = (φ̇, α̇, θ̇, φ̈, α̈, θ̈) of the floating plant perched on the idler, joints free.
+    #[must_use]
+    pub fn rates(&self, x: &State<f64>, u: &Input<f64>) -> Option<State<f64>> {
+        let p = self.plant.params();
+        let h = self.plant.terrain.floor?;
+        let (z, zd) = floor_state(p, h, x);
+        let e = self.plant.evaluate(&perched_contacts(free_joints()), &z, &zd, u)?;
+        Some(State::new(x[3], x[4], x[5], e.zdd[3], e.zdd[2], e.zdd[4]))
+    }
+
+    /// |z̈| at rest at the equilibrium with u*: 0 when it is one (rounding, ~1e-13).
+    #[must_use]
+    pub fn residual(&self) -> f64 {
+        self.rates(&self.equilibrium.state(), &self.equilibrium.u).map_or(f64::INFINITY, |f| f.amax())
+    }
+
+    /// A, B at the equilibrium: central differences in x and u with one Richardson step.
+    #[must_use]
+    pub fn linearize(&self) -> Option<Linearization<f64>> {
+        let (x0, u0) = (self.equilibrium.state(), self.equilibrium.u);
+        let d = |delta: f64, k: usize, state: bool| -> Option<State<f64>> {
+            let (mut xp, mut xm, mut up, mut um) = (x0, x0, u0, u0);
+            if state {
+                xp[k] += delta;
+                xm[k] -= delta;
+            } else {
+                up[k] += delta;
+                um[k] -= delta;
+            }
+            Some((self.rates(&xp, &up)? - self.rates(&xm, &um)?) / (2.0 * delta))
+        };
+        let rich = |k: usize, state: bool| -> Option<State<f64>> {
+            let h = 1e-3;
+            Some((d(h / 2.0, k, state)? * 4.0 - d(h, k, state)?) / 3.0)
+        };
+        let mut a = Matrix6::zeros();
+        let mut b = Matrix6x2::zeros();
+        for k in 0..6 {
+            a.set_column(k, &rich(k, true)?);
+        }
+        for k in 0..2 {
+            b.set_column(k, &rich(k, false)?);
+        }
+        Some(Linearization { a, b })
+    }
+
+    /// The paper's design path at this balance (module docs).
+    ///
+    /// # Errors
+    /// [`DesignError::Singular`] if it cannot be linearized or discretized; the Riccati errors.
+    pub fn design(&self, settings: &DesignSettings<f64>) -> Result<Design<f64>, DesignError> {
+        let linear = self.linearize().ok_or(DesignError::Singular)?;
+        let (a_aug, b_aug) = augment(&linear);
+        let qc = settings.weights.q();
+        let rc = settings.weights.r() * settings.r_scale;
+        let discrete = c2d(&a_aug, &b_aug, &qc, &rc, settings.h).ok_or(DesignError::Singular)?;
+        let lqr = dlqr(&discrete.f, &discrete.g, &discrete.q, &discrete.r, &discrete.n, &settings.riccati)?;
+        let radius = spectral_radius(&(discrete.f - discrete.g * lqr.k)).ok_or(DesignError::Singular)?;
+        let residual = dare_residual(&discrete.f, &discrete.g, &discrete.q, &discrete.r, &discrete.n, &lqr.p);
+        Ok(Design { equilibrium: self.equilibrium, linear, a_aug, b_aug, qc, rc, discrete, lqr, spectral_radius: radius, dare_residual: residual })
+    }
+}

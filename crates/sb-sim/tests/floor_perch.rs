@@ -1,0 +1,76 @@
+//! Perched on the floor (`sb_sim::floating::floor_perch`, issue 16): the robot balanced on its
+//! idler, the belt rolling on the floor.
+//! - The balance is one: at θ* and u* nothing accelerates, the floor carries m g through the
+//!   idler with no friction, and an α* without a balance is refused.
+//! - The paper's design path at it gives a stable loop (spectral radius < 1).
+//! - Closed loop on the floating plant, ideal sensors: from the chassis pitched 0.05 rad the
+//!   robot settles on the perch (within 0.005 rad after 30 s) without the idler lifting or
+//!   slipping. With the tread friction of eq (2)'s static normal force (μ_k m g r sin α): the
+//!   paper's m g / sin α, a law for the edge pressing the run, puts 3.9 times m g's friction on
+//!   the belt at α* = 165° (no edge presses it there), and the loop then holds the perch only
+//!   in a stick–slip limit cycle (±0.03 rad in α, ±0.05 rad in θ, period 4.5 s, |u₁| up to 0.98).
+
+use sb_control::DesignSettings;
+use sb_model::Params;
+use sb_sim::floating::FloatingPlant;
+use sb_sim::floating::floor_perch::{FloorPerch, IDLER, floor_state, perched_contacts};
+use sb_sim::plant::Contacts;
+
+fn perch(alpha_deg: f64) -> FloorPerch {
+    FloorPerch::new(FloatingPlant::on_floor(Params::<f64>::switchblade(), 0.0), alpha_deg.to_radians()).unwrap()
+}
+
+fn static_law() -> Params<f64> {
+    let mut b = Params::<f64>::builder();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    b.build().unwrap()
+}
+
+#[test]
+fn the_perch_is_a_balance_and_its_design_is_stable() {
+    let p = Params::<f64>::switchblade();
+    let f = perch(165.0);
+    let e = f.equilibrium;
+    println!("alpha* 165 deg: theta* {:.3} deg, u* {:?}, residual {:.2e}", e.theta.to_degrees(), e.u, f.residual());
+    assert!(f.residual() < 1e-10, "z'' at the balance: {:e}", f.residual());
+    // The floor's force through the idler carries m g, with no friction at rest.
+    let (z, zd) = floor_state(&p, 0.0, &e.state());
+    let mut joints = Contacts::stuck();
+    joints.mode = sb_model::Mode::NoSlip;
+    let ev = f.plant.evaluate(&perched_contacts(joints), &z, &zd, &e.u).unwrap();
+    assert!((ev.points[IDLER].0 - p.m() * p.g()).abs() < 1e-9 * p.m() * p.g(), "normal force {:?}", ev.points[IDLER]);
+    assert!(ev.points[IDLER].1.abs() < 1e-9, "friction at rest {:?}", ev.points[IDLER]);
+    let d = f.design(&DesignSettings::default()).unwrap();
+    println!("spectral radius {:.5}, K {:.3}", d.spectral_radius, d.k_paper());
+    assert!(d.spectral_radius < 1.0);
+    assert!(FloorPerch::new(f.plant, 120f64.to_radians()).is_err(), "no balance at 120 deg");
+}
+
+#[test]
+fn the_robot_holds_the_perch_in_closed_loop() {
+    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
+    use sb_sim::closed_loop::{LoopSettings, Sensing, run_floating_from};
+    let p = static_law();
+    let f = FloorPerch::new(FloatingPlant::on_floor(p, 0.0), 165f64.to_radians()).unwrap();
+    let d = f.design(&DesignSettings::default()).unwrap();
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let r = Reference::from(f.equilibrium);
+    let mut x0 = f.equilibrium.state();
+    x0[2] += 0.05;
+    let (z0, zd0) = floor_state(&p, 0.0, &x0);
+    let settings = LoopSettings { duration: 30.0, sensing: Sensing::Ideal, ..LoopSettings::default() };
+    let run = run_floating_from::<1, 1>(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), &mut controller, None, &mut |_| Ok(r), &settings).unwrap();
+    let tr = &run.trace;
+    let last = tr.q.last().unwrap();
+    let stair = run.stair.unwrap();
+    let load = stair.loads[IDLER];
+    println!(
+        "{}; end: alpha {:.4} theta {:.4} (targets {:.4}, {:.4}); idler normal >= {:.2} N, friction <= {:.3} x normal; {} stair contact changes; peak u {:?}; {} joint mode changes",
+        run.end, last[2], last[3], f.equilibrium.alpha, f.equilibrium.theta, load.min_normal_force, load.max_friction_ratio, stair.changes, tr.peak_u(), tr.events.len()
+    );
+    assert!(run.end.completed(), "{}", run.end);
+    assert!((last[2] - f.equilibrium.alpha).abs() < 0.005 && (last[3] - f.equilibrium.theta).abs() < 0.005);
+    assert_eq!(stair.changes, 0, "the idler lifted or slipped");
+    assert!(load.min_normal_force > 0.0 && load.max_friction_ratio < f.plant.model.mu_floor);
+}
