@@ -49,6 +49,11 @@ fn bench(c: &mut Criterion) {
         let name = if ideal { "balance 10 s, ideal sensors, design shared" } else { "balance 10 s, sensor models, design shared" };
         g.bench_function(name, |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
     }
+    // What the floating base's contact solution costs on the same run (issue 16): the same
+    // trajectory to 5e-10 rad, from the floating plant held on the edge.
+    let s = Scenario { ideal_sensors: true, floating_base: true, ..Scenario::preset(Kind::Balance) };
+    simulate(&s).unwrap();
+    g.bench_function("balance 10 s, ideal sensors, design shared, floating base", |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
     switchblade::sim::memo::set_enabled(false);
     g.finish();
     // The sweep: 1 000 runs a sample, so fewer samples over a longer window.

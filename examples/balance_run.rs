@@ -1,5 +1,6 @@
 //! One 10 s closed-loop balance run (design included), for counting instructions with callgrind:
-//! `valgrind --tool=callgrind target/release/examples/balance_run models` (or `ideal`).
+//! `valgrind --tool=callgrind target/release/examples/balance_run models` (or `ideal`, or
+//! `floating`: ideal sensors on the floating-base plant held on the edge, issue 16).
 //! Instruction counts are repeatable where wall time on a shared machine is not; `scripts/bench`
 //! prints them next to criterion's times. Optional: `balance_run MODE N RTOL ATOL` runs N times
 //! at other tolerances and prints the best wall time.
@@ -8,10 +9,12 @@ use switchblade::sim::scenario::{Kind, Scenario, simulate};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let ideal = a.get(1).map(String::as_str) == Some("ideal");
+    let floating = a.get(1).map(String::as_str) == Some("floating");
+    let ideal = floating || a.get(1).map(String::as_str) == Some("ideal");
     let n: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
     let mut s = Scenario::preset(Kind::Balance);
     s.ideal_sensors = ideal;
+    s.floating_base = floating;
     if let Some(r) = a.get(3).and_then(|s| s.parse().ok()) {
         s.rtol = r;
     }

@@ -41,7 +41,7 @@
 //! a time (the contacts change one at a time here, apart from a touchdown's impact); a
 //! simultaneous change of several contacts would need the LCP over all of them.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Cholesky, Const, SMatrix, SVector};
 use sb_model::Mode;
 use sb_model::edge_contact::{edge_contact, edge_coordinates};
 use sb_model::floating_base::{FbCoords, fb_bias, fb_kinetic_energy, fb_mass_matrix, fb_potential_energy};
@@ -346,23 +346,66 @@ impl FloatingPlant {
         r
     }
 
-    /// Solves (A M⁻¹ Wᵀ + δ D) x = b over the held rows (x = 0 on the others), D its diagonal on
-    /// the stair's rows, δ = [`REGULARIZATION`].
-    fn solve_held(r: &Rows, minv_wt: &SMatrix<f64, 5, ROWS>, b: &SVector<f64, ROWS>) -> Option<SVector<f64, ROWS>> {
-        let mut s = r.a * minv_wt;
-        let mut b = *b;
-        for k in 0..ROWS {
-            if r.held[k] {
-                // Only the stair's rows can be redundant (the joints' two never are).
-                if k < 2 * POINTS {
-                    s[(k, k)] *= 1.0 + REGULARIZATION;
-                }
-            } else {
-                s[(k, k)] = 1.0;
-                b[k] = 0.0;
+    /// Solves (A M⁻¹ Wᵀ + δ D) x = b over the held rows only (x = 0 on the others), D its
+    /// diagonal on the stair's rows, δ = [`REGULARIZATION`]; returns x and M⁻¹ Wᵀ x. The k held
+    /// rows (4 on the edge, 2 to 7 on the floor) are gathered into a k × k system solved by
+    /// Gaussian elimination with partial pivoting, so a step costs k columns of M⁻¹ and k³/3,
+    /// not the whole 10-row system. `None` for a singular or non-finite system.
+    fn solve_held(r: &Rows, chol: &Cholesky<f64, Const<5>>, b: &SVector<f64, ROWS>) -> Option<(SVector<f64, ROWS>, FbCoords<f64>)> {
+        let mut idx = [0usize; ROWS];
+        let mut k = 0;
+        for (j, &held) in r.held.iter().enumerate() {
+            if held {
+                idx[k] = j;
+                k += 1;
             }
         }
-        s.lu().solve(&b)
+        let mut mw = [FbCoords::zeros(); ROWS];
+        for jj in 0..k {
+            mw[jj] = chol.solve(&r.w.row(idx[jj]).transpose());
+        }
+        let mut s = [[0.0f64; ROWS]; ROWS];
+        let mut x = [0.0f64; ROWS];
+        for ii in 0..k {
+            let a = r.a.row(idx[ii]);
+            for jj in 0..k {
+                s[ii][jj] = a.dot(&mw[jj].transpose());
+            }
+            // Only the stair's rows can be redundant (the joints' two never are).
+            if idx[ii] < 2 * POINTS {
+                s[ii][ii] *= 1.0 + REGULARIZATION;
+            }
+            x[ii] = b[idx[ii]];
+        }
+        for col in 0..k {
+            let pivot = (col..k).max_by(|&a, &b| s[a][col].abs().total_cmp(&s[b][col].abs()))?;
+            if !(s[pivot][col].abs() > 0.0 && s[pivot][col].is_finite()) {
+                return None;
+            }
+            s.swap(col, pivot);
+            x.swap(col, pivot);
+            for row in col + 1..k {
+                let f = s[row][col] / s[col][col];
+                for c in col..k {
+                    s[row][c] -= f * s[col][c];
+                }
+                x[row] -= f * x[col];
+            }
+        }
+        let mut lambda = SVector::<f64, ROWS>::zeros();
+        let mut delta = FbCoords::zeros();
+        for ii in (0..k).rev() {
+            let mut v = x[ii];
+            for c in ii + 1..k {
+                v -= s[ii][c] * x[c];
+            }
+            x[ii] = v / s[ii][ii];
+        }
+        for ii in 0..k {
+            lambda[idx[ii]] = x[ii];
+            delta += mw[ii] * x[ii];
+        }
+        lambda.iter().all(|v| v.is_finite()).then_some((lambda, delta))
     }
 
     /// z̈, contact forces and powers in contact state `c` with held command `u`. `None` only
@@ -394,9 +437,8 @@ impl FloatingPlant {
         let chol = m.cholesky()?;
         let zdd_free = chol.solve(&(drive + emf + friction - h));
         let rows = self.rows(c, z, zd);
-        let minv_wt = chol.solve(&rows.w.transpose());
-        let lambda = Self::solve_held(&rows, &minv_wt, &(rows.rhs - rows.a * zdd_free))?;
-        let zdd = zdd_free + minv_wt * lambda;
+        let (lambda, delta) = Self::solve_held(&rows, &chol, &(rows.rhs - rows.a * zdd_free))?;
+        let zdd = zdd_free + delta;
         if !zdd.iter().all(|v| v.is_finite()) {
             return None;
         }
@@ -466,8 +508,7 @@ impl FloatingPlant {
     pub fn impact(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<(FbCoords<f64>, Impulses)> {
         let chol = fb_mass_matrix(&self.params, z).cholesky()?;
         let rows = self.rows(c, z, zd);
-        let minv_wt = chol.solve(&rows.w.transpose());
-        let mu = Self::solve_held(&rows, &minv_wt, &(rows.a * zd))?;
+        let (mu, delta) = Self::solve_held(&rows, &chol, &(rows.a * zd))?;
         let mut impulses = [(0.0, 0.0); POINTS];
         for (i, imp) in impulses.iter_mut().enumerate() {
             *imp = (-mu[2 * i], -mu[2 * i + 1]);
@@ -475,7 +516,7 @@ impl FloatingPlant {
                 imp.1 = -pt.mu * s * imp.0;
             }
         }
-        Some((zd - minv_wt * mu, impulses))
+        Some((zd - delta, impulses))
     }
 
     /// The states stair contact `i` may take at (z, ż) (first the likeliest): apart or leaving,
