@@ -4,7 +4,6 @@
 
 use sb_control::{Command, Controller, Observer, Reference};
 use sb_estim::EncoderWatchdog;
-use sb_model::kinematics::chassis_acceleration;
 use sb_model::reduced::reduced_state;
 use sb_model::{Coords, Input};
 
@@ -312,8 +311,7 @@ fn fly<H: Flown, const N: usize, const M: usize>(
         let (x_hat, readings, safe, extra) = match sensors.as_mut() {
             None => (x_true, None, false, None),
             Some(chain) => {
-                let qdd = hybrid.acceleration(&u_prev).unwrap_or_else(Coords::zeros);
-                let a = chassis_acceleration(hybrid.params(), &q, &qd, &qdd);
+                let a = hybrid.chassis_acceleration(&u_prev);
                 let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))

@@ -232,6 +232,14 @@ pub trait Flown {
     fn contacts(&self) -> &Contacts;
     /// q̈ now under command `u` (`None` for a non-finite state).
     fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>>;
+    /// The chassis centre of mass's acceleration now under command `u` \[m/s²\] (where the
+    /// IMU sits). Default: from q̈ by the edge model's kinematics
+    /// ([`sb_model::kinematics::chassis_acceleration`]); zero for a non-finite state.
+    fn chassis_acceleration(&self, u: &Input<f64>) -> nalgebra::Vector2<f64> {
+        let (q, qd) = self.state();
+        let qdd = self.acceleration(u).unwrap_or_else(Coords::zeros);
+        sb_model::kinematics::chassis_acceleration(self.params(), &q, &qd, &qdd)
+    }
     /// Mechanical energy T + V now \[J\].
     fn energy(&self) -> f64;
     /// The work integrals (W_in, W_fric, W_emf) so far \[J\].

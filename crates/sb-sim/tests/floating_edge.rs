@@ -1,7 +1,8 @@
 //! The floating base held on the edge (`sb_sim::floating`, issue 16) against the edge model it
 //! must reproduce, and against physics:
 //! - point by point, in every contact mode: the floating plant's q̈ (from z̈ and the contact's
-//!   ẅ) and its stiction torques λ₂, λ₃ are the edge model's eq (12), over random states;
+//!   ẅ), its stiction torques λ₂, λ₃ and the chassis's acceleration (the IMU's) are the edge
+//!   model's, over random states;
 //! - at rest at a balance point with the balance torques, the edge's contact force (normal plus
 //!   rolling friction) carries the robot's weight, and nothing accelerates;
 //! - over the 10 s closed-loop balance run of Table II with ideal sensors, the two plants'
@@ -59,6 +60,10 @@ proptest! {
         let fscale = edge.tread_force.abs().max(edge.chassis_force.abs()).max(1.0);
         prop_assert!((e.tread_force - edge.tread_force).abs() <= 1e-9 * fscale);
         prop_assert!((e.chassis_force - edge.chassis_force).abs() <= 1e-9 * fscale);
+        // The IMU's acceleration, from z̈ on the floating plant, is the edge model's kinematics.
+        let a_edge = sb_model::kinematics::chassis_acceleration(&p, &q, &qd, &edge.qdd);
+        let a_float = floating.chassis_acceleration(&u);
+        prop_assert!((a_float - a_edge).amax() <= 1e-9 * a_edge.amax().max(1.0), "{:?} vs {:?}", a_float, a_edge);
         // The recovered edge state is the one embedded.
         let (q_back, qd_back) = floating.state();
         prop_assert!((q_back - q).amax() < 1e-12 && (qd_back - qd).amax() < 1e-11);

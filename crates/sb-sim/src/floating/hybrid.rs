@@ -302,6 +302,16 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         Some(Coords::new(w_acc, e.zdd[3], e.zdd[2], e.zdd[4]))
     }
 
+    /// From z̈ directly, wherever the robot is: p̈_C = p̈_S + L_C [θ̈ (cos θ, −sin θ) −
+    /// θ̇² (sin θ, cos θ)] (the edge model's kinematics hold only on the edge).
+    fn chassis_acceleration(&self, u: &Input<f64>) -> nalgebra::Vector2<f64> {
+        let (z, zd) = fb_split(&self.y);
+        let Some(e) = self.plant.evaluate(&self.contacts, &z, &zd, u) else { return nalgebra::Vector2::zeros() };
+        let (st, ct) = z[4].sin_cos();
+        let l = self.plant.params().l_c();
+        nalgebra::Vector2::new(e.zdd[0] + l * (e.zdd[4] * ct - zd[4] * zd[4] * st), e.zdd[1] + l * (-e.zdd[4] * st - zd[4] * zd[4] * ct))
+    }
+
     fn energy(&self) -> f64 {
         let (z, zd) = fb_split(&self.y);
         self.plant.energy(&z, &zd)
