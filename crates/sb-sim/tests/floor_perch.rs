@@ -74,3 +74,40 @@ fn the_robot_holds_the_perch_in_closed_loop() {
     assert_eq!(stair.changes, 0, "the idler lifted or slipped");
     assert!(load.min_normal_force > 0.0 && load.max_friction_ratio < f.plant.model.mu_floor);
 }
+
+/// With the treads' friction from the edge's own normal force ([`TreadFriction::EdgeNormal`]):
+/// on the edge at the horizontal balance it is the paper's bound (λ_n = m g = m g / sin 90°);
+/// perched on the floor no edge presses the run, and the Table I robot with the paper's model
+/// settles on the perch without the stick–slip cycle of the m g / sin α law.
+#[test]
+fn the_edge_normal_friction_law() {
+    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
+    use sb_sim::closed_loop::{LoopSettings, Sensing, run_floating_from};
+    use sb_sim::floating::{FbContacts, TreadFriction};
+    let p = Params::<f64>::switchblade();
+    let mut on_edge = FloatingPlant::new(p);
+    on_edge.model.tread_friction = TreadFriction::EdgeNormal;
+    let e = sb_model::horizontal_equilibrium(&p).unwrap();
+    let (z, zd) = on_edge.floating_state(&e.coords(), &sb_model::Coords::zeros());
+    let ev = on_edge.evaluate(&FbContacts::on_edge(Contacts::stuck()), &z, &zd, &e.u).unwrap();
+    let paper = FloatingPlant::new(p).tread_static_bound(e.alpha, ev.normal_force);
+    let own = on_edge.tread_static_bound(e.alpha, ev.normal_force);
+    assert!((own - paper).abs() < 1e-9 * paper, "{own} vs {paper}");
+
+    let mut plant = FloatingPlant::on_floor(p, 0.0);
+    plant.model.tread_friction = TreadFriction::EdgeNormal;
+    let f = FloorPerch::new(plant, 165f64.to_radians()).unwrap();
+    let d = f.design(&DesignSettings::default()).unwrap();
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let r = Reference::from(f.equilibrium);
+    let mut x0 = f.equilibrium.state();
+    x0[2] += 0.05;
+    let (z0, zd0) = floor_state(&p, 0.0, &x0);
+    let settings = LoopSettings { duration: 30.0, sensing: Sensing::Ideal, ..LoopSettings::default() };
+    let run = run_floating_from::<1, 1>(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), &mut controller, None, &mut |_| Ok(r), &settings).unwrap();
+    let last = run.trace.q.last().unwrap();
+    let err = (last[2] - f.equilibrium.alpha).abs().max((last[3] - f.equilibrium.theta).abs());
+    println!("edge-normal law on the floor: {}, end error {err:.2e} rad, peak u {:?}, {} joint mode changes", run.end, run.trace.peak_u(), run.trace.events.len());
+    assert!(run.end.completed() && err < 0.005 && run.stair.unwrap().changes == 0);
+}

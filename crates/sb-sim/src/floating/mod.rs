@@ -16,4 +16,4 @@ pub mod hybrid;
 pub mod plant;
 
 pub use hybrid::{ContactLoad, EdgeLoad, FloatingHybrid, StairRecord, TouchEvent};
-pub use plant::{ContactModel, FB_DIM, FbContacts, FbEvaluation, FbY, FloatingPlant, POINTS, Terrain, Touch};
+pub use plant::{ContactModel, FB_DIM, FbContacts, FbEvaluation, FbY, FloatingPlant, POINTS, Terrain, Touch, TreadFriction};

@@ -107,9 +107,25 @@ pub struct Terrain {
     pub floor: Option<f64>,
 }
 
+/// The normal force N of the treads' Coulomb friction, μ N r (eq 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TreadFriction {
+    /// The edge model's: N from [`sb_model::params::NormalForce`] as a function of α (the
+    /// paper's m g / sin α by default), whatever the robot touches. What the floating base must
+    /// use to reproduce the edge model (the default).
+    #[default]
+    Model,
+    /// The edge's own normal force on the run, λ_n (what presses the belt on its slider bed):
+    /// no tread friction when no edge presses the run (on the floor, the belt rides its
+    /// sprockets). At the horizontal balance on the edge it equals the paper's m g / sin α.
+    EdgeNormal,
+}
+
 /// The contact laws and the parts that are not in Table I.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactModel {
+    /// The treads' friction law.
+    pub tread_friction: TreadFriction,
     /// Coulomb coefficient of the tread belt on the step edge [-].
     pub mu_edge: f64,
     /// Coulomb coefficient of the tread belt on the floor [-].
@@ -121,11 +137,18 @@ pub struct ContactModel {
 }
 
 impl Default for ContactModel {
-    /// Rubber on wood or carpet (μ = 0.8, ours), the wheel at the chassis's far end (2 L_C of
+    /// The edge model's tread friction, rubber on wood or carpet (μ = 0.8, ours), the wheel at
+    /// the chassis's far end (2 L_C of
     /// Table I = 0.244 m, radius 25 mm, ours), ω = 20/s (well inside the 10 ms control period's
     /// bandwidth and far above the drift's time scale).
     fn default() -> Self {
-        Self { mu_edge: 0.8, mu_floor: 0.8, wheel: ChassisWheel { offset: 0.244, radius: 0.025 }, stabilization: 20.0 }
+        Self {
+            tread_friction: TreadFriction::Model,
+            mu_edge: 0.8,
+            mu_floor: 0.8,
+            wheel: ChassisWheel { offset: 0.244, radius: 0.025 },
+            stabilization: 20.0,
+        }
     }
 }
 
@@ -293,10 +316,15 @@ impl FloatingPlant {
         fb_kinetic_energy(&self.params, z, zd) + fb_potential_energy(&self.params, z)
     }
 
-    /// Static (breakaway) bound of the treads \[N·m\] ([`crate::plant::Plant::tread_static_bound`]).
+    /// Static (breakaway) bound of the treads \[N·m\] at tread angle α with the edge's normal
+    /// force λ_n \[N\]: the edge model's ([`crate::plant::Plant::tread_static_bound`]), or with
+    /// [`TreadFriction::EdgeNormal`] μ_s r max(λ_n, 0).
     #[must_use]
-    pub fn tread_static_bound(&self, alpha: f64) -> f64 {
-        tread_friction_bound(&self.params, alpha, tread_static_mu(&self.params))
+    pub fn tread_static_bound(&self, alpha: f64, edge_normal: f64) -> f64 {
+        match self.model.tread_friction {
+            TreadFriction::Model => tread_friction_bound(&self.params, alpha, tread_static_mu(&self.params)),
+            TreadFriction::EdgeNormal => tread_static_mu(&self.params) * self.params.r() * edge_normal.max(0.0),
+        }
     }
 
     /// Static bound of the chassis joint \[N·m\].
@@ -326,10 +354,16 @@ impl FloatingPlant {
             let (jn, jn_rate) = pt.normal;
             let vn = jn.dot(zd);
             let rhs_n = -jn_rate - 2.0 * om * vn - om * om * pt.gap;
+            // With the EdgeNormal law the edge's normal force also drives the treads' kinetic
+            // friction −μ_k r s λ_n along the tread row, so it acts along that row too.
+            let mut wn = jn;
+            if i == EDGE && self.model.tread_friction == TreadFriction::EdgeNormal && !c.joints.mode.tread_stiction() {
+                wn -= FbCoords::from(TREAD_ROW) * (self.params.mu_k() * self.params.r() * c.joints.tread_slip);
+            }
             match (touch, pt.tangent) {
-                (Touch::Sliding(s), Some((jt, _))) => put(&mut r, 2 * i, &jn, &(jn - jt * (pt.mu * s)), rhs_n),
+                (Touch::Sliding(s), Some((jt, _))) => put(&mut r, 2 * i, &jn, &(wn - jt * (pt.mu * s)), rhs_n),
                 (_, tangent) => {
-                    put(&mut r, 2 * i, &jn, &jn, rhs_n);
+                    put(&mut r, 2 * i, &jn, &wn, rhs_n);
                     if let (Touch::Rolling, Some((jt, jt_rate))) = (touch, tangent) {
                         put(&mut r, 2 * i + 1, &jt, &jt, -jt_rate - 2.0 * om * jt.dot(zd));
                     }
@@ -424,7 +458,7 @@ impl FloatingPlant {
         let emf = FbCoords::new(0.0, 0.0, -emf_t, -emf_s, emf_s + emf_t);
         let mut friction = FbCoords::zeros();
         let j = &c.joints;
-        if !j.mode.tread_stiction() {
+        if !j.mode.tread_stiction() && self.model.tread_friction == TreadFriction::Model {
             let f = tread_friction_bound(p, z[2], p.mu_k()) * j.tread_slip;
             friction[3] = -f;
             friction[2] = f;
@@ -458,6 +492,10 @@ impl FloatingPlant {
                 _ => (n, t),
             };
         }
+        if self.model.tread_friction == TreadFriction::EdgeNormal && !j.mode.tread_stiction() && c.touch[EDGE].closed() {
+            // μ_k r λ_n |φ̇ − α̇| ≥ 0 (s = the slip direction of φ̇ − α̇).
+            sliding_loss += p.mu_k() * p.r() * lambda[2 * EDGE] * j.tread_slip * (zd[3] - zd[2]);
+        }
         Some(FbEvaluation {
             zdd,
             points,
@@ -481,8 +519,8 @@ impl FloatingPlant {
         let e = self.evaluate(c, z, zd, u);
         let mut g = [1.0; FB_EVENTS];
         let j = &c.joints;
-        let (lt, lc) = e.map_or((0.0, 0.0), |e| (e.tread_force, e.chassis_force));
-        g[0] = if j.mode.tread_stiction() { self.tread_static_bound(z[2]) - lt.abs() } else { j.tread_slip * (zd[3] - zd[2]) };
+        let (lt, lc, ln) = e.map_or((0.0, 0.0, 0.0), |e| (e.tread_force, e.chassis_force, e.normal_force));
+        g[0] = if j.mode.tread_stiction() { self.tread_static_bound(z[2], ln) - lt.abs() } else { j.tread_slip * (zd[3] - zd[2]) };
         g[1] = if j.mode.chassis_stiction() { self.chassis_static_bound() - lc.abs() } else { j.chassis_slip * (zd[2] - zd[4]) };
         for i in 0..POINTS {
             let Some(pt) = self.point(i, z, zd) else { continue };
@@ -716,7 +754,7 @@ impl FloatingPlant {
         candidate.joints.mode = mode;
         let Some((zd_after, _)) = self.impact(&candidate, &z, &zd) else { return (next, y_next) };
         let holds = self.evaluate(&candidate, &z, &zd_after, u).is_some_and(|e| {
-            if tread { e.tread_force.abs() <= self.tread_static_bound(z[2]) } else { e.chassis_force.abs() <= self.chassis_static_bound() }
+            if tread { e.tread_force.abs() <= self.tread_static_bound(z[2], e.normal_force) } else { e.chassis_force.abs() <= self.chassis_static_bound() }
         });
         if holds {
             next.joints.mode = mode;
