@@ -161,3 +161,17 @@ def test_the_floating_base_flies_the_edge_models_balance():
     assert abs(floating["energy_residual"]) < 1e-8
     with pytest.raises(TypeError):
         sb.simulate("balance", duration=0.1, floating_base="yes")
+    with pytest.raises(ValueError, match="mu_edge"):
+        sb.simulate("balance", duration=0.1, floating_base=True, mu_edge=-1.0)
+
+
+def test_the_paper_climb_needs_the_treads_to_grip_the_edge():
+    """Issue 16: at alpha* = 150 deg the run's normal leans 60 deg from vertical, so perching
+    needs mu >= |cot alpha*| = 1.73 at the edge, which the edge model's rolling (eq 9) assumes.
+    On the floating base with rubber on wood (mu = 0.8) the climb slides off the edge at once;
+    with mu = 3 it climbs, its friction ratio above the static need."""
+    slips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=0.8, duration=2.0)
+    assert not slips["completed"] and "left the tread" in slips["end"]
+    grips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=3.0)
+    assert grips["completed"]
+    assert grips["edge_load"]["max_friction_ratio"] > abs(1.0 / np.tan(np.radians(150.0)))

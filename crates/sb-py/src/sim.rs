@@ -92,6 +92,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
             "constant_gain_norm" => s.constant_gain_norm = flag(&key, &v)?,
             "ideal_sensors" => s.ideal_sensors = flag(&key, &v)?,
             "floating_base" => s.floating_base = flag(&key, &v)?,
+            "mu_edge" => s.mu_edge = float(&key, &v)?,
             "estimator" => {
                 let name: String = v.extract().map_err(|_| type_error("setting estimator must be a str"))?;
                 match name.as_str() {
@@ -190,7 +191,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// perch calibration of the chassis moment, on by default), a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
 /// floating_base (fly the floating-base plant held on the edge, issue 16, instead of the edge
-/// model),
+/// model), mu_edge (its treads' Coulomb coefficient on the edge, default 0.8),
 /// estimator ("kalman", the default; "paper", the paper's chain; or a velocity estimator's name,
 /// "like-edge", "any-edge", "counts-per-step", "mt", "pll", for the paper's chain with it),
 /// velocity_estimator, plan (the dict `plan()` returns: climb flies its path, descend flies it

@@ -167,6 +167,9 @@ pub struct ScenarioArgs {
     /// Fly the floating-base plant held on the edge (issue 16) instead of the edge model
     #[arg(long, help_heading = "Plant")]
     pub floating_base: bool,
+    /// Coulomb coefficient of the treads on the edge, for --floating-base (default 0.8)
+    #[arg(long, value_name = "MU", value_parser = number, help_heading = "Plant")]
+    pub mu_edge: Option<f64>,
     /// kalman (default: the gain-scheduled Kalman filter with friction states and stiction
     /// detection) or paper (the paper's chain, SS IV-C); a velocity estimator's name selects the
     /// paper's chain with it
@@ -292,6 +295,7 @@ impl ScenarioArgs {
         s.constant_gain_norm |= self.constant_gain_norm;
         s.ideal_sensors |= self.ideal_sensors;
         s.floating_base |= self.floating_base;
+        set(&mut s.mu_edge, self.mu_edge);
         if let Some((state, velocity)) = self.estimator {
             s.state_estimator = state;
             if let Some(v) = velocity {

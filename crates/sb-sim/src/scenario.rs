@@ -134,6 +134,10 @@ pub struct Scenario {
     /// edge model: the same robot, controller and sensors, the bodies in z = (x, y, α, φ, θ) with
     /// the edge contact's constraint forces (default false).
     pub floating_base: bool,
+    /// Coulomb coefficient of the treads on the step edge for the floating base [-] (default
+    /// 0.8, rubber on wood; the edge model has no slip at the edge, eq 9, i.e. unbounded
+    /// friction). Perching at rest at α needs |cot α| of it.
+    pub mu_edge: f64,
     /// Integrator relative tolerance (default 1e-8, [`crate::closed_loop::simulation_tolerances`]).
     pub rtol: f64,
     /// Integrator absolute tolerance (default 1e-11).
@@ -171,6 +175,7 @@ impl Scenario {
             tread_encoder_fails_at: None,
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
             floating_base: false,
+            mu_edge: crate::floating::ContactModel::default().mu_edge,
             rtol: crate::closed_loop::simulation_tolerances().rtol,
             atol: crate::closed_loop::simulation_tolerances().atol,
         };
@@ -310,6 +315,7 @@ impl Scenario {
         finite(self.alpha, "alpha")?;
         finite(self.pitch0, "pitch0")?;
         positive(self.phi_gain_scale, "phi gain scale")?;
+        positive(self.mu_edge, "mu_edge")?;
         positive(self.rtol, "rtol")?;
         positive(self.atol, "atol")?;
         if self.kind != Kind::Balance {
@@ -582,7 +588,8 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     };
     let sink = stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink);
     let run = if s.floating_base {
-        let floating = crate::floating::FloatingPlant::new(*plant.params());
+        let mut floating = crate::floating::FloatingPlant::new(*plant.params());
+        floating.model.mu_edge = s.mu_edge;
         let (q, qd, c) = (&q0, &Coords::zeros(), contacts);
         crate::closed_loop::run_floating(&floating, q, qd, c, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
     } else {

@@ -664,6 +664,7 @@ def simulate(
     constant_gain_norm: bool = ...,
     ideal_sensors: bool = ...,
     floating_base: bool = ...,
+    mu_edge: float = ...,
     estimator: Literal["kalman", "paper", "like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     velocity_estimator: Literal["like-edge", "any-edge", "counts-per-step", "mt", "pll"] = ...,
     plant_params: Optional[Union[Dict[str, float], Params]] = ...,
