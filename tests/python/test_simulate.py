@@ -170,7 +170,7 @@ def test_the_paper_climb_needs_the_treads_to_grip_the_edge():
     needs mu >= |cot alpha*| = 1.73 at the edge, which the edge model's rolling (eq 9) assumes.
     On the floating base with rubber on wood (mu = 0.8) the climb slides off the edge at once;
     with mu = 3 it climbs, its friction ratio above the static need."""
-    slips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=0.8, duration=2.0)
+    slips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=0.8, duration=2.0, move_time=2.0)
     assert not slips["completed"] and "left the tread" in slips["end"]
     grips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=3.0)
     assert grips["completed"]
