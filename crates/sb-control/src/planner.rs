@@ -69,6 +69,30 @@ impl Default for PlanSettings {
     }
 }
 
+impl PlanSettings {
+    /// These settings with the α* range narrowed to where the treads can perch on the edge with
+    /// Coulomb coefficient `mu` \[-\]: at rest the contact force carries the weight, vertically,
+    /// against a run whose normal leans |α − 90°| from vertical, so perching needs
+    /// |cot α*| ≤ μ, i.e. |α* − 90°| ≤ atan μ. The edge model's rolling (eq 9) assumes it; the
+    /// floating base (sb-sim, issue 16) shows a path outside it sliding off the edge. A
+    /// non-positive or NaN `mu` leaves an empty range (no plan).
+    ///
+    /// ```
+    /// use sb_control::planner::PlanSettings;
+    /// let s = PlanSettings::default().with_edge_friction(0.8);
+    /// assert!((s.alpha_max.to_degrees() - 128.66).abs() < 0.01); // 90° + atan 0.8
+    /// assert_eq!(s.alpha_min, PlanSettings::default().alpha_min); // 95° is inside 51.3°
+    /// ```
+    #[must_use]
+    pub fn with_edge_friction(mut self, mu: f64) -> Self {
+        let reach = if mu > 0.0 { mu.atan() } else { f64::NEG_INFINITY };
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        self.alpha_min = self.alpha_min.max(half_pi - reach);
+        self.alpha_max = self.alpha_max.min(half_pi + reach);
+        self
+    }
+}
+
 /// Why no plan was made.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlanError {

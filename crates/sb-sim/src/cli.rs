@@ -372,6 +372,10 @@ pub struct PlanArgs {
     /// Tread kept free at each end (m)
     #[arg(long, value_name = "M", value_parser = number, help_heading = "Planner")]
     pub end_clearance: Option<f64>,
+    /// Coulomb coefficient of the treads on the edge: keep alpha* where they can perch,
+    /// |alpha* - 90 deg| <= atan(MU) (default: the paper's rolling, no limit)
+    #[arg(long, value_name = "MU", value_parser = number, help_heading = "Planner")]
+    pub edge_friction: Option<f64>,
     /// Write the plan (TOML; `switchblade climb --plan FILE` flies it)
     #[arg(long, value_name = "FILE.toml", help_heading = "Output")]
     pub out: Option<PathBuf>,

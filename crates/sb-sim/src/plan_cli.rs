@@ -28,7 +28,10 @@ pub fn settings(a: &PlanArgs) -> PlanSettings {
     if let Some(v) = a.end_clearance {
         s.end_clearance = v;
     }
-    s
+    match a.edge_friction {
+        Some(mu) => s.with_edge_friction(mu),
+        None => s,
+    }
 }
 
 /// Runs `switchblade plan`.

@@ -53,3 +53,25 @@ fn perching_on_the_edge_needs_its_friction() {
     println!("mu = 1.2: {}", enough.run.end);
     assert!(enough.run.end.completed());
 }
+
+/// The planner told the edge's friction (`PlanSettings::with_edge_friction`): for rubber on wood
+/// (μ = 0.8) the Table I robot has no climb of the residential stair at all (no start: the far
+/// end cannot reach the lower floor with α* ≤ 128.7°); with μ = 1.2 it has one, and the floating
+/// base flies it with that friction, never needing more than it has.
+#[test]
+fn a_plan_for_the_edges_friction_climbs_on_the_floating_base() {
+    use sb_control::planner::{PlanError, PlanSettings, plan};
+    let p = Params::<f64>::switchblade();
+    let stair = Stair::residential();
+    let rubber = plan(&p, &stair, &PlanSettings::default().with_edge_friction(0.8));
+    assert!(matches!(rubber, Err(PlanError::NoStart { .. })), "{rubber:?}");
+    let settings = PlanSettings::default().with_edge_friction(1.2);
+    let grip = plan(&p, &stair, &settings).unwrap();
+    let (_, hi) = grip.path.alpha_range();
+    assert!(hi <= 90f64.to_radians() + 1.2f64.atan() + 1e-12);
+    let s = Scenario { ideal_sensors: true, floating_base: true, mu_edge: 1.2, ..Scenario::planned_climb(ParamsBuilder::default(), &grip, settings) };
+    let o = simulate(&s).unwrap();
+    let ratio = o.run.edge_load.unwrap().max_friction_ratio;
+    println!("mu 1.2 plan: alpha* up to {:.1} deg, flown on the floating base: {}, peak friction ratio {ratio:.4}", hi.to_degrees(), o.run.end);
+    assert!(o.run.end.completed() && ratio <= 1.2);
+}
