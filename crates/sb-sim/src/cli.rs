@@ -406,6 +406,10 @@ pub struct DesignStudyArgs {
     /// Only Table I and the single changes (no pairs)
     #[arg(long)]
     pub singles: bool,
+    /// Coulomb coefficient of the treads on the edge: plan only where they can perch,
+    /// |alpha* - 90 deg| <= atan(MU) (default: the paper's rolling, no limit)
+    #[arg(long, value_name = "MU", value_parser = number)]
+    pub edge_friction: Option<f64>,
     /// Worker threads (default: all cores)
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

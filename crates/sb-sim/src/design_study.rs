@@ -58,11 +58,25 @@ pub struct StudySettings {
     pub draws: u64,
     /// Relative spread of the drawn plants (default 0.1).
     pub spread: f64,
+    /// The treads' Coulomb coefficient on the edge, if the plans must keep α* where they can
+    /// perch ([`PlanSettings::with_edge_friction`]; default `None`: the paper's rolling). The
+    /// runs still fly the edge model, whose rolling the plan then needs only within that μ at
+    /// rest (the floating base checks the rest: `tests/floating_climb.rs`).
+    pub edge_friction: Option<f64>,
 }
 
 impl Default for StudySettings {
     fn default() -> Self {
-        Self { rise: 0.178, run: 0.279, seeds: 20, draws: 40, spread: 0.1 }
+        Self { rise: 0.178, run: 0.279, seeds: 20, draws: 40, spread: 0.1, edge_friction: None }
+    }
+}
+
+impl StudySettings {
+    /// The planner settings of the study's plans.
+    #[must_use]
+    pub fn plan_settings(&self) -> PlanSettings {
+        let s = PlanSettings::default();
+        self.edge_friction.map_or(s, |mu| s.with_edge_friction(mu))
     }
 }
 
@@ -167,7 +181,7 @@ pub fn run(candidates: &[Vec<(&'static str, f64)>], s: &StudySettings, threads: 
         let mut result = CandidateResult { changes: changes.clone(), size, margin: Err(String::new()), binding: "", seeds: (0, 0), draws: (0, 0) };
         let planned = robot(changes).and_then(|b| {
             let p = b.build::<f64>().map_err(|e| e.to_string())?;
-            plan(&p, &stair, &PlanSettings::default()).map(|pl| (b, pl)).map_err(|e| e.to_string())
+            plan(&p, &stair, &s.plan_settings()).map(|pl| (b, pl)).map_err(|e| e.to_string())
         });
         match planned {
             Err(e) => result.margin = Err(e),
@@ -175,7 +189,7 @@ pub fn run(candidates: &[Vec<(&'static str, f64)>], s: &StudySettings, threads: 
                 result.margin = Ok(pl.worst_margin);
                 result.binding = pl.binding.name();
                 // A drawn robot flies the plan made for it as the perch calibration measures it.
-                let base = Scenario::planned_climb(b, &pl, PlanSettings::default());
+                let base = Scenario::planned_climb(b, &pl, s.plan_settings());
                 for run in verification_runs(&base, s.seeds) {
                     scenarios.push(run);
                     owner.push((k, false));

@@ -118,7 +118,7 @@ pub fn study(a: &DesignStudyArgs) -> ExitCode {
         eprintln!("switchblade study: {msg}");
         ExitCode::from(2)
     };
-    let settings = StudySettings { rise: a.rise, run: a.run, seeds: a.seeds, draws: a.draws, spread: a.spread };
+    let settings = StudySettings { rise: a.rise, run: a.run, seeds: a.seeds, draws: a.draws, spread: a.spread, edge_friction: a.edge_friction };
     let mut list = candidates();
     if a.singles {
         list.retain(|c| c.len() <= 1);

@@ -55,3 +55,23 @@ fn bad_settings_are_named_and_maps_mark_missing_plans() {
     assert!(map.iter().filter(|r| r.2 == 0.31).all(|r| r.3.is_nan()));
     assert!(map.iter().filter(|r| r.2 == 0.178).all(|r| r.3.is_finite()));
 }
+
+/// Told the edge's friction, the study plans only where the treads can perch: with rubber on
+/// wood (μ = 0.8) the Table I robot and σ_S × 2 have no climb of the residential stair (no
+/// start), with μ = 1.2 both do, within |α* − 90°| ≤ atan 1.2, and σ_S × 2 flies it.
+#[test]
+fn the_edge_friction_narrows_the_plans() {
+    let list = vec![vec![], vec![("sigma_S", 2.0)]];
+    let rubber = run(&list, &StudySettings { seeds: 1, draws: 1, edge_friction: Some(0.8), ..StudySettings::default() }, Some(1)).unwrap();
+    for r in &rubber {
+        assert!(r.margin.as_ref().is_err_and(|e| e.contains("no climb can start")), "{}: {:?}", r.label(), r.margin);
+        assert_eq!(r.seeds.1, 0, "nothing to fly without a plan");
+    }
+    let s = StudySettings { seeds: 2, draws: 1, edge_friction: Some(1.2), ..StudySettings::default() };
+    let grip = run(&list, &s, Some(1)).unwrap();
+    assert!(grip.iter().all(|r| r.margin.is_ok()), "{grip:?}");
+    assert_eq!(grip[1].seeds, (2, 2), "sigma_S x2 climbs its plan");
+    let p = robot(&[("sigma_S", 2.0)]).unwrap().build::<f64>().unwrap();
+    let plan = sb_control::planner::plan(&p, &sb_model::Stair::residential(), &s.plan_settings()).unwrap();
+    assert!(plan.path.alpha_range().1 <= 90f64.to_radians() + 1.2f64.atan() + 1e-12);
+}
