@@ -92,3 +92,16 @@ def test_plan_errors():
         sb.simulate("balance", plan=pl)
     with pytest.raises(TypeError, match="lacks"):
         sb.simulate("climb", plan={"w": [0.1, 0.2]})
+
+
+def test_the_plan_keeps_where_the_treads_can_perch():
+    """edge_friction narrows alpha* to |alpha* - 90 deg| <= atan(mu): with rubber on wood the
+    Table I robot has no climb of the residential stair; with mu = 1.2 it has one, which the
+    floating base flies with that grip (and a re-plan keeps the limit)."""
+    with pytest.raises(sb.PlanError, match="no climb can start"):
+        sb.plan(edge_friction=0.8)
+    pl = sb.plan(edge_friction=1.2)
+    assert pl["feasible"] and pl["settings"]["edge_friction"] == 1.2
+    assert np.max(pl["alpha"]) <= np.pi / 2 + np.arctan(1.2) + 1e-12
+    r = sb.simulate("climb", plan=pl, ideal_sensors=True, floating_base=True, mu_edge=1.2)
+    assert r["completed"] and r["edge_load"]["max_friction_ratio"] <= 1.2

@@ -14,8 +14,10 @@ use crate::params::PyParams;
 /// the end of the tread that maximizes the worst torque margin (feed-forward, tread friction
 /// and stiction at that alpha, a reserve for a tilt `tilt_reserve` [rad]), within eq (17) with
 /// |theta*| <= `max_chassis_angle_deg`, |d alpha*/d w*| <= `max_slope` [rad/m], and
-/// `end_clearance` [m] of tread kept free at each end; by dynamic programming on a grid of
-/// `w_steps` x `alpha_steps` points.
+/// `end_clearance` [m] of tread kept free at each end, and, given `edge_friction` (the treads'
+/// Coulomb coefficient on the edge), |alpha* - 90 deg| <= atan(edge_friction), where the treads
+/// can perch at rest (default None: the paper's rolling, no limit); by dynamic programming on a
+/// grid of `w_steps` x `alpha_steps` points.
 ///
 /// Returns a dict: "feasible" (worst margin > 0), "worst_margin", "worst_w" [m], "worst_alpha"
 /// [rad], "binding" ("sprocket motor" or "tread-assembly motor"), "budget" (dict: feedforward,
@@ -27,7 +29,7 @@ use crate::params::PyParams;
 /// Raises PlanError (a ValueError) for an impossible stair (a rise beyond what the tread
 /// spans, a non-positive run), bad settings, or no path (naming why).
 #[pyfunction]
-#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, alpha_steps = 161, w_steps = 45))]
+#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, alpha_steps = 161, w_steps = 45, edge_friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn plan<'py>(
     py: Python<'py>,
@@ -40,6 +42,7 @@ fn plan<'py>(
     end_clearance: f64,
     alpha_steps: usize,
     w_steps: usize,
+    edge_friction: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params.map_or_else(sb_model::Params::<f64>::switchblade, |p| p.get().inner);
     let settings = PlanSettings {
@@ -51,6 +54,7 @@ fn plan<'py>(
         w_steps,
         ..PlanSettings::default()
     };
+    let settings = edge_friction.map_or(settings, |mu| settings.with_edge_friction(mu));
     let planned = py.detach(|| plan_climb(&p, &Stair { rise, run }, &settings)).map_err(errors::plan)?;
     let d = PyDict::new(py);
     d.set_item("feasible", planned.feasible())?;
@@ -75,6 +79,9 @@ fn plan<'py>(
     given.set_item("end_clearance", settings.end_clearance)?;
     given.set_item("alpha_steps", settings.alpha_steps)?;
     given.set_item("w_steps", settings.w_steps)?;
+    if let Some(mu) = edge_friction {
+        given.set_item("edge_friction", mu)?;
+    }
     d.set_item("settings", given)?;
     Ok(d)
 }

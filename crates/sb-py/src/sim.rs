@@ -428,6 +428,7 @@ fn replan_of(d: &Bound<'_, PyDict>) -> PyResult<Option<(sb_model::Stair<f64>, sb
     };
     let given = given.cast::<PyDict>().map_err(|_| type_error("plan[\"settings\"] must be the dict plan() returns"))?;
     let mut settings = sb_control::planner::PlanSettings::default();
+    let mut edge_friction = None;
     for (k, v) in given.iter() {
         let key: String = k.extract().map_err(|_| type_error("plan[\"settings\"] keys must be str"))?;
         let name = format!("plan[\"settings\"][{key:?}]");
@@ -438,9 +439,11 @@ fn replan_of(d: &Bound<'_, PyDict>) -> PyResult<Option<(sb_model::Stair<f64>, sb
             "end_clearance" => settings.end_clearance = float(&name, &v)?,
             "alpha_steps" => settings.alpha_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
             "w_steps" => settings.w_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
+            "edge_friction" => edge_friction = Some(float(&name, &v)?),
             other => return Err(type_error(format!("plan[\"settings\"] has an unknown setting '{other}'"))),
         }
     }
+    let settings = edge_friction.map_or(settings, |mu| settings.with_edge_friction(mu));
     let stair = sb_model::Stair { rise: float("plan[\"rise\"]", &rise)?, run: float("plan[\"run\"]", &run)? };
     Ok(Some((stair, settings)))
 }

@@ -700,14 +700,16 @@ def plan(
     end_clearance: float = 0.02,
     alpha_steps: int = 161,
     w_steps: int = 45,
+    edge_friction: Optional[float] = None,
 ) -> Dict[str, Any]:
     """The climb of a stair (rise, run [m]) planned on the equilibrium manifold: the path of
     largest worst torque margin, by dynamic programming. Returns "feasible", "worst_margin",
     "worst_w", "worst_alpha", "binding", "budget" (feedforward, friction, reserve),
     "mean_margin", "w", "alpha" (the knots), "rise", "run", "settings" (the planner settings);
     ``simulate("climb", plan=...)`` flies it, and makes it again for a robot the perch
-    calibration measures to differ from its model. PlanError for an impossible stair, bad
-    settings or no path."""
+    calibration measures to differ from its model. ``edge_friction`` (the treads' Coulomb
+    coefficient on the edge) keeps alpha* where they can perch, |alpha* - 90 deg| <= atan(mu).
+    PlanError for an impossible stair, bad settings or no path."""
 
 def decode_telemetry(
     capture: Union[str, "os.PathLike[str]"],
