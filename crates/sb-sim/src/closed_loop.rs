@@ -226,27 +226,6 @@ pub fn run_floating<const N: usize, const M: usize>(
     fly(hybrid, controller, observer, reference, settings, progress, sink)
 }
 
-/// [`run_floating`] from a floating state (z0, ż0) in contact state `contacts`: the robot
-/// anywhere on the stair, e.g. perched on the floor ([`crate::floating::floor_perch`]).
-///
-/// # Errors
-/// As [`run`].
-#[allow(clippy::too_many_arguments)]
-pub fn run_floating_from<const N: usize, const M: usize>(
-    plant: &crate::floating::FloatingPlant,
-    z0: &sb_model::floating_base::FbCoords<f64>,
-    zd0: &sb_model::floating_base::FbCoords<f64>,
-    contacts: crate::floating::FbContacts,
-    controller: &mut Controller<f64, N>,
-    observer: Option<&mut Observer<f64, M>>,
-    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
-    settings: &LoopSettings,
-) -> Result<Run, LoopError> {
-    check(settings)?;
-    let hybrid = crate::floating::FloatingHybrid::from_state(plant, z0, zd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
-    fly(hybrid, controller, observer, reference, settings, &mut |_| {}, None)
-}
-
 /// The settings [`fly`] cannot start without.
 fn check(settings: &LoopSettings) -> Result<(), LoopError> {
     if !(settings.duration.is_finite() && settings.duration >= 0.0) {
@@ -256,6 +235,26 @@ fn check(settings: &LoopSettings) -> Result<(), LoopError> {
         return Err(LoopError::Setting("control period h must be positive"));
     }
     Ok(())
+}
+
+/// The loop on any [`Flown`] plant already started, e.g. the floating base from a floating
+/// state anywhere on the stair ([`crate::floating::FloatingHybrid::from_state`], perched on the
+/// floor: [`crate::floating::floor_perch`]).
+///
+/// # Errors
+/// As [`run`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_flown<H: Flown, const N: usize, const M: usize>(
+    hybrid: H,
+    controller: &mut Controller<f64, N>,
+    observer: Option<&mut Observer<f64, M>>,
+    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
+    settings: &LoopSettings,
+    progress: &mut dyn FnMut(f64),
+    sink: Option<&mut dyn StepSink>,
+) -> Result<Run, LoopError> {
+    check(settings)?;
+    fly(hybrid, controller, observer, reference, settings, progress, sink)
 }
 
 /// The loop itself, on any [`Flown`] plant.

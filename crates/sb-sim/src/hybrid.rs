@@ -144,15 +144,7 @@ impl<'a> Hybrid<'a> {
                 Outcome::Event(hit) => {
                     self.t = hit.t;
                     let (next, y) = plant.transition(&self.contacts, hit.index, &hit.y, u);
-                    let kind = if mode.tread_stiction() && !next.mode.tread_stiction()
-                        || mode.chassis_stiction() && !next.mode.chassis_stiction()
-                    {
-                        EventKind::Breakaway
-                    } else if next.mode != mode {
-                        EventKind::Stick
-                    } else {
-                        EventKind::Reversal
-                    };
+                    let kind = EventKind::between(mode, next.mode);
                     self.contacts = next;
                     self.y = y;
                     plant.settle(&mut self.contacts, &mut self.y, u, &self.cache);

@@ -106,6 +106,19 @@ pub enum EventKind {
 }
 
 impl EventKind {
+    /// The kind of a joint event that took the contacts from mode `old` to `new`: a stuck joint
+    /// let go (breakaway), a sliding one caught (stick), or neither changed (reversal).
+    #[must_use]
+    pub fn between(old: sb_model::Mode, new: sb_model::Mode) -> Self {
+        if old.tread_stiction() && !new.tread_stiction() || old.chassis_stiction() && !new.chassis_stiction() {
+            Self::Breakaway
+        } else if new != old {
+            Self::Stick
+        } else {
+            Self::Reversal
+        }
+    }
+
     /// Lower-case name for logs.
     #[must_use]
     pub fn name(self) -> &'static str {

@@ -26,6 +26,23 @@ fn static_law() -> Params<f64> {
     b.build().unwrap()
 }
 
+/// Flies `f`'s perch for 30 s with ideal sensors from the chassis pitched 0.05 rad: the paper's
+/// design at it, the balance preset's friction compensator.
+fn fly_perch(f: &FloorPerch) -> sb_sim::closed_loop::Run {
+    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
+    let p = *f.plant.params();
+    let d = f.design(&DesignSettings::default()).unwrap();
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let r = Reference::from(f.equilibrium);
+    let mut x0 = f.equilibrium.state();
+    x0[2] += 0.05;
+    let (z0, zd0) = floor_state(&p, f.plant.terrain.floor.unwrap(), &x0);
+    let settings = sb_sim::closed_loop::LoopSettings { duration: 30.0, sensing: sb_sim::closed_loop::Sensing::Ideal, ..Default::default() };
+    let h = sb_sim::floating::FloatingHybrid::from_state(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), settings.tolerances).unwrap();
+    sb_sim::closed_loop::run_flown::<_, 1, 1>(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap()
+}
+
 #[test]
 fn the_perch_is_a_balance_and_its_design_is_stable() {
     let p = Params::<f64>::switchblade();
@@ -48,19 +65,8 @@ fn the_perch_is_a_balance_and_its_design_is_stable() {
 
 #[test]
 fn the_robot_holds_the_perch_in_closed_loop() {
-    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
-    use sb_sim::closed_loop::{LoopSettings, Sensing, run_floating_from};
-    let p = static_law();
-    let f = FloorPerch::new(FloatingPlant::on_floor(p, 0.0), 165f64.to_radians()).unwrap();
-    let d = f.design(&DesignSettings::default()).unwrap();
-    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
-    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
-    let r = Reference::from(f.equilibrium);
-    let mut x0 = f.equilibrium.state();
-    x0[2] += 0.05;
-    let (z0, zd0) = floor_state(&p, 0.0, &x0);
-    let settings = LoopSettings { duration: 30.0, sensing: Sensing::Ideal, ..LoopSettings::default() };
-    let run = run_floating_from::<1, 1>(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), &mut controller, None, &mut |_| Ok(r), &settings).unwrap();
+    let f = FloorPerch::new(FloatingPlant::on_floor(static_law(), 0.0), 165f64.to_radians()).unwrap();
+    let run = fly_perch(&f);
     let tr = &run.trace;
     let last = tr.q.last().unwrap();
     let stair = run.stair.unwrap();
@@ -81,8 +87,6 @@ fn the_robot_holds_the_perch_in_closed_loop() {
 /// settles on the perch without the stick–slip cycle of the m g / sin α law.
 #[test]
 fn the_edge_normal_friction_law() {
-    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
-    use sb_sim::closed_loop::{LoopSettings, Sensing, run_floating_from};
     use sb_sim::floating::{FbContacts, TreadFriction};
     let p = Params::<f64>::switchblade();
     let mut on_edge = FloatingPlant::new(p);
@@ -97,15 +101,7 @@ fn the_edge_normal_friction_law() {
     let mut plant = FloatingPlant::on_floor(p, 0.0);
     plant.model.tread_friction = TreadFriction::EdgeNormal;
     let f = FloorPerch::new(plant, 165f64.to_radians()).unwrap();
-    let d = f.design(&DesignSettings::default()).unwrap();
-    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
-    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
-    let r = Reference::from(f.equilibrium);
-    let mut x0 = f.equilibrium.state();
-    x0[2] += 0.05;
-    let (z0, zd0) = floor_state(&p, 0.0, &x0);
-    let settings = LoopSettings { duration: 30.0, sensing: Sensing::Ideal, ..LoopSettings::default() };
-    let run = run_floating_from::<1, 1>(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), &mut controller, None, &mut |_| Ok(r), &settings).unwrap();
+    let run = fly_perch(&f);
     let last = run.trace.q.last().unwrap();
     let err = (last[2] - f.equilibrium.alpha).abs().max((last[3] - f.equilibrium.theta).abs());
     println!("edge-normal law on the floor: {}, end error {err:.2e} rad, peak u {:?}, {} joint mode changes", run.end, run.trace.peak_u(), run.trace.events.len());

@@ -245,14 +245,7 @@ impl<'a> FloatingHybrid<'a> {
                     self.contacts = next;
                     self.y = y;
                     if hit.index < 2 {
-                        let (old, new) = (before.joints.mode, next.joints.mode);
-                        let kind = if old.tread_stiction() && !new.tread_stiction() || old.chassis_stiction() && !new.chassis_stiction() {
-                            EventKind::Breakaway
-                        } else if new != old {
-                            EventKind::Stick
-                        } else {
-                            EventKind::Reversal
-                        };
+                        let kind = EventKind::between(before.joints.mode, next.joints.mode);
                         plant.settle(&mut self.contacts, &mut self.y, u);
                         self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.joints.mode });
                     } else {

@@ -418,10 +418,11 @@ impl FloatingPlant {
             }
             s.swap(col, pivot);
             x.swap(col, pivot);
+            let pivot_row = s[col];
             for row in col + 1..k {
-                let f = s[row][col] / s[col][col];
-                for c in col..k {
-                    s[row][c] -= f * s[col][c];
+                let f = s[row][col] / pivot_row[col];
+                for (v, &p) in s[row][col..k].iter_mut().zip(&pivot_row[col..k]) {
+                    *v -= f * p;
                 }
                 x[row] -= f * x[col];
             }
