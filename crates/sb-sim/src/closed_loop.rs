@@ -202,30 +202,6 @@ pub fn run_with_progress<const N: usize, const M: usize>(
     fly(hybrid, controller, observer, reference, settings, progress, sink)
 }
 
-/// [`run_with_progress`] on the floating base held on an edge (issue 16): the same loop, the
-/// same controller, observer and sensor models, flying [`crate::floating::FloatingHybrid`]
-/// from the edge model's (q0, q̇0) embedded on the plant's edge.
-///
-/// # Errors
-/// As [`run`].
-#[allow(clippy::too_many_arguments)]
-pub fn run_floating<const N: usize, const M: usize>(
-    plant: &crate::floating::FloatingPlant,
-    q0: &Coords<f64>,
-    qd0: &Coords<f64>,
-    contacts: Contacts,
-    controller: &mut Controller<f64, N>,
-    observer: Option<&mut Observer<f64, M>>,
-    reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
-    settings: &LoopSettings,
-    progress: &mut dyn FnMut(f64),
-    sink: Option<&mut dyn StepSink>,
-) -> Result<Run, LoopError> {
-    check(settings)?;
-    let hybrid = crate::floating::FloatingHybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
-    fly(hybrid, controller, observer, reference, settings, progress, sink)
-}
-
 /// The settings [`fly`] cannot start without.
 fn check(settings: &LoopSettings) -> Result<(), LoopError> {
     if !(settings.duration.is_finite() && settings.duration >= 0.0) {

@@ -590,8 +590,10 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
     let run = if s.floating_base {
         let mut floating = crate::floating::FloatingPlant::new(*plant.params());
         floating.model.mu_edge = s.mu_edge;
-        let (q, qd, c) = (&q0, &Coords::zeros(), contacts);
-        crate::closed_loop::run_floating(&floating, q, qd, c, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
+        // The same loop on the floating base, started from the edge model's state embedded on
+        // its edge (issue 16).
+        let hybrid = crate::floating::FloatingHybrid::new(&floating, &q0, &Coords::zeros(), contacts, loop_settings.tolerances).map_err(|e| e.to_string())?;
+        crate::closed_loop::run_flown(hybrid, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
     } else {
         run_with_progress(&plant, &q0, &Coords::zeros(), contacts, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
     }

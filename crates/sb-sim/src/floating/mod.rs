@@ -8,7 +8,7 @@
 //! - [`floor_perch`]: balanced on the idler on the floor (the approach's perch), its
 //!   equilibrium and the paper's design path at it.
 //!
-//! The closed loop ([`crate::closed_loop::run_floating`]) flies either plant with the same
+//! The closed loop ([`crate::closed_loop::run_flown`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
 
 pub mod floor_perch;
