@@ -108,3 +108,20 @@ def test_parameter_sensitivity(tmp_path):
     bad = subprocess.run([sys.executable, str(EXAMPLES / "parameter_sensitivity.py"), "--params", "L_T"],
                          capture_output=True, text=True, cwd=tmp_path, timeout=60)
     assert bad.returncode != 0 and "not a drawn parameter: L_T" in bad.stderr, bad.stderr
+
+
+def test_edge_friction(tmp_path):
+    """Issue 16's finding, as the example prints it: both climbs slide off a rubber-on-wood edge
+    (mu = 0.8); the planned one climbs with 1.2; told 0.8 the planner has no climb, told 1.2 it
+    has one that the floating base flies within that friction."""
+    out = run("edge_friction.py", "--mu", "0.8,1.2", cwd=tmp_path)
+    rows = [line for line in out.splitlines() if line.startswith(("main climb", "planned climb"))]
+    assert len(rows) == 4, out
+    main_08, _, planned_08, planned_12 = rows
+    assert " False " in main_08 and "left the tread" in main_08, out
+    assert " False " in planned_08 and "left the tread" in planned_08, out
+    assert " True " in planned_12, out
+    part2 = out.split("part 2")[1].splitlines()
+    assert any(line.split()[:2] == ["0.80", "none"] and "no climb can start" in line for line in part2), out
+    row = next(line.split() for line in part2 if line.split()[:1] == ["1.20"])
+    assert row[1] == "feasible" and row[4] == "True" and float(row[5]) <= 1.2, out
