@@ -92,6 +92,27 @@ impl<T: Real> Command<T> {
     }
 }
 
+/// A control law the 100 Hz loop runs: a command from the estimate and the reference. The
+/// [`Controller`] is one; a maneuver that switches between laws by phase is another
+/// ([`crate::transfer::Transfer`]). Implementations never allocate and always return a finite command in
+/// [−1, 1]².
+pub trait Law<T: Real> {
+    /// One control step.
+    fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T>;
+
+    /// The reference the law tracks after its last step, given the loop's: what a log records
+    /// and a fall is judged against. Default: the loop's.
+    fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
+        *reference
+    }
+}
+
+impl<T: Real, const N: usize> Law<T> for Controller<T, N> {
+    fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
+        Controller::step(self, estimate, reference)
+    }
+}
+
 /// The gain-scheduled LQI controller with friction compensation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Controller<T: Real, const N: usize> {

@@ -2,7 +2,7 @@
 //! the controller, and its command is held (zero-order hold) on the hybrid plant until the next
 //! control instant. The same estimator and controller code runs here as in the firmware.
 
-use sb_control::{Command, Controller, Observer, Reference};
+use sb_control::{Command, Controller, Law, Observer, Reference};
 use sb_estim::EncoderWatchdog;
 use sb_model::reduced::reduced_state;
 use sb_model::{Coords, Input};
@@ -220,9 +220,9 @@ fn check(settings: &LoopSettings) -> Result<(), LoopError> {
 /// # Errors
 /// As [`run`].
 #[allow(clippy::too_many_arguments)]
-pub fn run_flown<H: Flown, const N: usize, const M: usize>(
+pub fn run_flown<H: Flown, const M: usize>(
     hybrid: H,
-    controller: &mut Controller<f64, N>,
+    controller: &mut dyn Law<f64>,
     observer: Option<&mut Observer<f64, M>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
@@ -235,9 +235,9 @@ pub fn run_flown<H: Flown, const N: usize, const M: usize>(
 
 /// The loop itself, on any [`Flown`] plant.
 #[allow(clippy::too_many_arguments)]
-fn fly<H: Flown, const N: usize, const M: usize>(
+fn fly<H: Flown, const M: usize>(
     mut hybrid: H,
-    controller: &mut Controller<f64, N>,
+    controller: &mut dyn Law<f64>,
     mut observer: Option<&mut Observer<f64, M>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
@@ -305,6 +305,7 @@ fn fly<H: Flown, const N: usize, const M: usize>(
         };
         // Decide.
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
+        let r = controller.tracking(&r);
         if let Some(obs) = observer.as_deref_mut() {
             obs.predict(&cmd.u);
         }

@@ -40,7 +40,7 @@ fn fly_perch(f: &FloorPerch) -> sb_sim::closed_loop::Run {
     let (z0, zd0) = floor_state(&p, f.plant.terrain.floor.unwrap(), &x0);
     let settings = sb_sim::closed_loop::LoopSettings { duration: 30.0, sensing: sb_sim::closed_loop::Sensing::Ideal, ..Default::default() };
     let h = sb_sim::floating::FloatingHybrid::from_state(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    sb_sim::closed_loop::run_flown::<_, 1, 1>(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap()
+    sb_sim::closed_loop::run_flown::<_, 1>(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap()
 }
 
 #[test]
