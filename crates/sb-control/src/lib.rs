@@ -60,9 +60,10 @@ pub mod riccati;
 pub mod telemetry;
 pub mod schedule;
 pub mod trajectory;
+pub mod transfer;
 
 pub use bryson::Bryson;
-pub use controller::{Command, Controller, ControllerSettings, Faults};
+pub use controller::{Command, Controller, ControllerSettings, Faults, Law};
 pub use design::{Design, DesignSettings, design};
 pub use error::DesignError;
 pub use friction_comp::FrictionCompensator;

@@ -6,7 +6,9 @@
 //!   joints, its evaluation, events, impacts and contact changes;
 //! - [`hybrid`]: it stepped in time with events, as [`crate::hybrid`] steps the edge model;
 //! - [`floor_perch`]: balanced on the idler on the floor (the approach's perch), its
-//!   equilibrium and the paper's design path at it.
+//!   equilibrium and the paper's design path at it;
+//! - [`transfer`]: the floor → edge transfer's pose and its statics on two contacts, the table
+//!   the firmware's transfer law ([`sb_control::transfer`]) flies.
 //!
 //! The closed loop ([`crate::closed_loop::run_flown`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
@@ -14,6 +16,7 @@
 pub mod floor_perch;
 pub mod hybrid;
 pub mod plant;
+pub mod transfer;
 
 pub use hybrid::{ContactLoad, EdgeLoad, FloatingHybrid, StairRecord, TouchEvent};
 pub use plant::{ContactModel, FB_DIM, FbContacts, FbEvaluation, FbY, FloatingPlant, POINTS, Terrain, Touch, TreadFriction};

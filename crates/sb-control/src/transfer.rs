@@ -1,0 +1,247 @@
+//! The floor → edge transfer (issue 16): from standing on the idler with the tread run against
+//! the step edge to balancing on the edge alone, as a control law with explicit phases.
+//!
+//! **Why a law of its own.** On two contacts (the idler rolling on the lower floor, the run
+//! rolling on the edge) the tread assembly and its belt are held by four contact rows: they
+//! cannot move unless a contact slips. Only the chassis moves, driven by u₂; u₁ only squeezes
+//! the assembly between the two contacts. The edge controller's gains, designed for the edge
+//! alone, where u₂ balances the assembly by reaction, push the chassis the wrong way here
+//! (flown: both commands saturate and the robot tips within 0.5 s).
+//!
+//! **The phases** ([`Phase`]), each with its entry condition and a timeout:
+//! 1. [`Phase::Swing`]: the chassis swings from the floor perch's θ₀ (the centre of mass over
+//!    the idler) to the edge perch's θ₁ (over the edge contact) along a quintic in time,
+//!    `swing_time` long; u₂ = the static torque of the table at θ_ref, the motor's back-EMF and
+//!    the joint's Coulomb friction at θ̇_ref, and a PD on θ; u₁ = the
+//!    table's squeeze at θ_ref, the middle of the interval that keeps both contacts in their
+//!    friction cones (computed on the host from the floating-base model:
+//!    `sb_sim::floating::transfer`). Leaves when the time is up and |θ̂ − θ₁| ≤ `tolerance`.
+//! 2. [`Phase::Unload`]: θ held at θ₁, u₁ ramps linearly over `unload_time` to the table's
+//!    `unload_u1`, where the idler carries nothing: the edge takes the weight.
+//! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
+//!    at zero) with the loop's reference (the edge perch, or the climb's path from it).
+//!
+//! Safe state ([`Phase::Safe`], u = 0, with its [`Abort`] reason): a non-finite estimate, a
+//! tracking error beyond `max_error` in the swing or unload, or a swing that does not reach θ₁
+//! within `timeout` after its time is up.
+//!
+//! No allocation, no panic path; generic over the scalar (f32 on the firmware).
+
+use crate::controller::{Command, Faults, Law};
+use crate::trajectory::Reference;
+use nalgebra::Vector2;
+use sb_model::{Input, Real, State};
+
+/// The static commands along the swing, from the floating-base model, at `N` chassis angles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransferTable<T: Real, const N: usize> {
+    /// Chassis angles θ \[rad\], from θ₀ (the floor perch's) to θ₁ (the edge perch's), monotone.
+    pub theta: [T; N],
+    /// u₁ at each θ: the squeeze in the middle of the interval both friction cones allow.
+    pub u1: [T; N],
+    /// u₂ at each θ: the torque that holds the chassis there at rest.
+    pub u2: [T; N],
+    /// u₁ at θ₁ where the idler's normal force is zero (the end of [`Phase::Unload`]).
+    pub unload_u1: T,
+    /// The tread angle α \[rad\] and sprocket angle φ \[rad\] the two contacts hold.
+    pub alpha: T,
+    /// The sprocket angle φ \[rad\] (eq 7 at the contact).
+    pub phi: T,
+}
+
+impl<T: Real, const N: usize> TransferTable<T, N> {
+    /// (u₁, u₂) at θ, linear between the table's angles, held beyond its ends.
+    #[must_use]
+    pub fn at(&self, theta: T) -> (T, T) {
+        let last = N - 1;
+        // Whether θ is on θ₀'s side of θᵢ (the table runs either way).
+        let rising = self.theta[last] >= self.theta[0];
+        let before = |i: usize| if rising { theta <= self.theta[i] } else { theta >= self.theta[i] };
+        if N == 1 || before(0) {
+            return (self.u1[0], self.u2[0]);
+        }
+        let mut i = 0;
+        while i + 1 < last && !before(i + 1) {
+            i += 1;
+        }
+        if !before(last) {
+            return (self.u1[last], self.u2[last]);
+        }
+        let span = self.theta[i + 1] - self.theta[i];
+        let f = if span.abs() > T::zero() { ((theta - self.theta[i]) / span).max(T::zero()).min(T::one()) } else { T::zero() };
+        (self.u1[i] + (self.u1[i + 1] - self.u1[i]) * f, self.u2[i] + (self.u2[i + 1] - self.u2[i]) * f)
+    }
+}
+
+/// Timing and gains of the transfer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransferSettings<T: Real> {
+    /// Control period \[s\].
+    pub h: T,
+    /// Duration of the swing \[s\].
+    pub swing_time: T,
+    /// Duration of the unloading ramp \[s\].
+    pub unload_time: T,
+    /// PD on θ: u₂ per rad of error and per rad/s.
+    pub kp: T,
+    /// See `kp`.
+    pub kd: T,
+    /// Feed-forward of the chassis motor's back-EMF: u₂ per rad/s of θ̇_ref (ζ_T / σ_T).
+    pub kv: T,
+    /// Feed-forward of the chassis joint's Coulomb friction, signed with θ̇_ref (c_T / σ_T).
+    pub kc: T,
+    /// |θ̂ − θ₁| that ends the swing \[rad\].
+    pub tolerance: T,
+    /// |θ̂ − θ_ref| beyond which the transfer gives up \[rad\].
+    pub max_error: T,
+    /// How long past `swing_time` the swing may take to reach θ₁ \[s\].
+    pub timeout: T,
+}
+
+/// What the transfer is doing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Phase {
+    /// Swinging the chassis over the edge.
+    Swing,
+    /// Shifting the weight from the idler to the edge.
+    Unload,
+    /// On the edge, the edge controller in charge.
+    Balance,
+    /// Gave up: u = 0.
+    Safe(Abort),
+}
+
+/// Why the transfer gave up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Abort {
+    /// The estimate had a NaN or infinite entry.
+    NonFinite,
+    /// The chassis left its reference by more than `max_error` \[rad\] (at `t` s of the phase).
+    Tracking {
+        /// The phase it happened in (0 swing, 1 unload).
+        phase: u8,
+        /// The error \[rad\].
+        error: f64,
+    },
+    /// The swing did not reach θ₁ within its timeout.
+    Timeout {
+        /// |θ̂ − θ₁| at the timeout \[rad\].
+        error: f64,
+    },
+}
+
+/// The transfer law: the phases above around the edge controller `balance`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transfer<T: Real, const N: usize, L> {
+    table: TransferTable<T, N>,
+    settings: TransferSettings<T>,
+    balance: L,
+    phase: Phase,
+    /// Time in the current phase \[s\].
+    tau: T,
+    /// The reference of the last step.
+    last: Reference<T>,
+}
+
+/// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
+fn quintic<T: Real>(sigma: T) -> (T, T) {
+    let s = sigma.max(T::zero()).min(T::one());
+    let (s2, one) = (s * s, T::one());
+    (s2 * s * (T::lit(10.0) - T::lit(15.0) * s + T::lit(6.0) * s2), T::lit(30.0) * s2 * (one - s) * (one - s))
+}
+
+impl<T: Real, const N: usize, L: Law<T>> Transfer<T, N, L> {
+    /// Starts in [`Phase::Swing`].
+    #[must_use]
+    pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L) -> Self {
+        let mut law = Self { table, settings, balance, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() } };
+        law.last = law.reference();
+        law
+    }
+
+    /// The phase now.
+    #[must_use]
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The chassis reference (θ*, θ̇*) and feed-forward u* at time τ of the current phase.
+    #[must_use]
+    pub fn reference(&self) -> Reference<T> {
+        let t = &self.table;
+        let (theta0, theta1) = (t.theta[0], t.theta[N - 1]);
+        let (theta, rate, u1) = match self.phase {
+            Phase::Swing => {
+                let (s, ds) = quintic(self.tau / self.settings.swing_time);
+                let theta = theta0 + (theta1 - theta0) * s;
+                (theta, (theta1 - theta0) * ds / self.settings.swing_time, t.at(theta).0)
+            }
+            _ => {
+                let v = (self.tau / self.settings.unload_time).max(T::zero()).min(T::one());
+                let u1 = t.at(theta1).0;
+                (theta1, T::zero(), u1 + (t.unload_u1 - u1) * v)
+            }
+        };
+        let u2 = t.at(theta).1;
+        Reference { x: State::new(t.phi, t.alpha, theta, T::zero(), T::zero(), rate), u: Input::new(u1, u2) }
+    }
+
+    fn give_up(&mut self, why: Abort) -> Command<T> {
+        self.phase = Phase::Safe(why);
+        Command::safe()
+    }
+}
+
+impl<T: Real, const N: usize, L: Law<T>> Law<T> for Transfer<T, N, L> {
+    fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
+        if matches!(self.phase, Phase::Safe(_)) {
+            return Command::safe();
+        }
+        if !estimate.iter().all(|v| v.finite()) {
+            return self.give_up(Abort::NonFinite);
+        }
+        let st = self.settings;
+        let theta1 = self.table.theta[N - 1];
+        if self.phase == Phase::Swing && self.tau >= st.swing_time {
+            let error = (estimate[2] - theta1).abs();
+            if error <= st.tolerance {
+                self.phase = Phase::Unload;
+                self.tau = T::zero();
+            } else if self.tau >= st.swing_time + st.timeout {
+                return self.give_up(Abort::Timeout { error: error.to_f64() });
+            }
+        }
+        if self.phase == Phase::Unload && self.tau >= st.unload_time {
+            self.phase = Phase::Balance;
+            self.tau = T::zero();
+        }
+        if self.phase == Phase::Balance {
+            return self.balance.step(estimate, reference);
+        }
+        let r = self.reference();
+        self.last = r;
+        let error = estimate[2] - r.x[2];
+        if error.abs() > st.max_error {
+            let phase = u8::from(self.phase == Phase::Unload);
+            return self.give_up(Abort::Tracking { phase, error: error.to_f64() });
+        }
+        let feedback = Vector2::new(T::zero(), -(st.kp * error + st.kd * (estimate[5] - r.x[5])));
+        let rate = r.x[5];
+        let coulomb = if rate > T::zero() { st.kc } else if rate < T::zero() { -st.kc } else { T::zero() };
+        let feedforward = Vector2::new(T::zero(), st.kv * rate + coulomb);
+        let raw = r.u + feedforward + feedback;
+        let clip = |v: T| v.max(-T::one()).min(T::one());
+        let u = Input::new(clip(raw[0]), clip(raw[1]));
+        let faults = Faults { saturated: [u[0] != raw[0], u[1] != raw[1]], ..Faults::default() };
+        self.tau += st.h;
+        Command { u, u_feedback: feedback, u_friction: Input::zeros(), faults }
+    }
+
+    /// The swing's or the unloading's reference; the loop's once on the edge (or given up).
+    fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
+        match self.phase {
+            Phase::Swing | Phase::Unload => self.last,
+            _ => *reference,
+        }
+    }
+}

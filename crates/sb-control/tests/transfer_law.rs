@@ -1,0 +1,127 @@
+//! The transfer law's phases (`sb_control::transfer`), on synthetic estimates, f32 and f64:
+//! - the table interpolates linearly between its angles and holds beyond its ends;
+//! - tracking its own reference exactly, it goes swing → unload → balance on time, and hands the
+//!   loop's reference to the edge controller only then;
+//! - a NaN estimate, a chassis left behind, or a swing that never arrives end in the safe state
+//!   (u = 0) with the reason, and it stays there.
+
+use sb_control::transfer::{Abort, Phase, Transfer, TransferSettings, TransferTable};
+use sb_control::{Command, Law, Reference};
+use sb_model::{Input, Real, State};
+
+/// An edge controller stand-in that commands what its reference's u* is, and counts its steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Echo(u32);
+
+impl<T: Real> Law<T> for Echo {
+    fn step(&mut self, _: &State<T>, reference: &Reference<T>) -> Command<T> {
+        self.0 += 1;
+        let mut c = Command::safe();
+        c.u = reference.u;
+        c.faults = Default::default();
+        c
+    }
+}
+
+fn table<T: Real>() -> TransferTable<T, 3> {
+    let l = T::lit;
+    TransferTable { theta: [l(0.8), l(0.3), l(-0.5)], u1: [l(-0.5), l(-0.3), l(-0.1)], u2: [l(-0.1), l(0.0), l(0.07)], unload_u1: l(0.45), alpha: l(2.86), phi: l(0.1) }
+}
+
+fn settings<T: Real>() -> TransferSettings<T> {
+    let l = T::lit;
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5) }
+}
+
+#[test]
+fn the_table_interpolates_and_holds_at_its_ends() {
+    let t = table::<f64>();
+    let (u1, u2) = t.at(0.55);
+    assert!((u1 + 0.4).abs() < 1e-12 && (u2 + 0.05).abs() < 1e-12, "{u1} {u2}");
+    let (u1, u2) = t.at(-0.1);
+    assert!((u1 + 0.2).abs() < 1e-12 && (u2 - 0.035).abs() < 1e-12, "{u1} {u2}");
+    assert_eq!(t.at(2.0), (-0.5, -0.1));
+    assert_eq!(t.at(-2.0), (-0.1, 0.07));
+}
+
+fn phases_on_time<T: Real>() {
+    let mut law = Transfer::new(table::<T>(), settings::<T>(), Echo(0));
+    let loop_ref = Reference { x: State::zeros(), u: Input::new(T::lit(0.42), T::lit(-0.04)) };
+    let mut seen = [0usize; 3];
+    for k in 0..200 {
+        let r = law.tracking(&loop_ref);
+        let mut x = r.x;
+        if law.phase() == Phase::Balance {
+            x[2] = T::lit(-0.5);
+        }
+        let c = law.step(&x, &loop_ref);
+        assert!(c.u.iter().all(|v| v.abs() <= T::one()));
+        match law.phase() {
+            Phase::Swing => seen[0] += 1,
+            Phase::Unload => seen[1] += 1,
+            Phase::Balance => {
+                seen[2] += 1;
+                assert_eq!(c.u, loop_ref.u, "the edge controller's command at step {k}");
+            }
+            Phase::Safe(why) => panic!("gave up at step {k}: {why:?}"),
+        }
+    }
+    // 1 s of swing and 0.5 s of unloading at 100 Hz (±1 step of rounding in f32).
+    assert!((99..=101).contains(&seen[0]) && (49..=51).contains(&seen[1]), "{seen:?}");
+}
+
+#[test]
+fn tracking_exactly_it_goes_through_its_phases_on_time() {
+    phases_on_time::<f64>();
+    phases_on_time::<f32>();
+}
+
+#[test]
+fn the_unloading_ramps_u1_to_where_the_idler_lets_go() {
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    let mut last_unload = None;
+    for _ in 0..160 {
+        let x = law.tracking(&r0).x;
+        let c = law.step(&x, &r0);
+        if law.phase() == Phase::Unload {
+            last_unload = Some(c.u[0]);
+        }
+    }
+    let u1 = last_unload.unwrap();
+    assert!((u1 - 0.45).abs() < 0.02, "u1 at the end of the unloading {u1}");
+}
+
+#[test]
+fn faults_end_in_the_safe_state_and_stay_there() {
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    // NaN.
+    let mut law = Transfer::new(table::<f32>(), settings::<f32>(), Echo(0));
+    let mut x = law.tracking(&Reference { x: State::zeros(), u: Input::zeros() }).x;
+    x[4] = f32::NAN;
+    let c = law.step(&x, &Reference { x: State::zeros(), u: Input::zeros() });
+    assert_eq!(law.phase(), Phase::Safe(Abort::NonFinite));
+    assert!(c.u == Input::zeros() && c.faults.safe_stop());
+    let x = law.tracking(&Reference { x: State::zeros(), u: Input::zeros() }).x;
+    assert_eq!(law.step(&x, &Reference { x: State::zeros(), u: Input::zeros() }).u, Input::zeros(), "stays safe");
+    // The chassis does not follow: stuck at θ₀.
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    let stuck = law.tracking(&r0).x;
+    let mut k = 0;
+    while !matches!(law.phase(), Phase::Safe(_)) && k < 1000 {
+        law.step(&stuck, &r0);
+        k += 1;
+    }
+    assert!(matches!(law.phase(), Phase::Safe(Abort::Tracking { phase: 0, error }) if error > 0.3), "{:?}", law.phase());
+    // Within the tracking bound but never within the tolerance of θ₁: the timeout.
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    for _ in 0..1000 {
+        let mut x = law.tracking(&r0).x;
+        x[2] += 0.1;
+        law.step(&x, &r0);
+        if matches!(law.phase(), Phase::Safe(_)) {
+            break;
+        }
+    }
+    assert!(matches!(law.phase(), Phase::Safe(Abort::Timeout { error }) if (error - 0.1).abs() < 1e-9), "{:?}", law.phase());
+}

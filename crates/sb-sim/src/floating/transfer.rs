@@ -1,0 +1,210 @@
+//! The floor → edge transfer on the floating base (issue 16): where it starts and the statics
+//! that the firmware's law ([`sb_control::transfer`]) takes as a table.
+//!
+//! **Where.** The climb of one edge starts with the run on the edge and the far end (the idler)
+//! on the lower floor ([`sb_model::Stair::start_w`]): at tread angle α, the contact at w_S(α).
+//! Standing there on the idler, the centre of mass is over the idler at the floor perch's
+//! θ₀ (sin θ₀ = (m ℓ − m_T L_T) sin α / (m_C L_C), [`super::floor_perch`]); balanced on the
+//! edge it is over the edge contact at the edge perch's θ₁ (eq 17).
+//!
+//! **Statics on two contacts.** At rest with the idler and the run both rolling and the joints
+//! free (the linearization's mode NS), the assembly and belt are held by four rows; z̈ = 0 fixes
+//! u₂ (θ̈'s row) and leaves u₁ free: every contact force is affine in u₁. The interval of u₁ that
+//! keeps both normal forces ≥ 0 and both friction forces within μ λ_n (and |u₁| ≤ 1) is found
+//! from two evaluations ([`two_contact_statics`]); the table takes its middle, and the u₁ at θ₁
+//! where the idler's normal force is zero.
+//!
+//! For Table I at α = 164° on the residential stair (the touch of a robot perched on the floor
+//! at α* = 165°): θ₀ = 46.5°, θ₁ = −30.3°, and the interval is never empty along the swing
+//! with μ = 0.8 on the floor and the paper's gripping edge (`examples/transfer_statics.rs`
+//! prints it).
+
+use sb_control::transfer::{Phase, Transfer, TransferSettings, TransferTable};
+use sb_model::equilibrium::equilibrium_at_w;
+use sb_model::floating_base::FbCoords;
+use sb_model::{Coords, Input, Mode, Params, Stair};
+
+use super::floor_perch::IDLER;
+use super::plant::{EDGE, FbContacts, FloatingPlant, POINTS, Touch};
+use crate::plant::Contacts;
+
+/// The run rolling on the edge and the idler rolling on the floor, joints as given.
+#[must_use]
+pub fn two_contacts(joints: Contacts) -> FbContacts {
+    let mut touch = [Touch::Open; POINTS];
+    touch[EDGE] = Touch::Rolling;
+    touch[IDLER] = Touch::Rolling;
+    FbContacts { joints, touch }
+}
+
+/// The statics on two contacts at chassis angle θ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoContactStatics {
+    /// u₂ holding the chassis at rest.
+    pub u2: f64,
+    /// The interval of u₁ keeping both contacts closed and within friction (lo > hi: none).
+    pub u1_range: (f64, f64),
+    /// u₁ where the idler's normal force is zero.
+    pub unload_u1: f64,
+}
+
+/// Where the transfer happens: the two-contact pose at tread angle α on `stair`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransferPose {
+    /// Contact position w_S(α) \[m\].
+    pub w: f64,
+    /// Tread angle α \[rad\].
+    pub alpha: f64,
+    /// Sprocket angle φ there (eq 7) \[rad\].
+    pub phi: f64,
+    /// The floor perch's chassis angle θ₀ \[rad\].
+    pub theta_floor: f64,
+    /// The edge perch's chassis angle θ₁ \[rad\] and its u*.
+    pub edge: sb_model::Equilibrium<f64>,
+}
+
+impl TransferPose {
+    /// The pose at α on `stair` for robot `p`.
+    ///
+    /// # Errors
+    /// No start at α (the tread does not point down), or no perch there (floor or edge).
+    pub fn new(p: &Params<f64>, stair: &Stair<f64>, alpha: f64) -> Result<Self, String> {
+        let w = stair.start_w(p, alpha).ok_or("the tread does not point down: no start on the lower floor")?;
+        let edge = equilibrium_at_w(p, w, alpha).map_err(|e| format!("no balance on the edge at the start: {e}"))?;
+        let s = (p.m() * p.tread_length() - p.m_t() * p.l_t()) * alpha.sin() / (p.m_c() * p.l_c());
+        if s.is_nan() || s.abs() >= 1.0 {
+            return Err(format!("no balance on the idler at alpha = {:.1} deg", alpha.to_degrees()));
+        }
+        Ok(Self { w, alpha, phi: edge.phi, theta_floor: s.asin(), edge })
+    }
+
+    /// The edge model's q at chassis angle θ.
+    #[must_use]
+    pub fn coords(&self, theta: f64) -> Coords<f64> {
+        Coords::new(self.w, self.phi, self.alpha, theta)
+    }
+}
+
+/// The statics at θ of the pose (module docs). `None` if the plant cannot be evaluated there.
+#[must_use]
+pub fn two_contact_statics(plant: &FloatingPlant, pose: &TransferPose, theta: f64) -> Option<TwoContactStatics> {
+    let (z, zd) = plant.floating_state(&pose.coords(theta), &Coords::zeros());
+    let free = Contacts { mode: Mode::NoSlip, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
+    let c = two_contacts(free);
+    let ev = |u: Input<f64>| plant.evaluate(&c, &z, &zd, &u);
+    let (e0, e2) = (ev(Input::zeros())?, ev(Input::new(0.0, 1.0))?);
+    let u2 = -e0.zdd[4] / (e2.zdd[4] - e0.zdd[4]);
+    let (f0, f1) = (ev(Input::new(0.0, u2))?, ev(Input::new(1.0, u2))?);
+    let (mut lo, mut hi) = (-1.0f64, 1.0f64);
+    // Each condition g0 + g1 u₁ ≥ 0.
+    let mut require = |g0: f64, g1: f64| {
+        if g1 > 1e-12 {
+            lo = lo.max(-g0 / g1);
+        } else if g1 < -1e-12 {
+            hi = hi.min(-g0 / g1);
+        } else if g0 < 0.0 {
+            lo = f64::INFINITY;
+        }
+    };
+    for (i, mu) in [(EDGE, plant.model.mu_edge), (IDLER, plant.model.mu_floor)] {
+        let (n0, t0) = f0.points[i];
+        let (n1, t1) = (f1.points[i].0 - n0, f1.points[i].1 - t0);
+        require(n0, n1);
+        if mu.is_finite() {
+            require(mu * n0 - t0, mu * n1 - t1);
+            require(mu * n0 + t0, mu * n1 + t1);
+        }
+    }
+    let (n0, n1) = (f0.points[IDLER].0, f1.points[IDLER].0 - f0.points[IDLER].0);
+    Some(TwoContactStatics { u2, u1_range: (lo, hi), unload_u1: -n0 / n1 })
+}
+
+/// The floating state of the pose at chassis angle θ, at rest.
+#[must_use]
+pub fn two_contact_state(plant: &FloatingPlant, pose: &TransferPose, theta: f64) -> (FbCoords<f64>, FbCoords<f64>) {
+    plant.floating_state(&pose.coords(theta), &Coords::zeros())
+}
+
+/// The table of the swing from θ₀ to θ₁ at `N` angles.
+///
+/// # Errors
+/// A θ where no u₁ keeps both contacts within friction, or a static command beyond ±1.
+pub fn transfer_table<const N: usize>(plant: &FloatingPlant, pose: &TransferPose) -> Result<TransferTable<f64, N>, String> {
+    let (theta0, theta1) = (pose.theta_floor, pose.edge.theta);
+    let mut table = TransferTable { theta: [0.0; N], u1: [0.0; N], u2: [0.0; N], unload_u1: 0.0, alpha: pose.alpha, phi: pose.phi };
+    for i in 0..N {
+        let theta = theta0 + (theta1 - theta0) * i as f64 / (N - 1) as f64;
+        let s = two_contact_statics(plant, pose, theta).ok_or("the floating plant cannot be evaluated on two contacts")?;
+        let (lo, hi) = s.u1_range;
+        if lo > hi || s.u2.abs() > 1.0 {
+            return Err(format!(
+                "no static squeeze at theta = {:.1} deg: u1 would need [{lo:.3}, {hi:.3}], u2 {:.3}",
+                theta.to_degrees(),
+                s.u2
+            ));
+        }
+        table.theta[i] = theta;
+        table.u1[i] = 0.5 * (lo + hi);
+        table.u2[i] = s.u2;
+        if i + 1 == N {
+            table.unload_u1 = s.unload_u1;
+        }
+    }
+    Ok(table)
+}
+
+/// The transfer law's settings for robot `p`: the swing and unloading times, and a PD on the
+/// chassis with natural frequency `omega` \[rad/s\], critically damped, on the chassis's inertia
+/// about its joint with the assembly held (J_C + m_C L_C² + J_TM), with the back-EMF and the
+/// joint's Coulomb friction fed forward.
+#[must_use]
+pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, omega: f64) -> TransferSettings<f64> {
+    let inertia = p.j_c() + p.m_c() * p.l_c() * p.l_c() + p.j_tm();
+    TransferSettings {
+        h: sb_control::design::SAMPLE_TIME,
+        swing_time,
+        unload_time,
+        kp: inertia * omega * omega / p.sigma_t(),
+        kd: 2.0 * inertia * omega / p.sigma_t(),
+        kv: p.zeta_t() / p.sigma_t(),
+        kc: p.c_t() / p.sigma_t(),
+        tolerance: 0.05,
+        max_error: 0.3,
+        timeout: 2.0,
+    }
+}
+
+/// Points of the swing's table.
+pub const TABLE_POINTS: usize = 16;
+
+/// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
+/// from the two-contact pose at rest, the chassis at the floor perch's θ₀, for `duration` s
+/// with `sensing` (the paper's chain when modelled: the Kalman filter's model is the edge's):
+/// the transfer law around the edge controller designed at the edge perch
+/// (the paper's design path, the balance preset's friction compensator), whose reference it
+/// hands over to. Returns the run and the law's phase at the end.
+///
+/// # Errors
+/// No table (a θ without a static squeeze), no design at the edge perch, invalid settings.
+pub fn fly_transfer(plant: &FloatingPlant, pose: &TransferPose, settings: TransferSettings<f64>, duration: f64, sensing: crate::closed_loop::Sensing) -> Result<(crate::closed_loop::Run, Phase), String> {
+    use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
+    let p = plant.params();
+    let table = transfer_table::<TABLE_POINTS>(plant, pose)?;
+    let design = sb_control::design(p, &pose.edge, &DesignSettings::default()).map_err(|e| e.to_string())?;
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).map_err(|e| e.to_string())?;
+    let edge = Controller::new(GainSchedule::<f64, 1>::constant(design.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let mut law = Transfer::new(table, settings, edge);
+    let r = Reference::from(pose.edge);
+    let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
+    let sensing = match sensing {
+        crate::closed_loop::Sensing::Models(s) => crate::closed_loop::Sensing::Models(crate::sensors::SensorSettings { state_estimator: crate::sensors::StateEstimator::Paper, ..s }),
+        ideal => ideal,
+    };
+    let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, ..Default::default() };
+    // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
+    // contacts' forces would be indeterminate), the chassis in stiction at rest.
+    let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
+    let h = super::FloatingHybrid::from_state(plant, &z0, &zd0, two_contacts(joints), loop_settings.tolerances).map_err(|e| e.to_string())?;
+    let run = crate::closed_loop::run_flown::<_, 1>(h, &mut law, None, &mut |_| Ok(r), &loop_settings, &mut |_| {}, None).map_err(|e| e.to_string())?;
+    Ok((run, law.phase()))
+}

@@ -1,0 +1,99 @@
+//! The floor → edge transfer on the floating base (issue 16, `sb_sim::floating::transfer`,
+//! `sb_control::transfer`): standing on the idler on the residential stair's lower floor with
+//! the run against the edge (α = 164°, the touch of a robot perched on the floor at 165°), the
+//! chassis swings over the edge in 3 s, the idler unloads in 1 s, and the edge controller holds
+//! the edge perch. Ideal sensors, the paper's gripping edge (μ_edge = 10⁶), μ = 0.8 on the floor.
+//! - The σ_S = 8 robot (the README main job's): ends balanced on the edge, within 0.01 rad of
+//!   the edge perch, the idler lifted, the edge pressed throughout, the idler within its friction
+//!   cone, the energy balance closed.
+//! - The Table I robot: the swing and unloading go as for σ_S = 8, but the edge perch at 164°
+//!   needs u₁* = 0.84 of its sprocket motor, and the edge controller saturates and tips.
+//! - A swing too fast for the chassis motor gives up in the safe state, with the reason.
+//! - With the modelled sensors (the paper's chain) the swing and unloading complete for seeds
+//!   1–10; the edge balance after them does not hold yet.
+
+use sb_control::transfer::{Abort, Phase};
+use sb_model::{Params, Stair};
+use sb_sim::closed_loop::Sensing;
+use sb_sim::floating::FloatingPlant;
+use sb_sim::floating::floor_perch::IDLER;
+use sb_sim::floating::plant::EDGE;
+use sb_sim::floating::transfer::{TransferPose, fly_transfer, transfer_settings, transfer_table};
+
+fn setup(sigma_s: Option<f64>) -> (FloatingPlant, TransferPose) {
+    let mut b = Params::<f64>::builder();
+    if let Some(s) = sigma_s {
+        b.sigma_s = s;
+    }
+    let p = b.build().unwrap();
+    let stair = Stair::<f64>::residential();
+    let mut plant = FloatingPlant::new(p);
+    plant.terrain.floor = Some(p.rho() - stair.rise);
+    plant.model.mu_edge = 1e6;
+    let pose = TransferPose::new(&p, &stair, 164f64.to_radians()).unwrap();
+    (plant, pose)
+}
+
+#[test]
+fn the_sigma_s_8_robot_transfers_from_the_floor_to_the_edge() {
+    let (plant, pose) = setup(Some(8.0));
+    let table = transfer_table::<16>(&plant, &pose).unwrap();
+    let p = *plant.params();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, Sensing::Ideal).unwrap();
+    let rec = run.stair.unwrap();
+    let last = run.trace.q.last().unwrap();
+    let err = (last[2] - pose.alpha).abs().max((last[3] - pose.edge.theta).abs());
+    println!(
+        "sigma_S 8: theta {:.2} -> {:.2} deg, u1 {:.3} -> {:.3} -> {:.3}; {}; {phase:?}; end w {:.4} alpha {:.2} theta {:.2} deg (error {err:.2e} rad); idler: {} changes, min normal {:.2} N, max ratio {:.3}; edge: min normal {:.2} N, max ratio {:.2}; peak u {:?}; energy residual {:.2e} J",
+        pose.theta_floor.to_degrees(), pose.edge.theta.to_degrees(), table.u1[0], table.u1[15], table.unload_u1, run.end, last[0], last[2].to_degrees(), last[3].to_degrees(),
+        rec.changes, rec.loads[IDLER].min_normal_force, rec.loads[IDLER].max_friction_ratio, rec.loads[EDGE].min_normal_force, rec.loads[EDGE].max_friction_ratio, run.trace.peak_u(), run.trace.energy_residual()
+    );
+    assert!(run.end.completed(), "{}", run.end);
+    assert_eq!(phase, Phase::Balance);
+    assert!(err < 0.01, "end error {err}");
+    assert!(rec.changes >= 1, "the idler never lifted");
+    assert!(rec.loads[EDGE].min_normal_force > 1.0, "the edge let go");
+    assert!(rec.loads[IDLER].max_friction_ratio < plant.model.mu_floor, "the idler slid");
+    assert!(run.trace.energy_residual().abs() < 1e-6);
+}
+
+#[test]
+fn the_table_one_robot_cannot_hold_the_edge_perch_it_transfers_to() {
+    let (plant, pose) = setup(None);
+    let p = *plant.params();
+    println!("Table I at 164 deg: u1* = {:.3}", pose.edge.u[0]);
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, Sensing::Ideal).unwrap();
+    println!("{}; {phase:?}; peak u {:?}", run.end, run.trace.peak_u());
+    assert!(pose.edge.u[0] > 0.8);
+    assert_eq!(phase, Phase::Balance, "the swing and the unloading complete");
+    assert!(!run.end.completed() && run.trace.peak_u()[0] >= 1.0, "{}", run.end);
+}
+
+#[test]
+fn a_swing_too_fast_gives_up_in_the_safe_state() {
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 0.3, 1.0, 10.0), 3.0, Sensing::Ideal).unwrap();
+    println!("0.3 s swing: {}; {phase:?}", run.end);
+    assert!(matches!(phase, Phase::Safe(Abort::Tracking { phase: 0, .. })), "{phase:?}");
+    let safe_from = run.trace.u.iter().position(|u| u[0] == 0.0 && u[1] == 0.0).unwrap();
+    assert!(run.trace.u[safe_from..].iter().all(|u| u[0] == 0.0 && u[1] == 0.0), "motors off from the abort on");
+}
+
+/// The robot's own sensors (the paper's chain; the Kalman filter's model is the edge's alone):
+/// seeds 1–10 all swing and unload (the law reaches its balance phase without giving up). The
+/// edge balance after it is not yet held: on 2026-12-15 every seed tipped 2.6–2.8 s after the
+/// hand-over (t = 6.65–6.81 s), the commands saturated; ideal sensors hold it (above).
+#[test]
+fn with_the_modelled_sensors_the_swing_and_unloading_complete() {
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    for seed in 1..=10 {
+        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
+        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, sensing).unwrap();
+        println!("seed {seed}: {}; {phase:?}; peak u {:?}", run.end, run.trace.peak_u());
+        assert_eq!(phase, Phase::Balance, "seed {seed}: {}", run.end);
+        let handover = (4.0 / 0.01) as usize;
+        assert!(run.trace.t.len() > handover, "seed {seed} fell before the hand-over: {}", run.end);
+    }
+}
