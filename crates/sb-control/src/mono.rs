@@ -32,7 +32,7 @@ mono!(f64, step_f64, design_f64, observe_f64);
 
 /// The transfer law's step (issue 16) around the five-point edge controller, f32 and f64.
 pub fn transfer_step_f32(
-    t: &mut crate::transfer::Transfer<f32, 16, Controller<f32, 5>>,
+    t: &mut crate::transfer::Transfer<f32, 16, Controller<f32, 5>, fn(f32, &Reference<f32>) -> Reference<f32>>,
     x: &State<f32>,
     r: &Reference<f32>,
 ) -> Command<f32> {
@@ -41,7 +41,7 @@ pub fn transfer_step_f32(
 
 /// See [`transfer_step_f32`].
 pub fn transfer_step_f64(
-    t: &mut crate::transfer::Transfer<f64, 16, Controller<f64, 5>>,
+    t: &mut crate::transfer::Transfer<f64, 16, Controller<f64, 5>, fn(f64, &Reference<f64>) -> Reference<f64>>,
     x: &State<f64>,
     r: &Reference<f64>,
 ) -> Command<f64> {

@@ -19,7 +19,8 @@
 //! 2. [`Phase::Unload`]: θ held at θ₁, u₁ ramps linearly over `unload_time` to the table's
 //!    `unload_u1`, where the idler carries nothing: the edge takes the weight.
 //! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
-//!    at zero) with the loop's reference (the edge perch, or the climb's path from it).
+//!    at zero) with the reference `after` gives from the time since the hand-over (the edge
+//!    perch, or the climb's path from it).
 //!
 //! Safe state ([`Phase::Safe`], u = 0, with its [`Abort`] reason): a non-finite estimate, a
 //! tracking error beyond `max_error` in the swing or unload, or a swing that does not reach θ₁
@@ -130,12 +131,15 @@ pub enum Abort {
     },
 }
 
-/// The transfer law: the phases above around the edge controller `balance`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Transfer<T: Real, const N: usize, L> {
+/// The transfer law: the phases above around the edge controller `balance`, whose reference
+/// after the hand-over is `after(τ, loop's reference)`, τ the time since the hand-over \[s\]
+/// ([`loop_reference`]: the loop's, e.g. the edge perch; or a climb's path started at τ = 0).
+#[derive(Clone, Copy)]
+pub struct Transfer<T: Real, const N: usize, L, A> {
     table: TransferTable<T, N>,
     settings: TransferSettings<T>,
     balance: L,
+    after: A,
     phase: Phase,
     /// Time in the current phase \[s\].
     tau: T,
@@ -150,11 +154,16 @@ fn quintic<T: Real>(sigma: T) -> (T, T) {
     (s2 * s * (T::lit(10.0) - T::lit(15.0) * s + T::lit(6.0) * s2), T::lit(30.0) * s2 * (one - s) * (one - s))
 }
 
-impl<T: Real, const N: usize, L: Law<T>> Transfer<T, N, L> {
+/// The balance phase's reference when it is the loop's.
+pub fn loop_reference<T: Real>(_tau: T, reference: &Reference<T>) -> Reference<T> {
+    *reference
+}
+
+impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference<T>> Transfer<T, N, L, A> {
     /// Starts in [`Phase::Swing`].
     #[must_use]
-    pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L) -> Self {
-        let mut law = Self { table, settings, balance, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() } };
+    pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() } };
         law.last = law.reference();
         law
     }
@@ -192,7 +201,7 @@ impl<T: Real, const N: usize, L: Law<T>> Transfer<T, N, L> {
     }
 }
 
-impl<T: Real, const N: usize, L: Law<T>> Law<T> for Transfer<T, N, L> {
+impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference<T>> Law<T> for Transfer<T, N, L, A> {
     fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
         if matches!(self.phase, Phase::Safe(_)) {
             return Command::safe();
@@ -216,7 +225,10 @@ impl<T: Real, const N: usize, L: Law<T>> Law<T> for Transfer<T, N, L> {
             self.tau = T::zero();
         }
         if self.phase == Phase::Balance {
-            return self.balance.step(estimate, reference);
+            let r = (self.after)(self.tau, reference);
+            self.last = r;
+            self.tau += st.h;
+            return self.balance.step(estimate, &r);
         }
         let r = self.reference();
         self.last = r;
@@ -237,11 +249,11 @@ impl<T: Real, const N: usize, L: Law<T>> Law<T> for Transfer<T, N, L> {
         Command { u, u_feedback: feedback, u_friction: Input::zeros(), faults }
     }
 
-    /// The swing's or the unloading's reference; the loop's once on the edge (or given up).
+    /// The reference of the last step; the loop's once given up.
     fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
         match self.phase {
-            Phase::Swing | Phase::Unload => self.last,
-            _ => *reference,
+            Phase::Safe(_) => *reference,
+            _ => self.last,
         }
     }
 }

@@ -5,7 +5,7 @@
 //! - a NaN estimate, a chassis left behind, or a swing that never arrives end in the safe state
 //!   (u = 0) with the reason, and it stays there.
 
-use sb_control::transfer::{Abort, Phase, Transfer, TransferSettings, TransferTable};
+use sb_control::transfer::{Abort, Phase, Transfer, TransferSettings, TransferTable, loop_reference};
 use sb_control::{Command, Law, Reference};
 use sb_model::{Input, Real, State};
 
@@ -45,7 +45,7 @@ fn the_table_interpolates_and_holds_at_its_ends() {
 }
 
 fn phases_on_time<T: Real>() {
-    let mut law = Transfer::new(table::<T>(), settings::<T>(), Echo(0));
+    let mut law = Transfer::new(table::<T>(), settings::<T>(), Echo(0), loop_reference);
     let loop_ref = Reference { x: State::zeros(), u: Input::new(T::lit(0.42), T::lit(-0.04)) };
     let mut seen = [0usize; 3];
     for k in 0..200 {
@@ -78,7 +78,7 @@ fn tracking_exactly_it_goes_through_its_phases_on_time() {
 
 #[test]
 fn the_unloading_ramps_u1_to_where_the_idler_lets_go() {
-    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0), loop_reference);
     let r0 = Reference { x: State::zeros(), u: Input::zeros() };
     let mut last_unload = None;
     for _ in 0..160 {
@@ -96,7 +96,7 @@ fn the_unloading_ramps_u1_to_where_the_idler_lets_go() {
 fn faults_end_in_the_safe_state_and_stay_there() {
     let r0 = Reference { x: State::zeros(), u: Input::zeros() };
     // NaN.
-    let mut law = Transfer::new(table::<f32>(), settings::<f32>(), Echo(0));
+    let mut law = Transfer::new(table::<f32>(), settings::<f32>(), Echo(0), loop_reference);
     let mut x = law.tracking(&Reference { x: State::zeros(), u: Input::zeros() }).x;
     x[4] = f32::NAN;
     let c = law.step(&x, &Reference { x: State::zeros(), u: Input::zeros() });
@@ -105,7 +105,7 @@ fn faults_end_in_the_safe_state_and_stay_there() {
     let x = law.tracking(&Reference { x: State::zeros(), u: Input::zeros() }).x;
     assert_eq!(law.step(&x, &Reference { x: State::zeros(), u: Input::zeros() }).u, Input::zeros(), "stays safe");
     // The chassis does not follow: stuck at θ₀.
-    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0), loop_reference);
     let stuck = law.tracking(&r0).x;
     let mut k = 0;
     while !matches!(law.phase(), Phase::Safe(_)) && k < 1000 {
@@ -114,7 +114,7 @@ fn faults_end_in_the_safe_state_and_stay_there() {
     }
     assert!(matches!(law.phase(), Phase::Safe(Abort::Tracking { phase: 0, error }) if error > 0.3), "{:?}", law.phase());
     // Within the tracking bound but never within the tolerance of θ₁: the timeout.
-    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0));
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0), loop_reference);
     for _ in 0..1000 {
         let mut x = law.tracking(&r0).x;
         x[2] += 0.1;
@@ -124,4 +124,22 @@ fn faults_end_in_the_safe_state_and_stay_there() {
         }
     }
     assert!(matches!(law.phase(), Phase::Safe(Abort::Timeout { error }) if (error - 0.1).abs() < 1e-9), "{:?}", law.phase());
+}
+
+#[test]
+fn the_balance_reference_starts_its_clock_at_the_hand_over() {
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    let clock = |tau: f64, _: &Reference<f64>| Reference { x: State::zeros(), u: Input::new(tau, 0.0) };
+    let mut law = Transfer::new(table::<f64>(), settings::<f64>(), Echo(0), clock);
+    let mut taus = Vec::new();
+    for _ in 0..160 {
+        let x = law.tracking(&r0).x;
+        let c = law.step(&x, &r0);
+        if law.phase() == Phase::Balance {
+            taus.push(c.u[0]);
+            assert_eq!(law.tracking(&r0).u[0], c.u[0], "the trace records the climb's reference");
+        }
+    }
+    assert!(taus.len() > 5 && taus[0] == 0.0, "{taus:?}");
+    assert!(taus.windows(2).all(|w| (w[1] - w[0] - 0.01).abs() < 1e-12), "{taus:?}");
 }

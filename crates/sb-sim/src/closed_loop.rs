@@ -294,7 +294,8 @@ fn fly<H: Flown, const M: usize>(
                 let m = &sensed.measurement;
                 let (x, friction, estimator_safe) = match observer.as_deref_mut() {
                     Some(obs) => {
-                        let e = obs.correct(m, &r);
+                        // Scheduled by what the law tracked (a Controller: the loop's reference).
+                        let e = obs.correct(m, &controller.tracking(&r));
                         (e.x, [e.friction[0], e.friction[1]], e.faults.safe_stop())
                     }
                     None => (sensed.x, [f64::NAN; 2], false),

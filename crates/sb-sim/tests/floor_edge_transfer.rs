@@ -9,8 +9,10 @@
 //! - The Table I robot: the swing and unloading go as for σ_S = 8, but the edge perch at 164°
 //!   needs u₁* = 0.84 of its sprocket motor, and the edge controller saturates and tips.
 //! - A swing too fast for the chassis motor gives up in the safe state, with the reason.
-//! - With the modelled sensors (the paper's chain) the swing and unloading complete for seeds
-//!   1–10; the edge balance after them does not hold yet.
+//! - With the modelled sensors (the paper's chain or the Kalman filter) the swing and unloading
+//!   complete for seeds 1–10; the edge balance after them does not hold yet.
+//! - From the floor up the edge: the transfer, then a path from the edge perch to the main
+//!   job's climb at α* = 150° and up it (ideal sensors).
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};
@@ -18,7 +20,7 @@ use sb_sim::closed_loop::Sensing;
 use sb_sim::floating::FloatingPlant;
 use sb_sim::floating::floor_perch::IDLER;
 use sb_sim::floating::plant::EDGE;
-use sb_sim::floating::transfer::{TransferPose, fly_transfer, transfer_settings, transfer_table};
+use sb_sim::floating::transfer::{AfterHandover, TransferPose, fly_transfer, transfer_settings, transfer_table};
 
 fn setup(sigma_s: Option<f64>) -> (FloatingPlant, TransferPose) {
     let mut b = Params::<f64>::builder();
@@ -39,7 +41,7 @@ fn the_sigma_s_8_robot_transfers_from_the_floor_to_the_edge() {
     let (plant, pose) = setup(Some(8.0));
     let table = transfer_table::<16>(&plant, &pose).unwrap();
     let p = *plant.params();
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, Sensing::Ideal).unwrap();
     let rec = run.stair.unwrap();
     let last = run.trace.q.last().unwrap();
     let err = (last[2] - pose.alpha).abs().max((last[3] - pose.edge.theta).abs());
@@ -62,7 +64,7 @@ fn the_table_one_robot_cannot_hold_the_edge_perch_it_transfers_to() {
     let (plant, pose) = setup(None);
     let p = *plant.params();
     println!("Table I at 164 deg: u1* = {:.3}", pose.edge.u[0]);
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, Sensing::Ideal).unwrap();
     println!("{}; {phase:?}; peak u {:?}", run.end, run.trace.peak_u());
     assert!(pose.edge.u[0] > 0.8);
     assert_eq!(phase, Phase::Balance, "the swing and the unloading complete");
@@ -73,27 +75,61 @@ fn the_table_one_robot_cannot_hold_the_edge_perch_it_transfers_to() {
 fn a_swing_too_fast_gives_up_in_the_safe_state() {
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 0.3, 1.0, 10.0), 3.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 0.3, 1.0, 10.0), AfterHandover::HOLD, 3.0, Sensing::Ideal).unwrap();
     println!("0.3 s swing: {}; {phase:?}", run.end);
     assert!(matches!(phase, Phase::Safe(Abort::Tracking { phase: 0, .. })), "{phase:?}");
     let safe_from = run.trace.u.iter().position(|u| u[0] == 0.0 && u[1] == 0.0).unwrap();
     assert!(run.trace.u[safe_from..].iter().all(|u| u[0] == 0.0 && u[1] == 0.0), "motors off from the abort on");
 }
 
-/// The robot's own sensors (the paper's chain; the Kalman filter's model is the edge's alone):
-/// seeds 1–10 all swing and unload (the law reaches its balance phase without giving up). The
-/// edge balance after it is not yet held: on 2026-12-15 every seed tipped 2.6–2.8 s after the
-/// hand-over (t = 6.65–6.81 s), the commands saturated; ideal sensors hold it (above).
+/// The robot's own sensors, with the paper's chain and with the Kalman filter (the edge model's,
+/// at the edge perch): seeds 1–10 all swing and unload (the law reaches its balance phase
+/// without giving up). The edge balance after it is not held yet: at the hand-over θ̂ (and so
+/// α̂) is ~0.4° off (the filters' accelerometer correction during the swing), the robot rolls
+/// back a millimetre, the idler touches the floor again and the edge controller, on two
+/// contacts, tips the robot (2026-12-15: the paper's chain tips 2.6–2.8 s after the hand-over,
+/// the Kalman filter 0.6 s after it; a longer swing, a longer unloading, a climb started at the
+/// hand-over or a perch 5 mm up did not hold either). Ideal sensors hold it (above).
 #[test]
 fn with_the_modelled_sensors_the_swing_and_unloading_complete() {
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    for seed in 1..=10 {
-        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
-        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), 10.0, sensing).unwrap();
-        println!("seed {seed}: {}; {phase:?}; peak u {:?}", run.end, run.trace.peak_u());
+    for (est, seed) in [sb_sim::sensors::StateEstimator::Paper, sb_sim::sensors::StateEstimator::Kalman].into_iter().flat_map(|e| (1..=10).map(move |s| (e, s))) {
+        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, state_estimator: est, ..Default::default() });
+        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, sensing).unwrap();
+        println!("{est:?} seed {seed}: {}; {phase:?}; idler changes {}", run.end, run.stair.unwrap().changes);
         assert_eq!(phase, Phase::Balance, "seed {seed}: {}", run.end);
         let handover = (4.0 / 0.01) as usize;
         assert!(run.trace.t.len() > handover, "seed {seed} fell before the hand-over: {}", run.end);
     }
+}
+
+/// From the lower floor to the top of the edge's climb (ideal sensors, the σ_S = 8 robot, the
+/// paper's gripping edge): the transfer at α = 164°, then the edge controller along a path from
+/// the edge perch to the README main job's climb at α* = 150° and up it to its end.
+#[test]
+fn from_the_floor_up_the_edge() {
+    use sb_sim::scenario::{Kind, Scenario};
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    let mut main = Scenario::preset(Kind::Climb);
+    main.params.sigma_s = 8.0;
+    let main_path = main.manifold_path(&p).unwrap();
+    let (w0, w1) = main_path.w_range();
+    let alpha = main.alpha;
+    println!("main climb: alpha {:.1} deg, w {w0:.4} -> {w1:.4}", alpha.to_degrees());
+    let path = sb_control::Path::new(&p, &[(pose.w, pose.alpha), (pose.w + 0.02, alpha), (w1, alpha)], 8).unwrap();
+    let after = AfterHandover { path: Some(path), settle: 0.0, move_time: 8.0 };
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), after, 16.0, Sensing::Ideal).unwrap();
+    let last = run.trace.q.last().unwrap();
+    let rec = run.stair.unwrap();
+    println!(
+        "{}; {phase:?}; idler changes {}; end w {:.4} alpha {:.2} theta {:.2}; peak u {:?}; edge min normal {:.2} max ratio {:.2}; energy residual {:.2e} J",
+        run.end, rec.changes, last[0], last[2].to_degrees(), last[3].to_degrees(), run.trace.peak_u(), rec.loads[EDGE].min_normal_force, rec.loads[EDGE].max_friction_ratio, run.trace.energy_residual()
+    );
+    assert!(run.end.completed(), "{}", run.end);
+    assert!((last[0] - w1).abs() < 0.01 && (last[2] - alpha).abs() < 0.01, "end w {} alpha {}", last[0], last[2]);
+    assert_eq!(rec.changes, 1, "the idler lifted once and never touched again");
+    assert!(rec.loads[EDGE].min_normal_force > 1.0);
+    assert!(run.trace.energy_residual().abs() < 1e-7);
 }

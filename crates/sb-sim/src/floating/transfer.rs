@@ -177,34 +177,85 @@ pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, ome
 /// Points of the swing's table.
 pub const TABLE_POINTS: usize = 16;
 
+/// Designs of the climb's gain schedule after the hand-over.
+pub const GAIN_POINTS: usize = 17;
+
+/// What the edge controller flies after the hand-over: the edge perch held (`path` `None`),
+/// or a climb along `path` (starting at the edge perch), `settle` s after the hand-over and
+/// `move_time` s long ([`sb_control::Path::reference`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AfterHandover {
+    /// The climb's path, from the edge perch.
+    pub path: Option<sb_control::Path<f64>>,
+    /// Hold at the perch before it moves \[s\].
+    pub settle: f64,
+    /// Duration of the move along the path \[s\].
+    pub move_time: f64,
+}
+
+impl AfterHandover {
+    /// Hold the edge perch.
+    pub const HOLD: Self = Self { path: None, settle: 0.0, move_time: 1.0 };
+}
+
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
 /// from the two-contact pose at rest, the chassis at the floor perch's θ₀, for `duration` s
-/// with `sensing` (the paper's chain when modelled: the Kalman filter's model is the edge's):
-/// the transfer law around the edge controller designed at the edge perch
-/// (the paper's design path, the balance preset's friction compensator), whose reference it
-/// hands over to. Returns the run and the law's phase at the end.
+/// with `sensing` (modelled: the Kalman filter of the edge model, or the paper's chain):
+/// the transfer law around the edge controller (the paper's design path and five-point gain
+/// schedule along `after`'s path, or at the edge perch; the balance preset's friction
+/// compensator). Returns the run and the law's phase at the end.
 ///
 /// # Errors
-/// No table (a θ without a static squeeze), no design at the edge perch, invalid settings.
-pub fn fly_transfer(plant: &FloatingPlant, pose: &TransferPose, settings: TransferSettings<f64>, duration: f64, sensing: crate::closed_loop::Sensing) -> Result<(crate::closed_loop::Run, Phase), String> {
+/// No table (a θ without a static squeeze), no design along the path, invalid settings.
+pub fn fly_transfer(
+    plant: &FloatingPlant,
+    pose: &TransferPose,
+    settings: TransferSettings<f64>,
+    after: AfterHandover,
+    duration: f64,
+    sensing: crate::closed_loop::Sensing,
+) -> Result<(crate::closed_loop::Run, Phase), String> {
+    use sb_control::schedule::{NormRule, schedule};
     use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
-    let p = plant.params();
+    let p = *plant.params();
     let table = transfer_table::<TABLE_POINTS>(plant, pose)?;
-    let design = sb_control::design(p, &pose.edge, &DesignSettings::default()).map_err(|e| e.to_string())?;
-    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).map_err(|e| e.to_string())?;
-    let edge = Controller::new(GainSchedule::<f64, 1>::constant(design.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
-    let mut law = Transfer::new(table, settings, edge);
-    let r = Reference::from(pose.edge);
-    let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
-    let sensing = match sensing {
-        crate::closed_loop::Sensing::Models(s) => crate::closed_loop::Sensing::Models(crate::sensors::SensorSettings { state_estimator: crate::sensors::StateEstimator::Paper, ..s }),
-        ideal => ideal,
+    let design_settings = DesignSettings::default();
+    let gains = match after.path {
+        Some(path) => schedule::<f64, GAIN_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.0,
+        None => GainSchedule::constant(sb_control::design(&p, &pose.edge, &design_settings).map_err(|e| e.to_string())?.k_paper()),
     };
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).map_err(|e| e.to_string())?;
+    let edge = Controller::new(gains, ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let perch = Reference::from(pose.edge);
+    let next = move |tau: f64, r: &Reference<f64>| match after.path {
+        Some(path) => path.reference(&p, (tau - after.settle).max(0.0), after.move_time).unwrap_or(*r),
+        None => *r,
+    };
+    let mut law = Transfer::new(table, settings, edge, next);
+    let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
     let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, ..Default::default() };
     // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
     // contacts' forces would be indeterminate), the chassis in stiction at rest.
     let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
     let h = super::FloatingHybrid::from_state(plant, &z0, &zd0, two_contacts(joints), loop_settings.tolerances).map_err(|e| e.to_string())?;
-    let run = crate::closed_loop::run_flown::<_, 1>(h, &mut law, None, &mut |_| Ok(r), &loop_settings, &mut |_| {}, None).map_err(|e| e.to_string())?;
+    // The Kalman filter (when the sensing asks for it) is the edge model's, scheduled along the
+    // path like the gains; on two contacts its model is wrong (the assembly is held), and its
+    // measurements correct it.
+    let kalman = matches!(sensing, crate::closed_loop::Sensing::Models(s) if s.state_estimator == crate::sensors::StateEstimator::Kalman);
+    let mut observer = if kalman {
+        let osettings = sb_control::ObserverSettings::default();
+        let table = match after.path {
+            Some(path) => {
+                let (_, designs) = schedule::<f64, 5>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?;
+                let o: Vec<_> = designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, design_settings.h, &osettings)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+                sb_control::ObserverSchedule::from_designs(&<[_; 5]>::try_from(o).map_err(|_| "observer schedule size")?, p.g())
+            }
+            None => sb_control::ObserverSchedule::constant(&sb_control::observer_design(&p, &pose.edge, design_settings.h, &osettings).map_err(|e| e.to_string())?, p.g()),
+        };
+        Some(sb_control::Observer::new(table))
+    } else {
+        None
+    };
+    let run = crate::closed_loop::run_flown::<_, 5>(h, &mut law, observer.as_mut(), &mut |_| Ok(perch), &loop_settings, &mut |_| {}, None).map_err(|e| e.to_string())?;
     Ok((run, law.phase()))
 }
