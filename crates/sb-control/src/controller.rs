@@ -105,6 +105,13 @@ pub trait Law<T: Real> {
     fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
         *reference
     }
+
+    /// A state the law knows the plant is in now, for the state estimator to take
+    /// ([`crate::Observer::anchor`]), asked once after each step: the transfer, at its
+    /// hand-over, knows the pose the two contacts held. Default: none.
+    fn anchor(&mut self) -> Option<State<T>> {
+        None
+    }
 }
 
 impl<T: Real, const N: usize> Law<T> for Controller<T, N> {

@@ -327,6 +327,18 @@ impl<T: Real, const N: usize> Observer<T, N> {
         self.missing = 0;
     }
 
+    /// Takes `x` as the estimate (relative to `reference`, the one of this instant's
+    /// [`Observer::correct`]) with no friction estimate, and goes on from there: a state known
+    /// from elsewhere, e.g. the pose two contacts held ([`crate::Law::anchor`]).
+    pub fn anchor(&mut self, x: &State<T>, reference: &Reference<T>) {
+        if !(x.iter().all(|v| v.finite()) && reference.is_finite()) {
+            return;
+        }
+        self.z = SVector::zeros();
+        self.z.fixed_rows_mut::<6>(0).copy_from(&(x - reference.x));
+        self.initialised = true;
+    }
+
     /// Step 1 (module docs): corrects the prediction with the measurement of this instant.
     pub fn correct(&mut self, y: &Measurement<T>, reference: &Reference<T>) -> Estimate<T> {
         let mode = y.mode();

@@ -20,7 +20,12 @@
 //!    `unload_u1`, where the idler carries nothing: the edge takes the weight.
 //! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
 //!    at zero) with the reference `after` gives from the time since the hand-over (the edge
-//!    perch, or the climb's path from it).
+//!    perch, or the climb's path from it). The state estimator takes the pose the two contacts
+//!    held there ([`Law::anchor`]).
+//!
+//! On two contacts the law reads θ as α (the table's, held) − (α − θ) (the chassis encoder's
+//! relative angle in the estimate), not the inertial estimate: the estimator's model is the edge
+//! model's, whose assembly is not held.
 //!
 //! Safe state ([`Phase::Safe`], u = 0, with its [`Abort`] reason): a non-finite estimate, a
 //! tracking error beyond `max_error` in the swing or unload, or a swing that does not reach θ₁
@@ -145,6 +150,8 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     tau: T,
     /// The reference of the last step.
     last: Reference<T>,
+    /// The pose for the estimator, set at the hand-over until [`Law::anchor`] takes it.
+    anchor: Option<State<T>>,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -163,7 +170,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() } };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None };
         law.last = law.reference();
         law
     }
@@ -223,6 +230,9 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         if self.phase == Phase::Unload && self.tau >= st.unload_time {
             self.phase = Phase::Balance;
             self.tau = T::zero();
+            let t = &self.table;
+            let theta = t.alpha - (estimate[1] - estimate[2]);
+            self.anchor = Some(State::new(t.phi, t.alpha, theta, T::zero(), T::zero(), estimate[5]));
         }
         if self.phase == Phase::Balance {
             let r = (self.after)(self.tau, reference);
@@ -232,7 +242,10 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         }
         let r = self.reference();
         self.last = r;
-        let error = estimate[2] - r.x[2];
+        // On two contacts the assembly is held at the table's α: θ = α − (α − θ), the chassis
+        // encoder's relative angle, with none of the inertial estimate's errors.
+        let theta = self.table.alpha - (estimate[1] - estimate[2]);
+        let error = theta - r.x[2];
         if error.abs() > st.max_error {
             let phase = u8::from(self.phase == Phase::Unload);
             return self.give_up(Abort::Tracking { phase, error: error.to_f64() });
@@ -247,6 +260,13 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         let faults = Faults { saturated: [u[0] != raw[0], u[1] != raw[1]], ..Faults::default() };
         self.tau += st.h;
         Command { u, u_feedback: feedback, u_friction: Input::zeros(), faults }
+    }
+
+    /// Once, at the hand-over: the pose the two contacts held (φ and α of the table, θ from
+    /// the chassis encoder's α − θ, at rest but for θ̇): the estimator's model was the edge's,
+    /// not the held assembly's, until now.
+    fn anchor(&mut self) -> Option<State<T>> {
+        self.anchor.take()
     }
 
     /// The reference of the last step; the loop's once given up.

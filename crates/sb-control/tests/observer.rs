@@ -185,3 +185,36 @@ fn bad_measurements_are_flagged_and_the_estimate_stays_finite() {
     let e = obs.correct(&huge, &r);
     assert!(e.x.iter().all(|v| v.is_finite()) || e.faults.diverged);
 }
+
+/// `anchor`: the estimate becomes the given state (rates included, which the measurement alone
+/// cannot give: a fresh filter starts them at zero), its friction estimate zero; a non-finite
+/// anchor is ignored. One period on, the anchored estimate is within 2e-3 of the linear plant,
+/// a fresh filter's 20 times further off.
+#[test]
+fn an_anchor_sets_the_estimate() {
+    let (o, r, p) = horizontal_observer();
+    let z = SVector::<f64, NZ>::from_column_slice(&[0.02, -0.01, 0.03, 0.1, -0.2, 0.15, 0.0, 0.0]);
+    let x = r.x + z.fixed_rows::<6>(0);
+    let y = measure::<f64>(&z, &Vector2::zeros(), &r, &o, p.g());
+    let mut fresh = Observer::<f64, 1>::new(ObserverSchedule::constant(&o, p.g()));
+    let from_sensors = fresh.correct(&y, &r).x;
+    assert!((from_sensors[3] - x[3]).abs() > 0.05, "a fresh filter does not know the rates");
+    let mut anchored = fresh;
+    anchored.anchor(&x, &r);
+    let mut bad = x;
+    bad[2] = f64::NAN;
+    anchored.anchor(&bad, &r);
+    // Predict one period and correct with the measurement there: the estimate stays with the
+    // plant (the linear model from the anchored state), rates and all.
+    let u = r.u;
+    anchored.predict(&u);
+    let z1 = o.f * z;
+    let y1 = measure::<f64>(&z1, &Vector2::zeros(), &r, &o, p.g());
+    let e = anchored.correct(&y1, &r);
+    fresh.predict(&u);
+    let f = fresh.correct(&y1, &r);
+    let truth = r.x + z1.fixed_rows::<6>(0);
+    let (err, fresh_err) = ((e.x - truth).amax(), (f.x - truth).amax());
+    println!("one period on: anchored max error {err:.2e}, fresh {fresh_err:.2e}; friction {:.2e}", e.friction.amax());
+    assert!(err < 2e-3 && err < 0.05 * fresh_err, "{err} vs {fresh_err}");
+}

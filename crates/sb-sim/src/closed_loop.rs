@@ -281,6 +281,7 @@ fn fly<H: Flown, const M: usize>(
                 break 'control;
             }
         };
+        let r_observed = controller.tracking(&r);
         // Sense and estimate.
         let x_true = reduced_state(&q, &qd);
         let (x_hat, readings, safe, extra) = match sensors.as_mut() {
@@ -295,7 +296,7 @@ fn fly<H: Flown, const M: usize>(
                 let (x, friction, estimator_safe) = match observer.as_deref_mut() {
                     Some(obs) => {
                         // Scheduled by what the law tracked (a Controller: the loop's reference).
-                        let e = obs.correct(m, &controller.tracking(&r));
+                        let e = obs.correct(m, &r_observed);
                         (e.x, [e.friction[0], e.friction[1]], e.faults.safe_stop())
                     }
                     None => (sensed.x, [f64::NAN; 2], false),
@@ -308,6 +309,9 @@ fn fly<H: Flown, const M: usize>(
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
         let r = controller.tracking(&r);
         if let Some(obs) = observer.as_deref_mut() {
+            if let Some(x) = controller.anchor() {
+                obs.anchor(&x, &r_observed);
+            }
             obs.predict(&cmd.u);
         }
         trace.push(t, &join(&q, &qd), hybrid.contacts(), &x_hat, &r, &cmd, hybrid.energy(), readings.as_ref());

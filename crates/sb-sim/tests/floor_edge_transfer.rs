@@ -84,11 +84,14 @@ fn a_swing_too_fast_gives_up_in_the_safe_state() {
 
 /// The robot's own sensors, with the paper's chain and with the Kalman filter (the edge model's,
 /// at the edge perch): seeds 1–10 all swing and unload (the law reaches its balance phase
-/// without giving up). The edge balance after it is not held yet: at the hand-over θ̂ (and so
-/// α̂) is ~0.4° off (the filters' accelerometer correction during the swing), the robot rolls
-/// back a millimetre, the idler touches the floor again and the edge controller, on two
-/// contacts, tips the robot (2026-12-15: the paper's chain tips 2.6–2.8 s after the hand-over,
-/// the Kalman filter 0.6 s after it; a longer swing, a longer unloading, a climb started at the
+/// without giving up). The Kalman filter's α̂ is 0.33–0.41° off at the hand-over (its model is
+/// the edge's, not the held assembly's); anchored to the pose the two contacts held
+/// ([`sb_control::Law::anchor`]) it is within 0.03° two periods later (the paper's chain: within
+/// 0.07° throughout). The edge balance after the hand-over is not held yet, with either: the belt
+/// jerks on the edge (φ̇ ±1 rad/s from one period to the next), w wanders ±2 mm about the perch,
+/// which is where the idler just touches the floor, the idler touches again (7–30 times) and the
+/// edge controller, on two contacts, tips the robot (2026-12-15: t = 4.8–7.9 s with the Kalman
+/// filter, 6.6–6.8 s with the paper's chain; a longer swing or unloading, a climb started at the
 /// hand-over or a perch 5 mm up did not hold either). Ideal sensors hold it (above).
 #[test]
 fn with_the_modelled_sensors_the_swing_and_unloading_complete() {
@@ -97,10 +100,15 @@ fn with_the_modelled_sensors_the_swing_and_unloading_complete() {
     for (est, seed) in [sb_sim::sensors::StateEstimator::Paper, sb_sim::sensors::StateEstimator::Kalman].into_iter().flat_map(|e| (1..=10).map(move |s| (e, s))) {
         let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, state_estimator: est, ..Default::default() });
         let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, sensing).unwrap();
-        println!("{est:?} seed {seed}: {}; {phase:?}; idler changes {}", run.end, run.stair.unwrap().changes);
-        assert_eq!(phase, Phase::Balance, "seed {seed}: {}", run.end);
         let handover = (4.0 / 0.01) as usize;
-        assert!(run.trace.t.len() > handover, "seed {seed} fell before the hand-over: {}", run.end);
+        assert!(run.trace.t.len() > handover + 2, "seed {est:?} {seed} fell before the hand-over: {}", run.end);
+        // Just after the hand-over: α̂'s error, and the Kalman filter's anchor to the pose.
+        let err = |k: usize| (run.trace.x_hat[k][1] - run.trace.q[k][2]).abs().to_degrees();
+        println!("{est:?} seed {seed}: {}; {phase:?}; idler changes {}; alpha-hat error {:.3} deg before the hand-over, {:.3} deg after", run.end, run.stair.unwrap().changes, err(handover), err(handover + 2));
+        assert_eq!(phase, Phase::Balance, "seed {seed}: {}", run.end);
+        if est == sb_sim::sensors::StateEstimator::Kalman {
+            assert!(err(handover) > 0.2 && err(handover + 2) < 0.1, "the anchor: {:.3} -> {:.3} deg", err(handover), err(handover + 2));
+        }
     }
 }
 
