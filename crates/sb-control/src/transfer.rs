@@ -17,7 +17,10 @@
 //!    friction cones (computed on the host from the floating-base model:
 //!    `sb_sim::floating::transfer`). Leaves when the time is up and |θ̂ − θ₁| ≤ `tolerance`.
 //! 2. [`Phase::Unload`]: θ held at θ₁, u₁ ramps linearly over `unload_time` to the table's
-//!    `unload_u1`, where the idler carries nothing: the edge takes the weight.
+//!    `unload_u1`, where the idler carries nothing: the edge takes the weight; and on at the
+//!    same rate, by up to `overshoot`, until the tread-shaft encoder sees the belt travel
+//!    `lift_off` on its assembly (the idler has lifted, the run climbs the edge): the entry
+//!    condition of the balance, from the sensors alone. Timeout: `timeout` past `unload_time`.
 //! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
 //!    at zero) with the reference `after` gives from the time since the hand-over (the edge
 //!    perch, or the climb's path from it). The state estimator takes the pose the two contacts
@@ -100,8 +103,15 @@ pub struct TransferSettings<T: Real> {
     pub tolerance: T,
     /// |θ̂ − θ_ref| beyond which the transfer gives up \[rad\].
     pub max_error: T,
-    /// How long past `swing_time` the swing may take to reach θ₁ \[s\].
+    /// How long past `swing_time` the swing may take to reach θ₁, and past `unload_time`
+    /// the idler may take to lift \[s\].
     pub timeout: T,
+    /// Belt travel on its assembly, |Δ(φ − α)| from the unloading's start, that says the idler
+    /// has lifted and the run moves on the edge \[rad\] (the tread-shaft encoder sees it); 0:
+    /// hand over when `unload_time` is up, whatever the sensors say.
+    pub lift_off: T,
+    /// How far past `unload_u1` u₁ may keep ramping while the idler has not lifted.
+    pub overshoot: T,
 }
 
 /// What the transfer is doing.
@@ -129,9 +139,9 @@ pub enum Abort {
         /// The error \[rad\].
         error: f64,
     },
-    /// The swing did not reach θ₁ within its timeout.
+    /// The swing did not reach θ₁, or the idler did not lift, within its timeout.
     Timeout {
-        /// |θ̂ − θ₁| at the timeout \[rad\].
+        /// |θ̂ − θ₁| at the swing's timeout, the belt's travel at the unloading's \[rad\].
         error: f64,
     },
 }
@@ -152,6 +162,8 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     last: Reference<T>,
     /// The pose for the estimator, set at the hand-over until [`Law::anchor`] takes it.
     anchor: Option<State<T>>,
+    /// φ − α at the unloading's start \[rad\].
+    belt0: T,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -170,7 +182,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero() };
         law.last = law.reference();
         law
     }
@@ -193,9 +205,12 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
                 (theta, (theta1 - theta0) * ds / self.settings.swing_time, t.at(theta).0)
             }
             _ => {
-                let v = (self.tau / self.settings.unload_time).max(T::zero()).min(T::one());
+                let st = &self.settings;
+                let v = (self.tau / st.unload_time).max(T::zero());
                 let u1 = t.at(theta1).0;
-                (theta1, T::zero(), u1 + (t.unload_u1 - u1) * v)
+                let ramp = u1 + (t.unload_u1 - u1) * v;
+                let cap = if t.unload_u1 >= u1 { ramp.min(t.unload_u1 + st.overshoot) } else { ramp.max(t.unload_u1 - st.overshoot) };
+                (theta1, T::zero(), if v <= T::one() { ramp } else { cap })
             }
         };
         let u2 = t.at(theta).1;
@@ -218,21 +233,32 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         }
         let st = self.settings;
         let theta1 = self.table.theta[N - 1];
+        // On two contacts the assembly is held at the table's α: θ = α − (α − θ), the chassis
+        // encoder's relative angle, with none of the inertial estimate's errors.
+        let theta = self.table.alpha - (estimate[1] - estimate[2]);
+        let belt = estimate[0] - estimate[1];
         if self.phase == Phase::Swing && self.tau >= st.swing_time {
-            let error = (estimate[2] - theta1).abs();
+            let error = (theta - theta1).abs();
             if error <= st.tolerance {
                 self.phase = Phase::Unload;
                 self.tau = T::zero();
+                self.belt0 = belt;
             } else if self.tau >= st.swing_time + st.timeout {
                 return self.give_up(Abort::Timeout { error: error.to_f64() });
             }
         }
-        if self.phase == Phase::Unload && self.tau >= st.unload_time {
-            self.phase = Phase::Balance;
-            self.tau = T::zero();
-            let t = &self.table;
-            let theta = t.alpha - (estimate[1] - estimate[2]);
-            self.anchor = Some(State::new(t.phi, t.alpha, theta, T::zero(), T::zero(), estimate[5]));
+        if self.phase == Phase::Unload {
+            let travel = (belt - self.belt0).abs();
+            let lifted = if st.lift_off > T::zero() { travel >= st.lift_off } else { self.tau >= st.unload_time };
+            if lifted {
+                self.phase = Phase::Balance;
+                self.tau = T::zero();
+                // The pose the two contacts held (the belt's travel since read by its encoder).
+                let t = &self.table;
+                self.anchor = Some(State::new(t.alpha + belt, t.alpha, theta, estimate[3] - estimate[4], T::zero(), estimate[5]));
+            } else if self.tau >= st.unload_time + st.timeout {
+                return self.give_up(Abort::Timeout { error: travel.to_f64() });
+            }
         }
         if self.phase == Phase::Balance {
             let r = (self.after)(self.tau, reference);
@@ -242,9 +268,6 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         }
         let r = self.reference();
         self.last = r;
-        // On two contacts the assembly is held at the table's α: θ = α − (α − θ), the chassis
-        // encoder's relative angle, with none of the inertial estimate's errors.
-        let theta = self.table.alpha - (estimate[1] - estimate[2]);
         let error = theta - r.x[2];
         if error.abs() > st.max_error {
             let phase = u8::from(self.phase == Phase::Unload);

@@ -30,7 +30,7 @@ fn table<T: Real>() -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5) }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1) }
 }
 
 #[test]
@@ -142,4 +142,49 @@ fn the_balance_reference_starts_its_clock_at_the_hand_over() {
     }
     assert!(taus.len() > 5 && taus[0] == 0.0, "{taus:?}");
     assert!(taus.windows(2).all(|w| (w[1] - w[0] - 0.01).abs() < 1e-12), "{taus:?}");
+}
+
+/// With `lift_off` set, the hand-over waits for the tread-shaft encoder to see the belt move
+/// (u₁ ramping on past `unload_u1` by at most `overshoot`), and gives up when it never does.
+#[test]
+fn the_hand_over_waits_for_the_belt_to_move() {
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    let lifting = TransferSettings { lift_off: 0.02, ..settings::<f64>() };
+    // The belt starts to move 0.2 s after the ramp's end.
+    let mut law = Transfer::new(table::<f64>(), lifting, Echo(0), loop_reference);
+    let (mut k_unload, mut peak_u1) = (None, f64::NEG_INFINITY);
+    for k in 0..400 {
+        let mut x = law.tracking(&r0).x;
+        if let Some(k0) = k_unload {
+            if k >= k0 + 70 {
+                x[0] += 0.005 * f64::from(k - k0 - 70);
+            }
+        }
+        let c = law.step(&x, &r0);
+        if law.phase() == Phase::Unload {
+            k_unload.get_or_insert(k);
+            peak_u1 = peak_u1.max(c.u[0]);
+        }
+        if law.phase() == Phase::Balance {
+            let k0 = k_unload.unwrap();
+            println!("hand-over {} periods into the unloading, u1 up to {peak_u1:.3}", k - k0);
+            assert!((74..=76).contains(&(k - k0)), "{}", k - k0);
+            assert!(peak_u1 > 0.45 && peak_u1 <= 0.55 + 1e-12, "{peak_u1}");
+            let anchor = law.anchor().unwrap();
+            assert!((anchor[0] - (x[1] + (x[0] - x[1]))).abs() < 1e-12 && law.anchor().is_none(), "the anchor, once");
+            return;
+        }
+    }
+    panic!("never handed over: {:?}", law.phase());
+}
+
+#[test]
+fn an_idler_that_never_lifts_times_out_to_the_safe_state() {
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    let mut law = Transfer::new(table::<f64>(), TransferSettings { lift_off: 0.02, ..settings::<f64>() }, Echo(0), loop_reference);
+    for _ in 0..400 {
+        let x = law.tracking(&r0).x;
+        law.step(&x, &r0);
+    }
+    assert!(matches!(law.phase(), Phase::Safe(Abort::Timeout { error }) if error == 0.0), "{:?}", law.phase());
 }

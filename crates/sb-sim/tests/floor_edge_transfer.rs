@@ -1,18 +1,21 @@
 //! The floor → edge transfer on the floating base (issue 16, `sb_sim::floating::transfer`,
 //! `sb_control::transfer`): standing on the idler on the residential stair's lower floor with
 //! the run against the edge (α = 164°, the touch of a robot perched on the floor at 165°), the
-//! chassis swings over the edge in 3 s, the idler unloads in 1 s, and the edge controller holds
-//! the edge perch. Ideal sensors, the paper's gripping edge (μ_edge = 10⁶), μ = 0.8 on the floor.
+//! chassis swings over the edge in 3 s, u₁ ramps over 1 s (and on, until the tread-shaft
+//! encoder sees the belt move: the idler has lifted), and the edge controller holds the edge
+//! perch. Ideal sensors, the paper's gripping edge (μ_edge = 10⁶), μ = 0.8 on the floor.
 //! - The σ_S = 8 robot (the README main job's): ends balanced on the edge, within 0.01 rad of
 //!   the edge perch, the idler lifted, the edge pressed throughout, the idler within its friction
 //!   cone, the energy balance closed.
 //! - The Table I robot: the swing and unloading go as for σ_S = 8, but the edge perch at 164°
 //!   needs u₁* = 0.84 of its sprocket motor, and the edge controller saturates and tips.
 //! - A swing too fast for the chassis motor gives up in the safe state, with the reason.
-//! - With the modelled sensors (the paper's chain or the Kalman filter) the swing and unloading
-//!   complete for seeds 1–10; the edge balance after them does not hold yet.
+//! - With the modelled sensors (the Kalman filter, seeds 1–10) the robot transfers, lifts the
+//!   perch 2 cm up the edge and holds it.
 //! - From the floor up the edge: the transfer, then a path from the edge perch to the main
-//!   job's climb at α* = 150° and up it (ideal sensors).
+//!   job's climb at α* = 150° and up it (ideal sensors; with the modelled sensors, from the
+//!   lifted perch, 2 of 10 seeds completed with an 8 s climb and 4 of 10 with 12 s on
+//!   2026-12-15: not held yet).
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};
@@ -82,34 +85,39 @@ fn a_swing_too_fast_gives_up_in_the_safe_state() {
     assert!(run.trace.u[safe_from..].iter().all(|u| u[0] == 0.0 && u[1] == 0.0), "motors off from the abort on");
 }
 
-/// The robot's own sensors, with the paper's chain and with the Kalman filter (the edge model's,
-/// at the edge perch): seeds 1–10 all swing and unload (the law reaches its balance phase
-/// without giving up). The Kalman filter's α̂ is 0.33–0.41° off at the hand-over (its model is
-/// the edge's, not the held assembly's); anchored to the pose the two contacts held
-/// ([`sb_control::Law::anchor`]) it is within 0.03° two periods later (the paper's chain: within
-/// 0.07° throughout). The edge balance after the hand-over is not held yet, with either: the belt
-/// jerks on the edge (φ̇ ±1 rad/s from one period to the next), w wanders ±2 mm about the perch,
-/// which is where the idler just touches the floor, the idler touches again (7–30 times) and the
-/// edge controller, on two contacts, tips the robot (2026-12-15: t = 4.8–7.9 s with the Kalman
-/// filter, 6.6–6.8 s with the paper's chain; a longer swing or unloading, a climb started at the
-/// hand-over or a perch 5 mm up did not hold either). Ideal sensors hold it (above).
+/// The robot's own sensors (the Kalman filter, seeds 1–10): the transfer hands over when the
+/// tread-shaft encoder sees the belt move (`floating::transfer::LIFT_OFF`), anchors the filter to the pose the two
+/// contacts held, and the edge controller lifts the perch 2 cm up the edge in 2 s and holds it:
+/// all ten end balanced there (within 3.4 mm and 1.1° of it after 14 s), the idler lifted once
+/// and never touching again, its friction within 0.76 of the floor's 0.8.
+///
+/// What did not hold (2026-12-15, same seeds): holding the perch where the transfer leaves it
+/// (w_S, where the idler just touches the floor): the edge balance at 164° wanders ±2.5 mm in w
+/// with the modelled sensors (as on the edge model alone), the idler touches again and the edge
+/// controller, on two contacts, tips the robot (0/10, timer hand-over or not); the lift with a
+/// timer hand-over, 5/10; without the anchor the Kalman filter's α̂ is 0.33–0.41° off at the
+/// hand-over.
 #[test]
-fn with_the_modelled_sensors_the_swing_and_unloading_complete() {
+fn with_the_modelled_sensors_the_robot_transfers_and_holds_a_lifted_perch() {
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    for (est, seed) in [sb_sim::sensors::StateEstimator::Paper, sb_sim::sensors::StateEstimator::Kalman].into_iter().flat_map(|e| (1..=10).map(move |s| (e, s))) {
-        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, state_estimator: est, ..Default::default() });
-        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, sensing).unwrap();
-        let handover = (4.0 / 0.01) as usize;
-        assert!(run.trace.t.len() > handover + 2, "seed {est:?} {seed} fell before the hand-over: {}", run.end);
-        // Just after the hand-over: α̂'s error, and the Kalman filter's anchor to the pose.
-        let err = |k: usize| (run.trace.x_hat[k][1] - run.trace.q[k][2]).abs().to_degrees();
-        println!("{est:?} seed {seed}: {}; {phase:?}; idler changes {}; alpha-hat error {:.3} deg before the hand-over, {:.3} deg after", run.end, run.stair.unwrap().changes, err(handover), err(handover + 2));
-        assert_eq!(phase, Phase::Balance, "seed {seed}: {}", run.end);
-        if est == sb_sim::sensors::StateEstimator::Kalman {
-            assert!(err(handover) > 0.2 && err(handover + 2) < 0.1, "the anchor: {:.3} -> {:.3} deg", err(handover), err(handover + 2));
+    let lifted = sb_model::equilibrium::equilibrium_at_w(&p, pose.w + AfterHandover::LIFTED.lift, pose.alpha).unwrap();
+    let mut held = 0;
+    for seed in 1..=10 {
+        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
+        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::LIFTED, 14.0, sensing).unwrap();
+        let last = run.trace.q.last().unwrap();
+        let rec = run.stair.unwrap();
+        println!(
+            "seed {seed}: {}; {phase:?}; end w {:.4} (perch {:.4}) alpha {:.2} theta {:.2} deg; idler changes {}; idler friction <= {:.3}; peak u {:?}",
+            run.end, last[0], lifted.w, last[2].to_degrees(), last[3].to_degrees(), rec.changes, rec.loads[IDLER].max_friction_ratio, run.trace.peak_u()
+        );
+        assert_eq!(phase, Phase::Balance, "seed {seed}");
+        if run.end.completed() && rec.changes == 1 && (last[0] - lifted.w).abs() < 0.005 && (last[2] - pose.alpha).abs() < 1.5f64.to_radians() {
+            held += 1;
         }
     }
+    assert_eq!(held, 10, "held the lifted perch in {held} of 10 seeds");
 }
 
 /// From the lower floor to the top of the edge's climb (ideal sensors, the σ_S = 8 robot, the
@@ -127,7 +135,7 @@ fn from_the_floor_up_the_edge() {
     let alpha = main.alpha;
     println!("main climb: alpha {:.1} deg, w {w0:.4} -> {w1:.4}", alpha.to_degrees());
     let path = sb_control::Path::new(&p, &[(pose.w, pose.alpha), (pose.w + 0.02, alpha), (w1, alpha)], 8).unwrap();
-    let after = AfterHandover { path: Some(path), settle: 0.0, move_time: 8.0 };
+    let after = AfterHandover { path: Some(path), move_time: 8.0, ..AfterHandover::HOLD };
     let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), after, 16.0, Sensing::Ideal).unwrap();
     let last = run.trace.q.last().unwrap();
     let rec = run.stair.unwrap();

@@ -153,6 +153,10 @@ pub fn transfer_table<const N: usize>(plant: &FloatingPlant, pose: &TransferPose
     Ok(table)
 }
 
+/// Belt travel on its assembly that says the idler has lifted \[rad\]: 0.02 rad of the
+/// sprocket, 16 counts of the 5000-CPR tread-shaft encoder, r × 0.02 m up the edge.
+pub const LIFT_OFF: f64 = 0.02;
+
 /// The transfer law's settings for robot `p`: the swing and unloading times, and a PD on the
 /// chassis with natural frequency `omega` \[rad/s\], critically damped, on the chassis's inertia
 /// about its joint with the assembly held (J_C + m_C L_C² + J_TM), with the back-EMF and the
@@ -171,6 +175,8 @@ pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, ome
         tolerance: 0.05,
         max_error: 0.3,
         timeout: 2.0,
+        lift_off: LIFT_OFF,
+        overshoot: 0.1,
     }
 }
 
@@ -180,22 +186,29 @@ pub const TABLE_POINTS: usize = 16;
 /// Designs of the climb's gain schedule after the hand-over.
 pub const GAIN_POINTS: usize = 17;
 
-/// What the edge controller flies after the hand-over: the edge perch held (`path` `None`),
-/// or a climb along `path` (starting at the edge perch), `settle` s after the hand-over and
-/// `move_time` s long ([`sb_control::Path::reference`]).
+/// What the edge controller flies after the hand-over: first a lift of `lift` metres up the edge
+/// at the perch's α in `lift_time` s (the perch at w_S(α) is where the idler just touches the
+/// floor; the edge balance there wanders ±2.5 mm in w with the modelled sensors), then the
+/// lifted perch held (`path` `None`) or a climb along `path` (from the lifted perch) in
+/// `move_time` s ([`sb_control::Path::reference`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AfterHandover {
-    /// The climb's path, from the edge perch.
+    /// How far up the edge the perch moves first \[m\] (0: none).
+    pub lift: f64,
+    /// Duration of the lift \[s\].
+    pub lift_time: f64,
+    /// The climb's path, from the lifted perch.
     pub path: Option<sb_control::Path<f64>>,
-    /// Hold at the perch before it moves \[s\].
-    pub settle: f64,
     /// Duration of the move along the path \[s\].
     pub move_time: f64,
 }
 
 impl AfterHandover {
-    /// Hold the edge perch.
-    pub const HOLD: Self = Self { path: None, settle: 0.0, move_time: 1.0 };
+    /// Hold the edge perch where the transfer left it.
+    pub const HOLD: Self = Self { lift: 0.0, lift_time: 1.0, path: None, move_time: 1.0 };
+    /// Lift 2 cm up the edge in 2 s and hold there: what holds with the modelled sensors (the
+    /// idler 19 mm clear of the floor at α = 164°).
+    pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, path: None, move_time: 1.0 };
 }
 
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
@@ -220,16 +233,32 @@ pub fn fly_transfer(
     let p = *plant.params();
     let table = transfer_table::<TABLE_POINTS>(plant, pose)?;
     let design_settings = DesignSettings::default();
+    let lifted = equilibrium_at_w(&p, pose.w + after.lift, pose.alpha).map_err(|e| format!("no perch {} m up the edge: {e}", after.lift))?;
+    let lift = if after.lift > 0.0 {
+        Some(sb_control::Path::from_climb(&sb_control::Climb::between(&p, pose.alpha, pose.w, pose.w + after.lift, 8).map_err(|e| e.to_string())?))
+    } else {
+        None
+    };
     let gains = match after.path {
         Some(path) => schedule::<f64, GAIN_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.0,
-        None => GainSchedule::constant(sb_control::design(&p, &pose.edge, &design_settings).map_err(|e| e.to_string())?.k_paper()),
+        None => GainSchedule::constant(sb_control::design(&p, &lifted, &design_settings).map_err(|e| e.to_string())?.k_paper()),
     };
     let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).map_err(|e| e.to_string())?;
     let edge = Controller::new(gains, ControllerSettings { friction: compensator, ..ControllerSettings::default() });
     let perch = Reference::from(pose.edge);
-    let next = move |tau: f64, r: &Reference<f64>| match after.path {
-        Some(path) => path.reference(&p, (tau - after.settle).max(0.0), after.move_time).unwrap_or(*r),
-        None => *r,
+    let held = Reference::from(lifted);
+    let next = move |tau: f64, r: &Reference<f64>| {
+        let mut tau = tau;
+        if let Some(lift) = lift {
+            if tau < after.lift_time {
+                return lift.reference(&p, tau, after.lift_time).unwrap_or(*r);
+            }
+            tau -= after.lift_time;
+        }
+        match after.path {
+            Some(path) => path.reference(&p, tau, after.move_time).unwrap_or(*r),
+            None => held,
+        }
     };
     let mut law = Transfer::new(table, settings, edge, next);
     let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
@@ -250,7 +279,7 @@ pub fn fly_transfer(
                 let o: Vec<_> = designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, design_settings.h, &osettings)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
                 sb_control::ObserverSchedule::from_designs(&<[_; 5]>::try_from(o).map_err(|_| "observer schedule size")?, p.g())
             }
-            None => sb_control::ObserverSchedule::constant(&sb_control::observer_design(&p, &pose.edge, design_settings.h, &osettings).map_err(|e| e.to_string())?, p.g()),
+            None => sb_control::ObserverSchedule::constant(&sb_control::observer_design(&p, &lifted, design_settings.h, &osettings).map_err(|e| e.to_string())?, p.g()),
         };
         Some(sb_control::Observer::new(table))
     } else {
