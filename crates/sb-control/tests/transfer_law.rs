@@ -155,10 +155,10 @@ fn the_hand_over_waits_for_the_belt_to_move() {
     let (mut k_unload, mut peak_u1) = (None, f64::NEG_INFINITY);
     for k in 0..400 {
         let mut x = law.tracking(&r0).x;
-        if let Some(k0) = k_unload {
-            if k >= k0 + 70 {
-                x[0] += 0.005 * f64::from(k - k0 - 70);
-            }
+        if let Some(k0) = k_unload
+            && k >= k0 + 70
+        {
+            x[0] += 0.005 * f64::from(k - k0 - 70);
         }
         let c = law.step(&x, &r0);
         if law.phase() == Phase::Unload {
