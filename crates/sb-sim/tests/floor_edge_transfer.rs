@@ -13,9 +13,13 @@
 //! - With the modelled sensors (the Kalman filter, seeds 1–10) the robot transfers, lifts the
 //!   perch 2 cm up the edge and holds it.
 //! - From the floor up the edge: the transfer, then a path from the edge perch to the main
-//!   job's climb at α* = 150° and up it (ideal sensors; with the modelled sensors, from the
-//!   lifted perch, 2 of 10 seeds completed with an 8 s climb and 4 of 10 with 12 s on
-//!   2026-12-15: not held yet).
+//!   job's climb at α* = 150° and up it (ideal sensors). With the modelled sensors, from the
+//!   lifted perch, it is not held yet (2026-12-15, Kalman filter, seeds 1–10: 2/10 with an 8 s
+//!   climb, 4/10 with 12 s, 1/10 with 12 s and the climb preset's compensator, 0/10 with 20 s;
+//!   the robot lags α* by 1–2° and runs up off the tread near the path's knot at 150°). The
+//!   same path flown from rest at its start, on the edge model or on the floating base without
+//!   the floor, completes 10/10 with the same sensors: what fails is the climb after the
+//!   transfer, not the path.
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};

@@ -201,14 +201,19 @@ pub struct AfterHandover {
     pub path: Option<sb_control::Path<f64>>,
     /// Duration of the move along the path \[s\].
     pub move_time: f64,
+    /// The edge controller's friction compensator (a_S, b_S, a_T, b_T) of eq (20).
+    pub compensator: (f64, f64, f64, f64),
 }
+
+/// The balance preset's compensator (eq 20): no tread-assembly term.
+const BALANCE_COMPENSATOR: (f64, f64, f64, f64) = (0.06, 0.04, 0.0, 0.04);
 
 impl AfterHandover {
     /// Hold the edge perch where the transfer left it.
-    pub const HOLD: Self = Self { lift: 0.0, lift_time: 1.0, path: None, move_time: 1.0 };
+    pub const HOLD: Self = Self { lift: 0.0, lift_time: 1.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
     /// Lift 2 cm up the edge in 2 s and hold there: what holds with the modelled sensors (the
     /// idler 19 mm clear of the floor at α = 164°).
-    pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, path: None, move_time: 1.0 };
+    pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
 }
 
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
@@ -243,7 +248,8 @@ pub fn fly_transfer(
         Some(path) => schedule::<f64, GAIN_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.0,
         None => GainSchedule::constant(sb_control::design(&p, &lifted, &design_settings).map_err(|e| e.to_string())?.k_paper()),
     };
-    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).map_err(|e| e.to_string())?;
+    let (a_s, b_s, a_t, b_t) = after.compensator;
+    let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
     let edge = Controller::new(gains, ControllerSettings { friction: compensator, ..ControllerSettings::default() });
     let perch = Reference::from(pose.edge);
     let held = Reference::from(lifted);
