@@ -16,10 +16,12 @@
 //!   job's climb at α* = 150° and up it (ideal sensors). With the modelled sensors, from the
 //!   lifted perch, it is not held yet (2026-12-15, Kalman filter, seeds 1–10: 2/10 with an 8 s
 //!   climb, 4/10 with 12 s, 1/10 with 12 s and the climb preset's compensator, 0/10 with 20 s;
-//!   the robot lags α* by 1–2° and runs up off the tread near the path's knot at 150°). The
-//!   same path flown from rest at its start, on the edge model or on the floating base without
-//!   the floor, completes 10/10 with the same sensors: what fails is the climb after the
-//!   transfer, not the path.
+//!   the robot lags α* by 1–2° and runs up off the tread near the path's knot at 150°; holding
+//!   the lifted perch 3 s or 6 s before the climb: 0/10, 4/10). The same path flown from rest
+//!   at its start, on the edge model or on the floating base (with the floor or without),
+//!   completes 10/10 with the same sensors and no stair-contact change; after the transfer the
+//!   failing seeds lose the edge's normal force (≥ 2e-5 N) and slip: what fails is the climb
+//!   after the transfer, not the path.
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};

@@ -189,14 +189,16 @@ pub const GAIN_POINTS: usize = 17;
 /// What the edge controller flies after the hand-over: first a lift of `lift` metres up the edge
 /// at the perch's α in `lift_time` s (the perch at w_S(α) is where the idler just touches the
 /// floor; the edge balance there wanders ±2.5 mm in w with the modelled sensors), then the
-/// lifted perch held (`path` `None`) or a climb along `path` (from the lifted perch) in
-/// `move_time` s ([`sb_control::Path::reference`]).
+/// lifted perch held (`path` `None`) or, `settle` s later, a climb along `path` (from the
+/// lifted perch) in `move_time` s ([`sb_control::Path::reference`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AfterHandover {
     /// How far up the edge the perch moves first \[m\] (0: none).
     pub lift: f64,
     /// Duration of the lift \[s\].
     pub lift_time: f64,
+    /// Hold at the lifted perch before the path \[s\].
+    pub settle: f64,
     /// The climb's path, from the lifted perch.
     pub path: Option<sb_control::Path<f64>>,
     /// Duration of the move along the path \[s\].
@@ -210,10 +212,10 @@ const BALANCE_COMPENSATOR: (f64, f64, f64, f64) = (0.06, 0.04, 0.0, 0.04);
 
 impl AfterHandover {
     /// Hold the edge perch where the transfer left it.
-    pub const HOLD: Self = Self { lift: 0.0, lift_time: 1.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
+    pub const HOLD: Self = Self { lift: 0.0, lift_time: 1.0, settle: 0.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
     /// Lift 2 cm up the edge in 2 s and hold there: what holds with the modelled sensors (the
     /// idler 19 mm clear of the floor at α = 164°).
-    pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
+    pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, settle: 0.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
 }
 
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
@@ -262,7 +264,7 @@ pub fn fly_transfer(
             tau -= after.lift_time;
         }
         match after.path {
-            Some(path) => path.reference(&p, tau, after.move_time).unwrap_or(*r),
+            Some(path) => path.reference(&p, (tau - after.settle).max(0.0), after.move_time).unwrap_or(*r),
             None => held,
         }
     };
