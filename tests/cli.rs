@@ -121,3 +121,29 @@ fn telemetry_decodes_a_firmware_capture() {
     assert!(err.contains("clock-hz"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `switchblade transfer` (issue 16): the σ_S = 8 robot goes from the floor onto the edge with
+/// the modelled sensors and exits 0, its log holding the run (state, the scene, the end); a
+/// swing too fast gives up, says why, and exits 1; a tread angle with no perch on the idler or
+/// a bad setting exits 2 with the reason.
+#[test]
+fn transfer_from_the_floor_onto_the_edge() {
+    let dir = std::env::temp_dir().join(format!("sb-transfer-{}", std::process::id()));
+    let out = dir.join("transfer.mcap");
+    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(stdout.contains("phase               Balance") && stdout.contains("stair contact changes 1"), "{stdout}");
+    let msgs = sb_sim::log::read_messages(&out).unwrap();
+    let states = msgs.iter().filter(|m| m.topic == "/state").count();
+    assert_eq!(states, 1401, "14 s at 100 Hz");
+    assert!(msgs.iter().any(|m| m.topic == "/scene"));
+    let (code, stdout, _) = cli(&["transfer", "--swing", "0.3", "--ideal-sensors"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("the transfer gave up (Tracking"), "{stdout}");
+    let (code, _, err) = cli(&["transfer", "--alpha", "130"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no balance on the idler at alpha = 130.0 deg"), "{err}");
+    let (code, _, err) = cli(&["transfer", "--lift", "nan"]);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -292,11 +292,9 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         self.anchor.take()
     }
 
-    /// The reference of the last step; the loop's once given up.
-    fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
-        match self.phase {
-            Phase::Safe(_) => *reference,
-            _ => self.last,
-        }
+    /// The reference of the last step (once given up, the last one before: a fall is judged
+    /// from where the law left the robot).
+    fn tracking(&self, _reference: &Reference<T>) -> Reference<T> {
+        self.last
     }
 }

@@ -438,6 +438,9 @@ pub enum Command {
     /// Completion, hold at the end, RMS tracking and peak u1 of ideal sensors, the paper's chain and the
     /// filter, over seeds x encoder errors and over drawn plants (issue 12)
     EstimatorTable(StudyArgs),
+    /// The floor -> edge transfer on the floating base (issue 16): from standing on the idler
+    /// with the run against the edge to balancing on the edge (exit 1 if it falls or gives up)
+    Transfer(crate::transfer_cli::TransferArgs),
     /// Decode a firmware telemetry capture (144-byte frames, e.g. a UART dump) into an MCAP
     /// log with the simulator's channels; exit 1 if it holds no good frame
     Telemetry(TelemetryArgs),
@@ -514,6 +517,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Plan(a) => return crate::plan_cli::run(&a),
         Command::Study(a) => return crate::plan_cli::study(&a),
         Command::Telemetry(a) => return telemetry(&a),
+        Command::Transfer(a) => return crate::transfer_cli::run(&a),
         Command::EstimatorTable(a) => {
             print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
             return ExitCode::SUCCESS;

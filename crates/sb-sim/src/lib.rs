@@ -43,5 +43,6 @@ pub mod scene;
 pub mod sensors;
 pub mod study;
 pub mod telemetry;
+pub mod transfer_cli;
 pub mod sweep;
 pub mod trace;

@@ -7,8 +7,8 @@
 //! - The σ_S = 8 robot (the README main job's): ends balanced on the edge, within 0.01 rad of
 //!   the edge perch, the idler lifted, the edge pressed throughout, the idler within its friction
 //!   cone, the energy balance closed.
-//! - The Table I robot: the swing and unloading go as for σ_S = 8, but the edge perch at 164°
-//!   needs u₁* = 0.84 of its sprocket motor, and the edge controller saturates and tips.
+//! - The Table I robot: holds the perch lifted 2 cm up the edge (ideal sensors and seeds 1–10),
+//!   not the one where the transfer leaves it (the idler just touching).
 //! - A swing too fast for the chassis motor gives up in the safe state, with the reason.
 //! - With the modelled sensors (the Kalman filter, seeds 1–10) the robot transfers, lifts the
 //!   perch 2 cm up the edge and holds it.
@@ -29,7 +29,7 @@ use sb_sim::closed_loop::Sensing;
 use sb_sim::floating::FloatingPlant;
 use sb_sim::floating::floor_perch::IDLER;
 use sb_sim::floating::plant::EDGE;
-use sb_sim::floating::transfer::{AfterHandover, TransferPose, fly_transfer, transfer_settings, transfer_table};
+use sb_sim::floating::transfer::{AfterHandover, Recording, TransferPose, fly_transfer, transfer_settings, transfer_table};
 
 fn setup(sigma_s: Option<f64>) -> (FloatingPlant, TransferPose) {
     let mut b = Params::<f64>::builder();
@@ -50,7 +50,7 @@ fn the_sigma_s_8_robot_transfers_from_the_floor_to_the_edge() {
     let (plant, pose) = setup(Some(8.0));
     let table = transfer_table::<16>(&plant, &pose).unwrap();
     let p = *plant.params();
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, Sensing::Ideal, Recording::memory()).unwrap();
     let rec = run.stair.unwrap();
     let last = run.trace.q.last().unwrap();
     let err = (last[2] - pose.alpha).abs().max((last[3] - pose.edge.theta).abs());
@@ -68,23 +68,37 @@ fn the_sigma_s_8_robot_transfers_from_the_floor_to_the_edge() {
     assert!(run.trace.energy_residual().abs() < 1e-6);
 }
 
+/// The Table I robot: held where the transfer leaves it (w_S, the idler just touching) it tips
+/// even with ideal sensors; lifted 2 cm up the edge it holds, with ideal sensors and with the
+/// modelled ones (Kalman filter, seeds 1–10), though the perch at 164° needs u₁* = 0.84 of its
+/// sprocket motor.
 #[test]
-fn the_table_one_robot_cannot_hold_the_edge_perch_it_transfers_to() {
+fn the_table_one_robot_holds_the_lifted_perch_not_the_touching_one() {
     let (plant, pose) = setup(None);
     let p = *plant.params();
     println!("Table I at 164 deg: u1* = {:.3}", pose.edge.u[0]);
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::HOLD, 10.0, Sensing::Ideal).unwrap();
-    println!("{}; {phase:?}; peak u {:?}", run.end, run.trace.peak_u());
     assert!(pose.edge.u[0] > 0.8);
+    let settings = transfer_settings(&p, 3.0, 1.0, 10.0);
+    let (touching, phase) = fly_transfer(&plant, &pose, settings, AfterHandover::HOLD, 10.0, Sensing::Ideal, Recording::memory()).unwrap();
+    println!("held at w_S: {}; {phase:?}; peak u {:?}", touching.end, touching.trace.peak_u());
     assert_eq!(phase, Phase::Balance, "the swing and the unloading complete");
-    assert!(!run.end.completed() && run.trace.peak_u()[0] >= 1.0, "{}", run.end);
+    assert!(!touching.end.completed(), "{}", touching.end);
+    let mut held = 0;
+    for seed in 0..=10 {
+        let sensing = if seed == 0 { Sensing::Ideal } else { Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() }) };
+        let (run, phase) = fly_transfer(&plant, &pose, settings, AfterHandover::LIFTED, 14.0, sensing, Recording::memory()).unwrap();
+        let rec = run.stair.unwrap();
+        println!("lifted, seed {seed} (0: ideal): {}; {phase:?}; changes {}; peak u {:?}", run.end, rec.changes, run.trace.peak_u());
+        held += usize::from(run.end.completed() && phase == Phase::Balance && rec.changes == 1);
+    }
+    assert_eq!(held, 11, "held the lifted perch in {held} of 11 runs");
 }
 
 #[test]
 fn a_swing_too_fast_gives_up_in_the_safe_state() {
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 0.3, 1.0, 10.0), AfterHandover::HOLD, 3.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 0.3, 1.0, 10.0), AfterHandover::HOLD, 3.0, Sensing::Ideal, Recording::memory()).unwrap();
     println!("0.3 s swing: {}; {phase:?}", run.end);
     assert!(matches!(phase, Phase::Safe(Abort::Tracking { phase: 0, .. })), "{phase:?}");
     let safe_from = run.trace.u.iter().position(|u| u[0] == 0.0 && u[1] == 0.0).unwrap();
@@ -111,7 +125,7 @@ fn with_the_modelled_sensors_the_robot_transfers_and_holds_a_lifted_perch() {
     let mut held = 0;
     for seed in 1..=10 {
         let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
-        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::LIFTED, 14.0, sensing).unwrap();
+        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::LIFTED, 14.0, sensing, Recording::memory()).unwrap();
         let last = run.trace.q.last().unwrap();
         let rec = run.stair.unwrap();
         println!(
@@ -142,7 +156,7 @@ fn from_the_floor_up_the_edge() {
     println!("main climb: alpha {:.1} deg, w {w0:.4} -> {w1:.4}", alpha.to_degrees());
     let path = sb_control::Path::new(&p, &[(pose.w, pose.alpha), (pose.w + 0.02, alpha), (w1, alpha)], 8).unwrap();
     let after = AfterHandover { path: Some(path), move_time: 8.0, ..AfterHandover::HOLD };
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), after, 16.0, Sensing::Ideal).unwrap();
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), after, 16.0, Sensing::Ideal, Recording::memory()).unwrap();
     let last = run.trace.q.last().unwrap();
     let rec = run.stair.unwrap();
     println!(

@@ -218,6 +218,27 @@ impl AfterHandover {
     pub const LIFTED: Self = Self { lift: 0.02, lift_time: 2.0, settle: 0.0, path: None, move_time: 1.0, compensator: BALANCE_COMPENSATOR };
 }
 
+/// What a transfer flight keeps: the trace (all of it, or the latest instant when a log
+/// streams it), the sink every instant goes to, the Foxglove scene, a progress callback.
+pub struct Recording<'a> {
+    /// Trace retention.
+    pub retention: crate::trace::Retention,
+    /// Where each instant is streamed (an MCAP log), if anywhere.
+    pub sink: Option<&'a mut dyn crate::trace::StepSink>,
+    /// The scene the log's Foxglove channels draw.
+    pub scene: Option<crate::scene::Scene>,
+    /// Called with the fraction done every control step, if given.
+    pub progress: Option<&'a mut dyn FnMut(f64)>,
+}
+
+impl Recording<'_> {
+    /// The whole trace in memory, nothing else.
+    #[must_use]
+    pub fn memory() -> Recording<'static> {
+        Recording { retention: crate::trace::Retention::All, sink: None, scene: None, progress: None }
+    }
+}
+
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
 /// from the two-contact pose at rest, the chassis at the floor perch's θ₀, for `duration` s
 /// with `sensing` (modelled: the Kalman filter of the edge model, or the paper's chain):
@@ -234,6 +255,7 @@ pub fn fly_transfer(
     after: AfterHandover,
     duration: f64,
     sensing: crate::closed_loop::Sensing,
+    record: Recording<'_>,
 ) -> Result<(crate::closed_loop::Run, Phase), String> {
     use sb_control::schedule::{NormRule, schedule};
     use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
@@ -270,7 +292,7 @@ pub fn fly_transfer(
     };
     let mut law = Transfer::new(table, settings, edge, next);
     let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
-    let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, ..Default::default() };
+    let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, retention: record.retention, scene: record.scene, ..Default::default() };
     // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
     // contacts' forces would be indeterminate), the chassis in stiction at rest.
     let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
@@ -293,6 +315,11 @@ pub fn fly_transfer(
     } else {
         None
     };
-    let run = crate::closed_loop::run_flown::<_, 5>(h, &mut law, observer.as_mut(), &mut |_| Ok(perch), &loop_settings, &mut |_| {}, None).map_err(|e| e.to_string())?;
+    let mut quiet = |_: f64| {};
+    let progress = match record.progress {
+        Some(p) => p,
+        None => &mut quiet,
+    };
+    let run = crate::closed_loop::run_flown::<_, 5>(h, &mut law, observer.as_mut(), &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
     Ok((run, law.phase()))
 }
