@@ -28,6 +28,7 @@ mod plan;
 mod riccati;
 mod sim;
 mod trajectory;
+mod transfer;
 
 use pyo3::prelude::*;
 
@@ -48,5 +49,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     plan::register(m)?;
     ident::register(m)?;
+    transfer::register(m)?;
     Ok(())
 }

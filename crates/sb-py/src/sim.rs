@@ -23,7 +23,7 @@ fn mode_code(m: Mode) -> u8 {
     m.index() as u8
 }
 
-fn rows<'py, const N: usize>(py: Python<'py>, v: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn rows<'py, const N: usize>(py: Python<'py>, v: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
     let flat: Vec<f64> = v.iter().flatten().copied().collect();
     numpy::ndarray::Array2::from_shape_vec((v.len(), N), flat)
         .map(|a| a.to_pyarray(py))

@@ -15,6 +15,8 @@
 //! - [`closed_loop`]: sensors → estimator → controller → ZOH → plant, every 10 ms.
 //! - [`trace`]: what a run records, the end reason, Table II statistics.
 //! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
+//! - [`floating`]: the floating base on the stair (issue 16); [`transfer_scenario`]: the floor →
+//!   edge transfer flown on it, with its log (`switchblade transfer`, [`transfer_cli`]).
 //! - [`calibration`]: eq (17) solved for the moments a robot at rest measures; [`perch`]: the
 //!   perch procedure of a run (where it rests, what it measures, what it is designed for).
 //! - [`study`]: the estimator study (completion over seeds and plant draws), on rayon.
@@ -44,5 +46,6 @@ pub mod sensors;
 pub mod study;
 pub mod telemetry;
 pub mod transfer_cli;
+pub mod transfer_scenario;
 pub mod sweep;
 pub mod trace;

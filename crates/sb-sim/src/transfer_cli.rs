@@ -8,14 +8,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use sb_control::transfer::Phase;
-use sb_model::Stair;
 
 use crate::cli::{RobotArgs, number};
-use crate::closed_loop::Sensing;
-use crate::floating::FloatingPlant;
-use crate::floating::transfer::{AfterHandover, Recording, TransferPose, fly_transfer, transfer_settings};
-use crate::trace::Retention;
+use crate::transfer_scenario::{TransferScenario, transfer};
 
 /// The options of `transfer`.
 #[derive(Args, Clone, Debug)]
@@ -72,64 +67,30 @@ pub fn run(a: &TransferArgs) -> ExitCode {
 }
 
 fn fly(a: &TransferArgs) -> Result<ExitCode, String> {
-    let b = a.robot.apply(sb_model::ParamsBuilder::default())?;
-    let p = b.build::<f64>().map_err(|e| e.to_string())?;
-    for (v, what) in [(a.swing, "--swing"), (a.unload, "--unload"), (a.duration, "--duration"), (a.mu_edge, "--mu-edge")] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(format!("{what} must be positive and finite, got {v}"));
-        }
-    }
-    if !(a.lift.is_finite() && a.lift >= 0.0) {
-        return Err(format!("--lift must be non-negative and finite, got {}", a.lift));
-    }
-    let stair = Stair::new(&p, a.rise, a.run_depth).map_err(|e| e.to_string())?;
-    let pose = TransferPose::new(&p, &stair, a.alpha.to_radians())?;
-    let mut plant = FloatingPlant::new(p);
-    plant.terrain.floor = Some(p.rho() - stair.rise);
-    plant.model.mu_edge = a.mu_edge;
-    let sensing = if a.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: a.seed, ..Default::default() }) };
-    let scene = crate::scene::Scene::new(p, Some(stair.rise));
-    let mut log = match &a.out {
-        Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| format!("cannot write {}: {e}", path.display()))?),
-        None => None,
+    let s = TransferScenario {
+        params: a.robot.apply(sb_model::ParamsBuilder::default())?,
+        alpha: a.alpha.to_radians(),
+        rise: a.rise,
+        run: a.run_depth,
+        swing: a.swing,
+        unload: a.unload,
+        lift: a.lift,
+        duration: a.duration,
+        mu_edge: a.mu_edge,
+        ideal_sensors: a.ideal_sensors,
+        seed: a.seed,
     };
-    let record = Recording {
-        retention: Retention::All,
-        sink: log.as_mut().map(|l| l as &mut dyn crate::trace::StepSink),
-        scene: Some(scene),
-        progress: None,
-    };
-    let after = AfterHandover { lift: a.lift, ..AfterHandover::LIFTED };
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, a.swing, a.unload, 10.0), after, a.duration, sensing, record)?;
-    let held = run.end.completed() && phase == Phase::Balance;
-    let end = match phase {
-        Phase::Safe(why) => format!("the transfer gave up ({why:?}), motors off; then: {}", run.end),
-        _ => run.end.to_string(),
-    };
-    let rec = run.stair.ok_or("the floating base reports its stair contacts")?;
-    println!("scenario            transfer (floor -> edge, alpha {:.1} deg, w_S {:.4} m)", a.alpha, pose.w);
-    println!("end                 {end}");
-    println!("phase               {phase:?}");
+    let o = transfer(&s, a.out.as_deref())?;
+    let rec = o.run.stair.ok_or("the floating base reports its stair contacts")?;
+    let peak = o.run.trace.peak_u();
+    println!("scenario            transfer (floor -> edge, alpha {:.1} deg, w_S {:.4} m)", a.alpha, o.pose.w);
+    println!("end                 {}", o.end);
+    println!("phase               {:?}", o.phase);
     println!("stair contact changes {}", rec.changes);
     println!("edge normal >=      {:.2} N", rec.loads[crate::floating::plant::EDGE].min_normal_force);
-    println!("peak u              {:.3} {:.3}", run.trace.peak_u()[0], run.trace.peak_u()[1]);
-    if let (Some(log), Some(path)) = (log, &a.out) {
-        let mut meta = std::collections::BTreeMap::new();
-        meta.insert("scenario".to_string(), "transfer".to_string());
-        meta.insert("alpha_star_rad".to_string(), format!("{:?}", pose.alpha));
-        meta.insert("duration_s".to_string(), format!("{:?}", a.duration));
-        meta.insert("ideal_sensors".to_string(), a.ideal_sensors.to_string());
-        meta.insert("seed".to_string(), a.seed.to_string());
-        meta.insert("rise_m".to_string(), format!("{:?}", stair.rise));
-        meta.insert("phase".to_string(), format!("{phase:?}"));
-        for name in sb_model::ParamsBuilder::NAMES {
-            if let Some(v) = b.get(name) {
-                meta.insert(format!("param.{name}"), format!("{v:?}"));
-            }
-        }
-        meta.insert("end".to_string(), end.clone());
-        let n = log.finish(&run.trace, &run.trace.events, &end, &meta).map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
+    println!("peak u              {:.3} {:.3}", peak[0], peak[1]);
+    if let (Some(path), Some(n)) = (&a.out, o.logged) {
         println!("log                 {} ({n} messages)", path.display());
     }
-    Ok(if held { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if o.held { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }

@@ -76,6 +76,7 @@ from switchblade._core import (
     schedule,
     simulate,
     sin_theta_star,
+    transfer,
     tread_position,
 )
 from switchblade.log import read_log
@@ -146,6 +147,7 @@ __all__ = [
     "sweep",
     "schedule",
     "simulate",
+    "transfer",
     "sin_theta_star",
     "tread_position",
 ]

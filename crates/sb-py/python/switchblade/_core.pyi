@@ -25,6 +25,7 @@ __all__ = [
     "PlanError",
     "plan",
     "decode_telemetry",
+    "transfer",
     "excite",
     "identify",
     "Params",
@@ -721,6 +722,31 @@ def decode_telemetry(
     garbage skipped) into an MCAP log at ``out`` with the simulator's channels; returns
     {"frames", "skipped_bytes", "rejected_frames", "gaps", "messages"}. ValueError for an
     unreadable capture, an unwritable log or a non-positive ``clock_hz``."""
+
+def transfer(
+    params: Optional[Params] = None,
+    *,
+    alpha_deg: float = 164.0,
+    rise: float = 0.178,
+    run: float = 0.279,
+    swing: float = 3.0,
+    unload: float = 1.0,
+    lift: float = 0.02,
+    duration: float = 14.0,
+    mu_edge: float = 1e6,
+    ideal_sensors: bool = False,
+    seed: int = 1,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Dict[str, Any]:
+    """The floor -> edge transfer on the floating base (issue 16, ``switchblade transfer``):
+    from standing on the idler with the tread run against the edge (the climb start's
+    two-contact pose at ``alpha_deg``), the chassis swings over the edge, u1 ramps until the
+    tread-shaft encoder sees the belt move, and the edge controller lifts the perch ``lift`` m up
+    the edge. Returns {"t", "q" (N, 4), "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end",
+    "completed", "held", "phase", "stair_changes", "edge_min_normal_force",
+    "idler_max_friction_ratio", "pose" {"w", "alpha", "theta_floor", "theta_edge"},
+    "energy_residual", "log"}. ValueError for bad settings, a stair the robot cannot span, or
+    no perch at ``alpha_deg``."""
 
 # --- identification (sb-ident) ----------------------------------------------------------------
 

@@ -1,0 +1,137 @@
+//! The floor → edge transfer as a scenario (issue 16): its settings, validated, flown on the
+//! floating base over the residential stair (or any), with its MCAP log. What
+//! `switchblade transfer` ([`crate::transfer_cli`]) and Python's `switchblade.transfer` run.
+
+use std::path::Path;
+
+use sb_control::transfer::Phase;
+use sb_model::{ParamsBuilder, Stair};
+
+use crate::closed_loop::{Run, Sensing};
+use crate::floating::FloatingPlant;
+use crate::floating::transfer::{AfterHandover, Recording, TransferPose, fly_transfer, transfer_settings};
+use crate::trace::Retention;
+
+/// The settings of a transfer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TransferScenario {
+    /// The robot.
+    pub params: ParamsBuilder,
+    /// Tread angle of the two-contact pose (where the run touches the edge) \[rad\].
+    pub alpha: f64,
+    /// The step's rise and run \[m\].
+    pub rise: f64,
+    /// See `rise`.
+    pub run: f64,
+    /// Chassis swing and unloading ramp \[s\].
+    pub swing: f64,
+    /// See `swing`.
+    pub unload: f64,
+    /// How far the perch moves up the edge after the hand-over, in 2 s \[m\].
+    pub lift: f64,
+    /// Simulated time \[s\].
+    pub duration: f64,
+    /// Coulomb coefficient of the treads on the edge.
+    pub mu_edge: f64,
+    /// Ideal sensors instead of the modelled ones and the Kalman filter.
+    pub ideal_sensors: bool,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+}
+
+impl Default for TransferScenario {
+    /// Table I on the residential stair, the touch at 164°, 3 s swing, 1 s ramp, 2 cm lift,
+    /// 14 s, the paper's gripping edge (μ = 10⁶), modelled sensors, seed 1.
+    fn default() -> Self {
+        Self {
+            params: ParamsBuilder::default(),
+            alpha: 164f64.to_radians(),
+            rise: 0.178,
+            run: 0.279,
+            swing: 3.0,
+            unload: 1.0,
+            lift: 0.02,
+            duration: 14.0,
+            mu_edge: 1e6,
+            ideal_sensors: false,
+            seed: 1,
+        }
+    }
+}
+
+/// A flown transfer.
+#[derive(Debug)]
+pub struct TransferOutcome {
+    /// The closed-loop run.
+    pub run: Run,
+    /// The transfer law's phase at the end.
+    pub phase: Phase,
+    /// The two-contact pose it started from.
+    pub pose: TransferPose,
+    /// Whether it ended on the edge in the balance phase.
+    pub held: bool,
+    /// How it ended, in words (the law's reason first when it gave up).
+    pub end: String,
+    /// Messages written to the log, if one was.
+    pub logged: Option<usize>,
+}
+
+/// Flies `s`, writing the MCAP log to `log` if given (during the run).
+///
+/// # Errors
+/// A message naming the bad setting (non-positive times or μ, a negative lift, a stair the
+/// robot cannot span, no perch on the idler or the edge at α), or the log's failure.
+pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutcome, String> {
+    let p = s.params.build::<f64>().map_err(|e| e.to_string())?;
+    for (v, what) in [(s.swing, "swing"), (s.unload, "unload"), (s.duration, "duration"), (s.mu_edge, "mu_edge")] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{what} must be positive and finite, got {v}"));
+        }
+    }
+    if !(s.lift.is_finite() && s.lift >= 0.0) {
+        return Err(format!("lift must be non-negative and finite, got {}", s.lift));
+    }
+    if !s.alpha.is_finite() {
+        return Err("alpha must be finite".into());
+    }
+    let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
+    let pose = TransferPose::new(&p, &stair, s.alpha)?;
+    let mut plant = FloatingPlant::new(p);
+    plant.terrain.floor = Some(p.rho() - stair.rise);
+    plant.model.mu_edge = s.mu_edge;
+    let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
+    let scene = crate::scene::Scene::new(p, Some(stair.rise));
+    let mut stream = match log {
+        Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| format!("cannot write {}: {e}", path.display()))?),
+        None => None,
+    };
+    let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
+    let after = AfterHandover { lift: s.lift, ..AfterHandover::LIFTED };
+    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, s.swing, s.unload, 10.0), after, s.duration, sensing, record)?;
+    let held = run.end.completed() && phase == Phase::Balance;
+    let end = match phase {
+        Phase::Safe(why) => format!("the transfer gave up ({why:?}), motors off; then: {}", run.end),
+        _ => run.end.to_string(),
+    };
+    let logged = match (stream, log) {
+        (Some(stream), Some(path)) => {
+            let mut meta = std::collections::BTreeMap::new();
+            meta.insert("scenario".to_string(), "transfer".to_string());
+            meta.insert("alpha_star_rad".to_string(), format!("{:?}", pose.alpha));
+            meta.insert("duration_s".to_string(), format!("{:?}", s.duration));
+            meta.insert("ideal_sensors".to_string(), s.ideal_sensors.to_string());
+            meta.insert("seed".to_string(), s.seed.to_string());
+            meta.insert("rise_m".to_string(), format!("{:?}", stair.rise));
+            meta.insert("phase".to_string(), format!("{phase:?}"));
+            for name in ParamsBuilder::NAMES {
+                if let Some(v) = s.params.get(name) {
+                    meta.insert(format!("param.{name}"), format!("{v:?}"));
+                }
+            }
+            meta.insert("end".to_string(), end.clone());
+            Some(stream.finish(&run.trace, &run.trace.events, &end, &meta).map_err(|e| format!("cannot finish {}: {e}", path.display()))?)
+        }
+        _ => None,
+    };
+    Ok(TransferOutcome { run, phase, pose, held, end, logged })
+}
