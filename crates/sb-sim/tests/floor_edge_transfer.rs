@@ -109,7 +109,9 @@ fn a_swing_too_fast_gives_up_in_the_safe_state() {
 /// tread-shaft encoder sees the belt move (`floating::transfer::LIFT_OFF`), anchors the filter to the pose the two
 /// contacts held, and the edge controller lifts the perch 2 cm up the edge in 2 s and holds it:
 /// all ten end balanced there (within 3.4 mm and 1.1° of it after 14 s), the idler lifted once
-/// and never touching again, its friction within 0.76 of the floor's 0.8.
+/// and never touching again, its friction within 0.76 of the floor's 0.8. Over seeds 1–30
+/// (`switchblade transfer --param sigma_S=8 --seed N`, 2026-12-15): 28 of 30; seeds 15 and 29
+/// tip at 6.6–7.4 s, during the lift, the idler touching again (Table I: 30 of 30).
 ///
 /// What did not hold (2026-12-15, same seeds): holding the perch where the transfer leaves it
 /// (w_S, where the idler just touches the floor): the edge balance at 164° wanders ±2.5 mm in w
