@@ -99,6 +99,7 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     let mut plant = FloatingPlant::new(p);
     plant.terrain.floor = Some(p.rho() - stair.rise);
     plant.model.mu_edge = s.mu_edge;
+    plant.model.tread_friction = crate::floating::TreadFriction::EdgeNormal;
     let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
     let scene = crate::scene::Scene::new(p, Some(stair.rise));
     let mut stream = match log {

@@ -94,6 +94,11 @@ const SLACK: f64 = 1e-9;
 /// × its force: at rest a gap of δ D λ / ω² ≈ 1e-14 m.
 pub const REGULARIZATION: f64 = 1e-12;
 
+/// Relative rate of a free joint with no slip direction above which it slides \[rad/s\]: a
+/// real motion (the belt held between two contacts drifts by ~1e-9 rad/s with the
+/// stabilization), 1e-3 rad/s.
+pub const SLIP_ONSET: f64 = 1e-3;
+
 /// Rows of the tread and chassis stiction constraints in z: φ̇ − α̇ and α̇ − θ̇.
 const TREAD_ROW: [f64; 5] = [0.0, 0.0, -1.0, 1.0, 0.0];
 const CHASSIS_ROW: [f64; 5] = [0.0, 0.0, 1.0, 0.0, -1.0];
@@ -775,7 +780,8 @@ impl FloatingPlant {
     }
 
     /// Makes the contacts consistent with the state and the (new) command before integrating:
-    /// a stuck joint past its bound breaks away, a closed contact that would pull opens, a
+    /// a free joint without a slip direction that moves takes it, a stuck joint past its bound
+    /// breaks away, a closed contact that would pull opens, a
     /// rolling one past its cone slides, an open one touching ([`TOUCH_TOLERANCE`]) and
     /// closing touches down. Returns the number of changes (at most 2 + 2 × POINTS).
     pub fn settle(&self, c: &mut FbContacts, y: &mut FbY, u: &Input<f64>) -> usize {
@@ -784,6 +790,22 @@ impl FloatingPlant {
             let (z, zd) = fb_split(y);
             let g = self.events(c, &z, &zd, u);
             let joints = [c.joints.mode.tread_stiction(), c.joints.mode.chassis_stiction()];
+            // A free joint with no slip direction yet (held still by the stair contacts: the
+            // belt between the idler and the edge) that has started to move slides the way it
+            // moves: its kinetic friction opposes the motion from here on, and its rate's
+            // crossing of zero is an event again.
+            let rates = [zd[3] - zd[2], zd[2] - zd[4]];
+            let slips = [c.joints.tread_slip, c.joints.chassis_slip];
+            if let Some(k) = (0..2).find(|&k| !joints[k] && slips[k] == 0.0 && rates[k].abs() > SLIP_ONSET) {
+                let s = rates[k].signum();
+                if k == 0 {
+                    c.joints.tread_slip = s;
+                } else {
+                    c.joints.chassis_slip = s;
+                }
+                changes += 1;
+                continue;
+            }
             // The joints first, as the edge model settles them.
             if let Some(k) = (0..2).find(|&k| joints[k] && g[k] < 0.0) {
                 let (nc, ny) = self.transition(c, k, y, u);

@@ -18,6 +18,14 @@
 //! at α* = 165°): θ₀ = 46.5°, θ₁ = −30.3°, and the interval is never empty along the swing
 //! with μ = 0.8 on the floor and the paper's gripping edge (`examples/transfer_statics.rs`
 //! prints it).
+//!
+//! **The treads' friction.** The transfer scenario ([`crate::transfer_scenario`]) and its
+//! tests fly the plant with [`super::TreadFriction::EdgeNormal`] (the belt's friction from the edge's own normal force):
+//! the paper's m g / sin α is a law for the edge pressing the run in the balance; at 164° it
+//! puts 3.6 m g on the belt, where the edge presses it with ~10 N, and with it the σ_S = 8
+//! robot cannot drive its belt to lift the idler (the unloading times out). The belt starts
+//! free with no slip direction (held by the two contacts, its stiction torque and the contact
+//! forces would be indeterminate); it takes one when it moves ([`super::plant::SLIP_ONSET`]).
 
 use sb_control::transfer::{Phase, Transfer, TransferSettings, TransferTable};
 use sb_model::equilibrium::equilibrium_at_w;
