@@ -16,12 +16,12 @@
 //!   lifts the perch 2 cm up the edge and holds it.
 //! - From the floor up the edge: the transfer, then a path from the edge perch to the main
 //!   job's climb at α* = 150° and up it (ideal sensors). With the modelled sensors, from the
-//!   lifted perch, it is not held yet (2026-12-15, Kalman filter, seeds 1–10: 4/10 with a 12 s
-//!   climb; the others run up off the tread or tip near the path's knot at 150°). The same path
-//!   flown from rest at its start completes 10/10 with the same sensors (edge model, floating
-//!   base with or without the floor); started from the states the lifted hold reaches, with a
-//!   fresh controller and filter, 0–6/10: the climb from 164° is marginal against the wobble of
-//!   the sensed balance, not broken by the transfer.
+//!   lifted perch, it is not held yet (2026-12-15, Kalman filter, seeds 1–10, 12 s climb: 4/10
+//!   with the balance preset's compensator, 7/10 with no sprocket term (a_S = 0), 6/10 with
+//!   the climb preset's a_T; the others run up off the tread or tip near the path's knot at
+//!   150°). From rest at the lifted perch, with a fresh controller and filter, 2/10: it is the
+//!   climb from 164° with the belt's friction from the edge's normal force that is not solved
+//!   (with the paper's m g / sin α the same path from rest completes 10/10), not the transfer.
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};
