@@ -130,7 +130,7 @@ pub struct Controller<T: Real, const N: usize> {
 
 /// Saturates to [−1, 1]; NaN maps to 0. Returns the value and whether it was clipped.
 #[inline]
-fn saturate<T: Real>(v: T) -> (T, bool) {
+pub(crate) fn saturate<T: Real>(v: T) -> (T, bool) {
     let one = T::one();
     if v > one {
         (one, true)

@@ -36,7 +36,7 @@
 //!
 //! No allocation, no panic path; generic over the scalar (f32 on the firmware).
 
-use crate::controller::{Command, Faults, Law};
+use crate::controller::{Command, Faults, Law, saturate};
 use crate::trajectory::Reference;
 use nalgebra::Vector2;
 use sb_model::{Input, Real, State};
@@ -278,16 +278,16 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         let coulomb = if rate > T::zero() { st.kc } else if rate < T::zero() { -st.kc } else { T::zero() };
         let feedforward = Vector2::new(T::zero(), st.kv * rate + coulomb);
         let raw = r.u + feedforward + feedback;
-        let clip = |v: T| v.max(-T::one()).min(T::one());
-        let u = Input::new(clip(raw[0]), clip(raw[1]));
-        let faults = Faults { saturated: [u[0] != raw[0], u[1] != raw[1]], ..Faults::default() };
+        let ((u1, s1), (u2, s2)) = (saturate(raw[0]), saturate(raw[1]));
+        let u = Input::new(u1, u2);
+        let faults = Faults { saturated: [s1, s2], ..Faults::default() };
         self.tau += st.h;
         Command { u, u_feedback: feedback, u_friction: Input::zeros(), faults }
     }
 
-    /// Once, at the hand-over: the pose the two contacts held (φ and α of the table, θ from
-    /// the chassis encoder's α − θ, at rest but for θ̇): the estimator's model was the edge's,
-    /// not the held assembly's, until now.
+    /// Once, at the hand-over: the pose the two contacts held (α of the table, φ and θ from it
+    /// and the encoders' φ − α and α − θ; α at rest, the belt's and the chassis's rates from the
+    /// estimate): the estimator's model was the edge's, not the held assembly's, until now.
     fn anchor(&mut self) -> Option<State<T>> {
         self.anchor.take()
     }

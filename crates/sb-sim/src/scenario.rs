@@ -633,8 +633,8 @@ fn initial_pose(plant: &sb_model::Params<f64>, start: &sb_model::Equilibrium<f64
 }
 
 /// The observer scheduled at K's design points, and its check at each: (φ*, the estimator's
-/// spectral radius in mode NS, the output-feedback loop's).
-fn scheduled_observer(
+/// spectral radius in mode NS, the output-feedback loop's). One design gives a constant filter.
+pub(crate) fn scheduled_observer(
     p: &sb_model::Params<f64>,
     designs: &[Design<f64>],
     settings: &DesignSettings<f64>,
@@ -724,15 +724,20 @@ impl Outcome {
         m.insert("state_estimator".into(), s.state_estimator.name().into());
         m.insert("estimator".into(), s.estimator.name().into());
         m.insert("seed".into(), s.seed.to_string());
-        for name in ParamsBuilder::NAMES {
-            if let Some(v) = s.params.get(name) {
-                m.insert(format!("param.{name}"), format!("{v:?}"));
-            }
-            if let Some(v) = s.plant_params.as_ref().and_then(|b| b.get(name)) {
-                m.insert(format!("plant_param.{name}"), format!("{v:?}"));
-            }
+        insert_params(&mut m, "param.", &s.params);
+        if let Some(b) = &s.plant_params {
+            insert_params(&mut m, "plant_param.", b);
         }
         m.insert("end".into(), self.run.end.to_string());
         m
+    }
+}
+
+/// The log metadata of a robot: `PREFIX NAME` → value for each parameter `b` holds.
+pub(crate) fn insert_params(m: &mut std::collections::BTreeMap<String, String>, prefix: &str, b: &ParamsBuilder) {
+    for name in ParamsBuilder::NAMES {
+        if let Some(v) = b.get(name) {
+            m.insert(format!("{prefix}{name}"), format!("{v:?}"));
+        }
     }
 }

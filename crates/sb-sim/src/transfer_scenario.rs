@@ -124,11 +124,7 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
             meta.insert("seed".to_string(), s.seed.to_string());
             meta.insert("rise_m".to_string(), format!("{:?}", stair.rise));
             meta.insert("phase".to_string(), format!("{phase:?}"));
-            for name in ParamsBuilder::NAMES {
-                if let Some(v) = s.params.get(name) {
-                    meta.insert(format!("param.{name}"), format!("{v:?}"));
-                }
-            }
+            crate::scenario::insert_params(&mut meta, "param.", &s.params);
             meta.insert("end".to_string(), end.clone());
             Some(stream.finish(&run.trace, &run.trace.events, &end, &meta).map_err(|e| format!("cannot finish {}: {e}", path.display()))?)
         }

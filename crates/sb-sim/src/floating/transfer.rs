@@ -96,7 +96,7 @@ impl TransferPose {
 /// The statics at θ of the pose (module docs). `None` if the plant cannot be evaluated there.
 #[must_use]
 pub fn two_contact_statics(plant: &FloatingPlant, pose: &TransferPose, theta: f64) -> Option<TwoContactStatics> {
-    let (z, zd) = plant.floating_state(&pose.coords(theta), &Coords::zeros());
+    let (z, zd) = two_contact_state(plant, pose, theta);
     let free = Contacts { mode: Mode::NoSlip, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
     let c = two_contacts(free);
     let ev = |u: Input<f64>| plant.evaluate(&c, &z, &zd, &u);
@@ -249,10 +249,11 @@ impl Recording<'_> {
 
 /// Flies the transfer on `plant` (its floor the stair's lower floor, its edge at the origin)
 /// from the two-contact pose at rest, the chassis at the floor perch's θ₀, for `duration` s
-/// with `sensing` (modelled: the Kalman filter of the edge model, or the paper's chain):
-/// the transfer law around the edge controller (the paper's design path and five-point gain
-/// schedule along `after`'s path, or at the edge perch; the balance preset's friction
-/// compensator). Returns the run and the law's phase at the end.
+/// with `sensing` (modelled: the Kalman filter of the edge model, scheduled at five points like
+/// the scenarios', or the paper's chain): the transfer law around the edge controller (the
+/// paper's design path, a [`GAIN_POINTS`]-point gain schedule along `after`'s path, or the
+/// design at the lifted perch; `after`'s friction compensator). Returns the run and the law's
+/// phase at the end.
 ///
 /// # Errors
 /// No table (a θ without a static squeeze), no design along the path, invalid settings.
@@ -265,7 +266,7 @@ pub fn fly_transfer(
     sensing: crate::closed_loop::Sensing,
     record: Recording<'_>,
 ) -> Result<(crate::closed_loop::Run, Phase), String> {
-    use sb_control::schedule::{NormRule, schedule};
+    use sb_control::schedule::{NormRule, PAPER_POINTS, schedule};
     use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
     let p = *plant.params();
     let table = transfer_table::<TABLE_POINTS>(plant, pose)?;
@@ -276,9 +277,13 @@ pub fn fly_transfer(
     } else {
         None
     };
-    let gains = match after.path {
-        Some(path) => schedule::<f64, GAIN_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.0,
-        None => GainSchedule::constant(sb_control::design(&p, &lifted, &design_settings).map_err(|e| e.to_string())?.k_paper()),
+    // Along the path, or the design at the lifted perch when the edge controller holds it.
+    let (gains, perch_design) = match after.path {
+        Some(path) => (schedule::<f64, GAIN_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.0, None),
+        None => {
+            let d = sb_control::design(&p, &lifted, &design_settings).map_err(|e| e.to_string())?;
+            (GainSchedule::constant(d.k_paper()), Some(d))
+        }
     };
     let (a_s, b_s, a_t, b_t) = after.compensator;
     let compensator = FrictionCompensator::new(a_s, b_s, a_t, b_t).map_err(|e| e.to_string())?;
@@ -310,16 +315,11 @@ pub fn fly_transfer(
     // measurements correct it.
     let kalman = matches!(sensing, crate::closed_loop::Sensing::Models(s) if s.state_estimator == crate::sensors::StateEstimator::Kalman);
     let mut observer = if kalman {
-        let osettings = sb_control::ObserverSettings::default();
-        let table = match after.path {
-            Some(path) => {
-                let (_, designs) = schedule::<f64, 5>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?;
-                let o: Vec<_> = designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, design_settings.h, &osettings)).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
-                sb_control::ObserverSchedule::from_designs(&<[_; 5]>::try_from(o).map_err(|_| "observer schedule size")?, p.g())
-            }
-            None => sb_control::ObserverSchedule::constant(&sb_control::observer_design(&p, &lifted, design_settings.h, &osettings).map_err(|e| e.to_string())?, p.g()),
+        let designs: Vec<_> = match after.path {
+            Some(path) => schedule::<f64, PAPER_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.1.to_vec(),
+            None => perch_design.into_iter().collect(),
         };
-        Some(sb_control::Observer::new(table))
+        Some(crate::scenario::scheduled_observer(&p, &designs, &design_settings, &sb_control::ObserverSettings::default())?.0)
     } else {
         None
     };
