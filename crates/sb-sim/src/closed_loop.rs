@@ -5,7 +5,7 @@
 use sb_control::{Command, Controller, Law, Observer, Reference};
 use sb_estim::EncoderWatchdog;
 use sb_model::reduced::reduced_state;
-use sb_model::{Coords, Input};
+use sb_model::{Coords, Input, State};
 
 use crate::hybrid::{AdvanceError, Flown, Hybrid};
 use crate::integrator::{Stats, Tolerances};
@@ -288,21 +288,27 @@ fn fly<H: Flown, const M: usize>(
             None => (x_true, None, false, None),
             Some(chain) => {
                 let a = hybrid.chassis_acceleration(&u_prev);
-                let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
+                // The paper's chain runs only when its x̂ is the estimate.
+                let (m, readings, x_paper) = if observer.is_some() {
+                    let (m, readings) = chain.measure_for_observer(t, &q, &qd, (a.x, a.y));
+                    (m, readings, None)
+                } else {
+                    let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
+                    (sensed.measurement, sensed.readings, Some(sensed.x))
+                };
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
-                let silent = watchdogs[0].update(sensed.readings.tread_shaft.edges, driven(0))
-                    | watchdogs[1].update(sensed.readings.tread_motor.edges, driven(1));
-                let m = &sensed.measurement;
-                let (x, friction, estimator_safe) = match observer.as_deref_mut() {
-                    Some(obs) => {
+                let silent = watchdogs[0].update(readings.tread_shaft.edges, driven(0))
+                    | watchdogs[1].update(readings.tread_motor.edges, driven(1));
+                let (x, friction, estimator_safe) = match (observer.as_deref_mut(), x_paper) {
+                    (Some(obs), _) => {
                         // Scheduled by what the law tracked (a Controller: the loop's reference).
-                        let e = obs.correct(m, &r_observed);
+                        let e = obs.correct(&m, &r_observed);
                         (e.x, [e.friction[0], e.friction[1]], e.faults.safe_stop())
                     }
-                    None => (sensed.x, [f64::NAN; 2], false),
+                    (None, x) => (x.unwrap_or_else(|| State::repeat(f64::NAN)), [f64::NAN; 2], false),
                 };
                 let extra = StepExtra { stuck: [m.tread_stuck, m.chassis_stuck], friction, watchdog: silent };
-                (x, Some(sensed.readings), estimator_safe || silent, Some(extra))
+                (x, Some(readings), estimator_safe || silent, Some(extra))
             }
         };
         // Decide.

@@ -172,6 +172,21 @@ pub trait Sampler {
     fn quiet(&self, _range: &dyn Fn(&Coords<f64>) -> (f64, f64)) -> bool {
         false
     }
+
+    /// Samples one integrator step: [`Sampler::sample`] at the grid times `k·dt` for
+    /// k = `k_first`, `k_first` + 1, … while k·dt ≤ `t_to`, with q from `dense`. One call a step,
+    /// so an implementation can keep the loop inlined; the default calls `sample` at each point.
+    fn sample_step(&mut self, dense: &DenseOutput<DIM>, k_first: f64, dt: f64, t_to: f64) {
+        let mut k = k_first;
+        loop {
+            let t = k * dt;
+            if t > t_to {
+                break;
+            }
+            self.sample(t, &dense.eval_head::<4>(t));
+            k += 1.0;
+        }
+    }
 }
 
 /// A segment's event functions plus a sampler of the trajectory on a fixed time grid.
@@ -201,14 +216,7 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
             self.sampler.sample(t, &dense.eval_head::<4>(t));
             return;
         }
-        loop {
-            let t = k * self.dt;
-            if t > t_to {
-                break;
-            }
-            self.sampler.sample(t, &dense.eval_head::<4>(t));
-            k += 1.0;
-        }
+        self.sampler.sample_step(dense, k, self.dt, t_to);
     }
 }
 

@@ -197,8 +197,14 @@ impl SensorChain {
     /// Feeds the true configuration at time t to the edge generators (call at every sample of
     /// the true trajectory, in time order).
     pub fn sample(&mut self, t: f64, q: &Coords<f64>) {
-        let tread_angle = (q[1] - q[2]) - self.rel0[0];
-        let motor_angle = self.settings.fusion.gamma_t * ((q[2] - q[3]) - self.rel0[1]);
+        self.feed(t, q[1], q[2], q[3]);
+    }
+
+    /// [`SensorChain::sample`] from the three angles the encoders read (φ, α, θ) \[rad\].
+    #[inline]
+    fn feed(&mut self, t: f64, phi: f64, alpha: f64, theta: f64) {
+        let tread_angle = (phi - alpha) - self.rel0[0];
+        let motor_angle = self.settings.fusion.gamma_t * ((alpha - theta) - self.rel0[1]);
         let mut errors = 0;
         let est = &mut self.tread_est;
         let failed = self.settings.tread_encoder_fails_at.is_some_and(|tf| t >= tf);
@@ -216,26 +222,46 @@ impl SensorChain {
     /// chassis (true θ, θ̇ and chassis acceleration `accel` [m/s²]), fuses (the paper's chain) and
     /// forms the observer's measurement.
     pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> Sensed {
-        self.sample(t, q);
-        let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
-        let tread_shaft = self.tread_est.update(now);
-        let tread_motor = self.motor_est.update(now);
-        let imu: ImuSample<f64> = self.imu.sample(q[3], qd[3], accel);
+        let readings = self.read(t, q, qd, accel);
+        let SensorReadings { imu, tread_shaft, tread_motor } = readings;
         let fused = self.fusion.update(imu, &tread_shaft, &tread_motor, None);
         let x = if fused.faults.contains(sb_estim::FusionFaults::IMU_NOT_INITIALISED) {
             State::repeat(f64::NAN)
         } else {
             fused.x
         };
-        let measurement = Measurement::from_sensors(
+        let measurement = self.observer_measurement(&readings);
+        Sensed { x, fused, measurement, readings }
+    }
+
+    /// [`SensorChain::measure`] without the paper's chain: the observer's measurement and the raw
+    /// readings, for a loop whose estimate is the Kalman filter's (the fusion's state feeds only
+    /// the paper chain's x̂; the measurement needs only its fixed offsets and ratios).
+    pub fn measure_for_observer(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> (Measurement<f64>, SensorReadings) {
+        let readings = self.read(t, q, qd, accel);
+        (self.observer_measurement(&readings), readings)
+    }
+
+    /// Closes the encoder step at t and samples the IMU.
+    fn read(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> SensorReadings {
+        self.sample(t, q);
+        let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
+        let tread_shaft = self.tread_est.update(now);
+        let tread_motor = self.motor_est.update(now);
+        let imu: ImuSample<f64> = self.imu.sample(q[3], qd[3], accel);
+        SensorReadings { imu, tread_shaft, tread_motor }
+    }
+
+    /// The observer's measurement from this instant's readings (advances the stiction detectors).
+    fn observer_measurement(&mut self, r: &SensorReadings) -> Measurement<f64> {
+        Measurement::from_sensors(
             &self.fusion,
-            &imu,
-            &tread_shaft,
-            &tread_motor,
+            &r.imu,
+            &r.tread_shaft,
+            &r.tread_motor,
             &mut self.tread_stiction,
             &mut self.chassis_stiction,
-        );
-        Sensed { x, fused, measurement, readings: SensorReadings { imu, tread_shaft, tread_motor } }
+        )
     }
 }
 
@@ -246,6 +272,21 @@ const QUIET_MARGIN: f64 = 1e-9;
 impl crate::hybrid::Sampler for SensorChain {
     fn sample(&mut self, t: f64, q: &Coords<f64>) {
         SensorChain::sample(self, t, q);
+    }
+
+    /// The grid loop with only φ, α, θ interpolated (the same arithmetic as the whole state's,
+    /// so the same angles) and the generators' quiet test inlined.
+    fn sample_step(&mut self, dense: &crate::integrator::DenseOutput<{ crate::plant::DIM }>, k_first: f64, dt: f64, t_to: f64) {
+        let mut k = k_first;
+        loop {
+            let t = k * dt;
+            if t > t_to {
+                break;
+            }
+            let q = dense.eval_rows::<1, 3>(t);
+            self.feed(t, q[0], q[1], q[2]);
+            k += 1.0;
+        }
     }
 
     /// Quiet when neither shaft can reach an edge boundary in the step: then the samples in

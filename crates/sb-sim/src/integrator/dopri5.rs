@@ -133,6 +133,23 @@ impl<const N: usize> DenseOutput<N> {
         SVector::from_fn(|i, _| r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * theta1) * theta) * theta1) * theta)
     }
 
+    /// Components `FROM` … `FROM + R − 1` of [`DenseOutput::eval`] (the same arithmetic, row by
+    /// row).
+    #[must_use]
+    #[inline]
+    pub fn eval_rows<const FROM: usize, const R: usize>(&self, t: f64) -> SVector<f64, R> {
+        let [r1, r2, r3, r4, r5] = &self.r;
+        if self.h == 0.0 {
+            return SVector::from_fn(|i, _| r1[FROM + i]);
+        }
+        let theta = (t - self.t_old) / self.h;
+        let theta1 = 1.0 - theta;
+        SVector::from_fn(|i, _| {
+            let j = FROM + i;
+            r1[j] + (r2[j] + (r3[j] + (r4[j] + r5[j] * theta1) * theta) * theta1) * theta
+        })
+    }
+
     /// The interpolated state at `t`.
     ///
     /// Meant for `t` in [`t_start`, `t_end`]; outside it this is a polynomial extrapolation
