@@ -75,6 +75,45 @@ impl<T: Real> SymMass<T> {
     }
 }
 
+impl<T: Real> SymMass<T> {
+    /// M(q) from the tread position w and sin/cos(α − θ) (`sd`, `cd`): the only ways q enters it.
+    #[inline]
+    #[must_use]
+    pub fn with(k: &ModelConstants<T>, w: T, sd: T, cd: T) -> Self {
+        let (m, big_r, a) = (k.m, k.big_r, k.a);
+        Self {
+            m11: m,
+            m13: -big_r * m,
+            m14: -a * sd,
+            m22: k.m22,
+            m24: k.m24,
+            // J_T + J_TM + m_T l_T (l_T − 2w) + m (R² + w²)
+            m33: k.m33_0 + w * (m * w - T::lit(2.0) * k.mt_lt),
+            m34: a * (big_r * sd - w * cd) - k.j_tm,
+            m44: k.m44,
+        }
+    }
+}
+
+/// Mechanical energy T + V \[J\] the fast way, for a simulator that reads it at every control
+/// instant: T = ½ q̇ᵀ M(q) q̇ with M from [`SymMass::with`], V = g [m (R sin α − w cos α)
+/// + m_T l_T cos α + m_C l_C cos θ] (R = r + ρ), one [`Real::sin_cos_model`] per angle. Equal to
+/// [`crate::kinetic_energy`] + [`crate::potential_energy`] (built from the body velocities and
+/// positions instead) to rounding (`tests/mode_dynamics.rs`).
+#[must_use]
+#[inline]
+pub fn mechanical_energy<T: Real>(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>) -> T {
+    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (sa, ca) = alpha.sin_cos_model();
+    let (st, ct) = theta.sin_cos_model();
+    let mass = SymMass::with(k, w, sa * ct - ca * st, ca * ct + sa * st);
+    let v = [qd[0], qd[1], qd[2], qd[3]];
+    let mv = mass.mul(&v);
+    let kinetic = T::lit(0.5) * dot(&v, &mv);
+    let potential = k.g * (k.m * (k.big_r * sa - w * ca) + k.mt_lt * ca + k.a * ct);
+    kinetic + potential
+}
+
 /// M(q) and F(q, q̇) of one configuration, with the sines and cosines they were built from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MassAndBias<T: Real> {
@@ -159,17 +198,7 @@ impl<T: Real> MassAndBias<T> {
         let two = T::lit(2.0);
         let zero = T::zero();
 
-        let mass = SymMass {
-            m11: m,
-            m13: -big_r * m,
-            m14: -a * sd,
-            m22: k.m22,
-            m24: k.m24,
-            // J_T + J_TM + m_T l_T (l_T − 2w) + m (R² + w²)
-            m33: k.m33_0 + w * (m * w - two * k.mt_lt),
-            m34: a * (big_r * sd - w * cd) - k.j_tm,
-            m44: k.m44,
-        };
+        let mass = SymMass::with(k, w, sd, cd);
 
         let tread_moment = k.mt_lt - m * w;
         let td2 = thetad * thetad;

@@ -1,13 +1,13 @@
 //! The simulator's closed-form eq (12) (`mode_dynamics`) against the reference projection
 //! (`projected_dynamics_from`): the same q̈ and constraint forces in every mode, to rounding, over
-//! random states; the fused M and F against `mass_matrix` and `bias_vector`; and f32 agreeing
-//! with f64.
+//! random states; the fused M and F against `mass_matrix` and `bias_vector`; the fast energy
+//! against the body-velocity one; and f32 agreeing with f64.
 
 use nalgebra::Vector4;
 use proptest::prelude::*;
 use sb_model::constraints::projected_dynamics_from;
-use sb_model::mode_dynamics::{MassAndBias, mode_dynamics};
-use sb_model::{Mode, Params, bias_vector, mass_matrix};
+use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mechanical_energy, mode_dynamics};
+use sb_model::{Mode, Params, bias_vector, kinetic_energy, mass_matrix, potential_energy};
 
 fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-12 * scale.max(1.0)
@@ -25,6 +25,11 @@ proptest! {
         let p = Params::<f64>::switchblade();
         let q = Vector4::new(w, phi, alpha, theta);
         let qd = Vector4::new(wd, phid, alphad, thetad);
+        // T + V the simulator's way (½ q̇ᵀMq̇, V closed form) against T from the bodies' velocities
+        // and V from their positions (sb-model's energy.rs).
+        let (kinetic, potential) = (kinetic_energy(&p, &q, &qd), potential_energy(&p, &q));
+        let fast = mechanical_energy(&ModelConstants::new(&p), &q, &qd);
+        prop_assert!(close(fast, kinetic + potential, kinetic.abs() + potential.abs()), "T + V {} vs {}", fast, kinetic + potential);
         let mb = MassAndBias::new(&p, &q, &qd);
         let m_ref = mass_matrix(&p, &q);
         let f_ref = bias_vector(&p, &q, &qd);

@@ -24,8 +24,8 @@ use core::cell::RefCell;
 use nalgebra::SVector;
 use sb_model::constraints::{Mode, impact};
 use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
-use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mode_dynamics};
-use sb_model::{Coords, Input, Params, kinetic_energy, potential_energy};
+use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mechanical_energy, mode_dynamics};
+use sb_model::{Coords, Input, Params, kinetic_energy};
 
 use crate::integrator::{EventFunctions, Ode};
 
@@ -182,10 +182,11 @@ impl Plant {
         })
     }
 
-    /// Mechanical energy T + V \[J\].
+    /// Mechanical energy T + V \[J\] (sb-model's `mechanical_energy`: ½ q̇ᵀMq̇ + V, one sin/cos
+    /// pair per angle; equal to `kinetic_energy + potential_energy` to rounding).
     #[must_use]
     pub fn energy(&self, q: &Coords<f64>, qd: &Coords<f64>) -> f64 {
-        kinetic_energy(&self.params, q, qd) + potential_energy(&self.params, q)
+        mechanical_energy(&self.constants, q, qd)
     }
 
     /// Event functions of the contacts: [tread, chassis]. Stuck: static bound − |λ| (breakaway at
