@@ -219,6 +219,19 @@ impl<const N: usize> Dopri5<N> {
         h_first: Option<f64>,
     ) -> Result<Self, IntegrationError> {
         tol.validate()?;
+        Self::start(sys, t0, y0, t_bound, tol, h_first)
+    }
+
+    /// [`Dopri5::new`] with tolerances already validated (the [`Integrator`](super::Integrator)
+    /// checked its own once, at construction, and starts a stepper every control period).
+    pub(crate) fn start<S: Ode<N>>(
+        sys: &mut S,
+        t0: f64,
+        y0: &SVector<f64, N>,
+        t_bound: f64,
+        tol: &Tolerances,
+        h_first: Option<f64>,
+    ) -> Result<Self, IntegrationError> {
         if !t0.is_finite() || !t_bound.is_finite() || t_bound < t0 {
             return Err(IntegrationError::InvalidInterval { t0, t_end: t_bound });
         }

@@ -486,7 +486,7 @@ impl Integrator {
         Ev: EventFunctions<N, E>,
     {
         let hint = self.tol.h_init.or(self.h_next);
-        let mut stepper = Dopri5::new(sys, t0, y0, t_end, &self.tol, hint)?;
+        let mut stepper = Dopri5::start(sys, t0, y0, t_end, &self.tol, hint)?;
         let result = events::run_until_event(&mut stepper, sys, events, &self.tol);
         self.stats += stepper.stats();
         // A zero-length call has no step to learn from; keep the older hint.
