@@ -96,10 +96,11 @@ impl<T: Real> SymMass<T> {
 }
 
 /// Mechanical energy T + V \[J\] the fast way, for a simulator that reads it at every control
-/// instant: T = ½ q̇ᵀ M(q) q̇ with M from [`SymMass::with`], V = g [m (R sin α − w cos α)
-/// + m_T l_T cos α + m_C l_C cos θ] (R = r + ρ), one [`Real::sin_cos_model`] per angle. Equal to
-/// [`crate::kinetic_energy`] + [`crate::potential_energy`] (built from the body velocities and
-/// positions instead) to rounding (`tests/mode_dynamics.rs`).
+/// instant: T = ½ q̇ᵀ M(q) q̇ with M from [`SymMass::with`] and
+/// V = g [m (R sin α − w cos α) + m_T l_T cos α + m_C l_C cos θ] (R = r + ρ), one
+/// [`Real::sin_cos_model`] per angle. Equal to [`crate::kinetic_energy`] and
+/// [`crate::potential_energy`] summed (built from the body velocities and positions instead) to
+/// rounding (`tests/mode_dynamics.rs`).
 #[must_use]
 #[inline]
 pub fn mechanical_energy<T: Real>(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>) -> T {
