@@ -1,0 +1,107 @@
+//! The sensor chain's fast paths give what its plain ones give, bit for bit (issue 13): a step's
+//! encoder grid sampled in one call (`Sampler::sample_step`) against the point-by-point samples
+//! of the whole interpolated state, and the observer's measurement without the paper's fusion
+//! (`measure_for_observer`) against `measure`'s.
+
+use nalgebra::SVector;
+use sb_model::Coords;
+use sb_sim::hybrid::Sampler;
+use sb_sim::integrator::{Dopri5, Tolerances};
+use sb_sim::plant::DIM;
+use sb_sim::sensors::{SensorChain, SensorSettings};
+
+/// The angles of a robot rocking on the edge: φ, α and θ oscillate at different rates (a few
+/// rad/s, so both encoders cross many boundaries in a step and stand still between swings).
+fn rocking(t: f64, _y: &SVector<f64, DIM>) -> SVector<f64, DIM> {
+    let mut d = SVector::<f64, DIM>::zeros();
+    d[1] = 3.0 * (7.0 * t).cos();
+    d[2] = 0.4 * (3.0 * t).sin();
+    d[3] = -0.8 * (5.0 * t).cos() + 0.1;
+    d
+}
+
+/// A value's every field as printed (the shortest round-trip form of each float, so equal text
+/// is equal bits, NaN included).
+fn bits(v: &impl std::fmt::Debug) -> String {
+    format!("{v:?}")
+}
+
+fn start() -> (SVector<f64, DIM>, Coords<f64>) {
+    let q0 = Coords::new(0.1, 0.0, 2.5, 0.2);
+    let mut y0 = SVector::<f64, DIM>::zeros();
+    y0.fixed_rows_mut::<4>(0).copy_from(&q0);
+    (y0, q0)
+}
+
+#[test]
+fn a_step_sampled_in_one_call_feeds_the_encoders_as_sampling_point_by_point() {
+    let (y0, q0) = start();
+    let settings = SensorSettings::default();
+    let dt = settings.edge_sample_dt;
+    let mut fast = SensorChain::new(settings, 0.0, &q0).unwrap();
+    let mut plain = fast.clone();
+    let mut f = rocking;
+    let tol = Tolerances { rtol: 1e-9, atol: 1e-12, ..Tolerances::default() };
+    let mut stepper = Dopri5::new(&mut f, 0.0, &y0, 2.0, &tol, None).unwrap();
+    let (mut edges, mut steps) = (0u64, 0);
+    while !stepper.is_finished() {
+        let t_from = stepper.t();
+        let dense = *stepper.step(&mut f).unwrap();
+        let t_to = stepper.t();
+        let k_first = (t_from / dt).floor() + 1.0;
+        fast.sample_step(&dense, k_first, dt, t_to);
+        let mut k = k_first;
+        while k * dt <= t_to {
+            let t = k * dt;
+            plain.sample(t, &dense.eval(t).fixed_rows::<4>(0).into_owned());
+            k += 1.0;
+        }
+        steps += 1;
+        // Read both chains now and then: the counts, edges and velocities agree exactly.
+        if steps % 5 == 0 {
+            let (q, qd) = (dense.eval(t_to).fixed_rows::<4>(0).into_owned(), rocking(t_to, &y0).fixed_rows::<4>(1).into_owned());
+            let qd = Coords::new(0.0, qd[0], qd[1], qd[2]);
+            let (m_fast, r_fast) = fast.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            let (m_plain, r_plain) = plain.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            assert_eq!(bits(&r_fast), bits(&r_plain), "readings at t = {t_to}");
+            assert_eq!(bits(&m_fast), bits(&m_plain), "measurement at t = {t_to}");
+            edges += u64::from(r_fast.tread_shaft.edges + r_fast.tread_motor.edges);
+        }
+    }
+    assert_eq!(fast.edge_errors(), 0);
+    assert_eq!(plain.edge_errors(), 0);
+    // The comparison saw real traffic: thousands of edges over tens of steps.
+    assert!(edges > 1000 && steps > 20, "{edges} edges in {steps} steps");
+}
+
+#[test]
+fn the_observer_measurement_is_the_same_without_the_paper_fusion() {
+    let (y0, q0) = start();
+    let mut with_fusion = SensorChain::new(SensorSettings::default(), 0.0, &q0).unwrap();
+    let mut without = with_fusion.clone();
+    let h = 0.01;
+    // φ, α, θ of `rocking` integrated in closed form.
+    let path = |t: f64| {
+        Coords::new(0.1, 3.0 / 7.0 * (7.0 * t).sin(), 2.5 + 0.4 / 3.0 * (1.0 - (3.0 * t).cos()), 0.2 - 0.16 * (5.0 * t).sin() + 0.1 * t)
+    };
+    let mut paper_estimates = 0;
+    for k in 1..=300 {
+        let t = k as f64 * h;
+        // The encoder grid between control instants, then the instant itself.
+        for s in 1..20 {
+            let ts = t - h + s as f64 * h / 20.0;
+            with_fusion.sample(ts, &path(ts));
+            without.sample(ts, &path(ts));
+        }
+        let d = rocking(t, &y0);
+        let qd = Coords::new(0.0, d[1], d[2], d[3]);
+        let accel = (0.3 * t.sin(), 0.1 * t.cos());
+        let sensed = with_fusion.measure(t, &path(t), &qd, accel);
+        let (m, readings) = without.measure_for_observer(t, &path(t), &qd, accel);
+        assert_eq!(bits(&readings), bits(&sensed.readings), "readings at t = {t}");
+        assert_eq!(bits(&m), bits(&sensed.measurement), "measurement at t = {t}");
+        paper_estimates += usize::from(sensed.x.iter().all(|v| v.is_finite()));
+    }
+    // The paper's chain did run on the one side (its x̂ exists once its IMU filter started).
+    assert!(paper_estimates > 100, "{paper_estimates} paper estimates");
+}
