@@ -15,13 +15,11 @@
 //! - With the modelled sensors (the Kalman filter, seeds 1–10) the σ_S = 8 robot transfers,
 //!   lifts the perch 2 cm up the edge and holds it.
 //! - From the floor up the edge: the transfer, then a path from the edge perch to the main
-//!   job's climb at α* = 150° and up it (ideal sensors). With the modelled sensors, from the
-//!   lifted perch, it is not held yet (2026-12-15, Kalman filter, seeds 1–10, 12 s climb: 4/10
-//!   with the balance preset's compensator, 7/10 with no sprocket term (a_S = 0), 6/10 with
-//!   the climb preset's a_T; the others run up off the tread or tip near the path's knot at
-//!   150°). From rest at the lifted perch, with a fresh controller and filter, 2/10: it is the
-//!   climb from 164° with the belt's friction from the edge's normal force that is not solved
-//!   (with the paper's m g / sin α the same path from rest completes 10/10), not the transfer.
+//!   job's climb at α* = 150° and up it (ideal sensors, 8 s).
+//! - The same with the modelled sensors, from the lifted perch, at a slow pace: up the tread in
+//!   50 s, seeds 1–10 all reach its end (47/50 over seeds 1–50). Fast it does not hold (12 s:
+//!   3/10; the failures saturate both motors and bounce on the edge); from rest at the lifted
+//!   perch with a fresh controller and filter, 12 s, 2/10 (10/10 with the paper's m g / sin α).
 
 use sb_control::transfer::{Abort, Phase};
 use sb_model::{Params, Stair};
@@ -173,4 +171,45 @@ fn from_the_floor_up_the_edge() {
     assert_eq!(rec.changes, 1, "the idler lifted once and never touched again");
     assert!(rec.loads[EDGE].min_normal_force > 1.0);
     assert!(run.trace.energy_residual().abs() < 1e-7);
+}
+
+/// From the floor up the edge with the robot's own sensors (the Kalman filter): the transfer,
+/// the lift of 2 cm, 1 s at the lifted perch, then the path to the main job's α* = 150° and up
+/// it to the tread's end in 50 s. Seeds 1–10 all reach the end within 1 cm and 1.2°.
+///
+/// The pace is what holds it (2026-12-15, seeds 1–10, the balance compensator): a 12 s climb
+/// completes 3 of 10, 20 s 5, 30 s 8, 45 s 10; over seeds 1–50 (`cargo run --release --example
+/// floor_climb_rates -- MOVE_S 50`), 45 s 40/50, 50 s 47/50 (seed 19 tips in the transfer, as in
+/// the lifted-perch test's 30 seeds; seed 39 runs past the tread's end at 35 s; seed 35 ends
+/// 1.3° off α*), 60 s 46/50. The failures mid-climb saturate both motors and bounce on the edge
+/// (w jumps by 2 cm between instants). The compensator's a_S is sharp: at 45 s, a_S = 0.05 or
+/// 0.06 complete 25/30 (seeds 1–30), 0.04 13/30, 0.07 15/30, 0.08 1/30; the path's shape (the
+/// 150° reached 0.5–2 cm up from the perch, or later) 16–25/30.
+#[test]
+fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
+    use sb_sim::scenario::{Kind, Scenario};
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    let mut main = Scenario::preset(Kind::Climb);
+    main.params.sigma_s = 8.0;
+    let (_, w1) = main.manifold_path(&p).unwrap().w_range();
+    let alpha = main.alpha;
+    let w_lifted = pose.w + AfterHandover::LIFTED.lift;
+    let path = sb_control::Path::new(&p, &[(w_lifted, pose.alpha), (w_lifted + 0.02, alpha), (w1, alpha)], 8).unwrap();
+    let after = AfterHandover { path: Some(path), settle: 1.0, move_time: 50.0, ..AfterHandover::LIFTED };
+    let mut reached = 0;
+    for seed in 1..=10 {
+        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
+        let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, 3.0, 1.0, 10.0), after, 60.0, sensing, Recording::memory()).unwrap();
+        let last = run.trace.q.last().unwrap();
+        println!(
+            "seed {seed}: {}; {phase:?}; end w {:.4} of {w1:.4}, alpha {:.2} deg; peak u {:?}",
+            run.end, last[0], last[2].to_degrees(), run.trace.peak_u()
+        );
+        assert_eq!(phase, Phase::Balance, "seed {seed}");
+        if run.end.completed() && (last[0] - w1).abs() < 0.01 && (last[2] - alpha).abs() < 0.02 {
+            reached += 1;
+        }
+    }
+    assert_eq!(reached, 10, "reached the tread's end in {reached} of 10 seeds");
 }
