@@ -17,6 +17,7 @@ fn invalid_settings_are_rejected_with_exit_code_2() {
         (vec!["traverse", "--w-end", "0.25"], "infeasible"),
         (vec!["balance", "--frobnicate"], "unexpected argument '--frobnicate'"),
         (vec!["balance", "--estimator", "magic"], "estimator"),
+        (vec!["balance", "--edge-timing", "sometimes"], "expected sampled or exact"),
         (vec!["climb", "--duration", "2"], "shorter than the move time 20 s"),
     ] {
         let (code, _, err) = cli(&args);
@@ -79,6 +80,9 @@ fn a_run_writes_log_and_plots_and_reports_the_table() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(&params, "[params]\nsigma_S = 8.0\n").unwrap();
     let (code, out, err) = cli(&["climb", "--ideal-sensors", "--params", params.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    // The modelled encoders with exact edge timing climb too.
+    let (code, out, err) = cli(&["climb", "--edge-timing", "exact", "--params", params.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
     std::fs::write(&params, "[params]\nsigma_S = fast\n").unwrap();
     let (code, _, err) = cli(&["climb", "--params", params.to_str().unwrap()]);

@@ -175,3 +175,22 @@ def test_the_paper_climb_needs_the_treads_to_grip_the_edge():
     grips = sb.simulate("climb", params=sb.Params(sigma_S=8.0), ideal_sensors=True, floating_base=True, mu_edge=3.0)
     assert grips["completed"]
     assert grips["edge_load"]["max_friction_ratio"] > abs(1.0 / np.tan(np.radians(150.0)))
+
+
+def test_exact_edge_timing_from_python(tmp_path):
+    """edge_timing="exact": the modelled encoders' edges where the integrated trajectory crosses
+    each boundary (issue 13). The same balance to within the seeds' spread, recorded in the log's
+    metadata; a bad name is a ValueError, a non-str a TypeError."""
+    path = tmp_path / "exact.mcap"
+    exact = sb.simulate("balance", duration=4.0, edge_timing="exact", out=path)
+    sampled = sb.simulate("balance", duration=4.0)
+    assert exact["completed"] and sampled["completed"]
+    # Different edge times, so a different run, but the same balance quality.
+    assert not np.array_equal(exact["x_hat"], sampled["x_hat"])
+    e, s = exact["table2"]["rms_tread_error"], sampled["table2"]["rms_tread_error"]
+    assert abs(e / s - 1) < 0.1, (e, s)
+    assert sb.read_log(path)["metadata"]["switchblade"]["edge_timing"] == "exact"
+    with pytest.raises(ValueError, match="edge timing"):
+        sb.simulate("balance", edge_timing="sometimes")
+    with pytest.raises(TypeError, match="edge_timing must be a str"):
+        sb.simulate("balance", edge_timing=1)

@@ -181,6 +181,10 @@ pub struct ScenarioArgs {
     /// 10% duty-cycle and 10 deg phase error on the encoders
     #[arg(long, help_heading = "Sensors")]
     pub encoder_errors: bool,
+    /// Encoder edge timing: sampled (default: the true angles every 0.5 ms, linear between) or
+    /// exact (where the integrated trajectory crosses each boundary)
+    #[arg(long, value_name = "HOW", value_parser = crate::edge_timing::EdgeTiming::parse, help_heading = "Sensors")]
+    pub edge_timing: Option<crate::edge_timing::EdgeTiming>,
     /// IMU noise seed
     #[arg(long, value_name = "N", help_heading = "Sensors")]
     pub seed: Option<u64>,
@@ -306,6 +310,9 @@ impl ScenarioArgs {
             s.estimator = v;
         }
         s.encoder_errors |= self.encoder_errors;
+        if let Some(e) = self.edge_timing {
+            s.edge_timing = e;
+        }
         if let Some(seed) = self.seed {
             s.seed = seed;
         }

@@ -123,7 +123,8 @@ impl<'a> Hybrid<'a> {
                     self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
                 }
                 Some((dt, f)) => {
-                    let mut ev = Sampled { segment: sys, dt: *dt, sampler: &mut **f };
+                    let exact = f.exact();
+                    let mut ev = Sampled { segment: sys, dt: *dt, sampler: &mut **f, exact };
                     self.integrator.integrate_until(&mut sys, self.t, &self.y, t_stop, &mut ev)
                 }
             }
@@ -173,6 +174,16 @@ pub trait Sampler {
         false
     }
 
+    /// Whether the sampler takes each step's interpolant whole ([`Sampler::sample_exact`])
+    /// instead of grid samples. Default: no.
+    fn exact(&self) -> bool {
+        false
+    }
+
+    /// The part [t_from, t_to] of one integrator step, whole (for [`Sampler::exact`]). Called
+    /// only for steps that are not [`Sampler::quiet`]. Default: nothing.
+    fn sample_exact(&mut self, _dense: &DenseOutput<DIM>, _t_from: f64, _t_to: f64) {}
+
     /// Samples one integrator step: [`Sampler::sample`] at the grid times `k·dt` for
     /// k = `k_first`, `k_first` + 1, … while k·dt ≤ `t_to`, with q from `dense`. One call a step,
     /// so an implementation can keep the loop inlined; the default calls `sample` at each point.
@@ -194,6 +205,8 @@ struct Sampled<'s, 'p> {
     segment: Segment<'p>,
     dt: f64,
     sampler: &'s mut dyn Sampler,
+    /// [`Sampler::exact`], asked once per call.
+    exact: bool,
 }
 
 impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
@@ -202,6 +215,13 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
     }
 
     fn on_step(&mut self, dense: &DenseOutput<DIM>, t_from: f64, t_to: f64) {
+        if self.exact {
+            // A quiet step crosses no boundary: the generators' memory may stay where it is.
+            if !self.sampler.quiet(&|c| dense.bound(c)) {
+                self.sampler.sample_exact(dense, t_from, t_to);
+            }
+            return;
+        }
         // Grid points k·dt in (t_from, t_to].
         let mut k = (t_from / self.dt).floor() + 1.0;
         if k * self.dt > t_to {

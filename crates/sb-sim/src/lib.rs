@@ -29,6 +29,7 @@ pub mod calibration;
 pub mod cli;
 pub mod closed_loop;
 pub mod design_study;
+pub mod edge_timing;
 pub mod floating;
 pub mod hybrid;
 pub mod integrator;

@@ -124,6 +124,9 @@ pub struct Scenario {
     pub observer: ObserverSettings,
     /// Encoder duty-cycle/phase errors on (10 %/10°) or off.
     pub encoder_errors: bool,
+    /// How the modelled encoders time their edges (default sampled every 0.5 ms;
+    /// [`crate::edge_timing`]).
+    pub edge_timing: crate::edge_timing::EdgeTiming,
     /// Noise seed.
     pub seed: u64,
     /// Fault injection: the tread-shaft encoder stops giving edges at this time \[s\].
@@ -171,6 +174,7 @@ impl Scenario {
             estimator: EstimatorKind::LikeEdge,
             observer: ObserverSettings::default(),
             encoder_errors: false,
+            edge_timing: crate::edge_timing::EdgeTiming::Sampled,
             seed: 1,
             tread_encoder_fails_at: None,
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
@@ -564,6 +568,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             seed: s.seed,
             state_estimator: s.state_estimator,
             tread_encoder_fails_at: s.tread_encoder_fails_at,
+            edge_timing: s.edge_timing,
             ..SensorSettings::default()
         })
     };
@@ -723,6 +728,9 @@ impl Outcome {
         m.insert("ideal_sensors".into(), s.ideal_sensors.to_string());
         m.insert("state_estimator".into(), s.state_estimator.name().into());
         m.insert("estimator".into(), s.estimator.name().into());
+        if s.edge_timing != crate::edge_timing::EdgeTiming::Sampled {
+            m.insert("edge_timing".into(), s.edge_timing.name().into());
+        }
         m.insert("seed".into(), s.seed.to_string());
         insert_params(&mut m, "param.", &s.params);
         if let Some(b) = &s.plant_params {

@@ -20,6 +20,8 @@ use sb_estim::{
 };
 use sb_model::{Coords, State};
 
+use crate::edge_timing::{EdgeTiming, ShaftCurve, feed_exact};
+
 /// Settings of the modelled sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorSettings {
@@ -31,8 +33,13 @@ pub struct SensorSettings {
     pub imu: ImuModelConfig,
     /// Seed of the IMU noise.
     pub seed: u64,
-    /// Sampling interval of the true angles for edge generation \[s\] (default 0.5 ms).
+    /// Sampling interval of the true angles for edge generation \[s\] (default 0.5 ms), with
+    /// [`EdgeTiming::Sampled`].
     pub edge_sample_dt: f64,
+    /// How the edges are timed: sampled every `edge_sample_dt` (default) or at the exact
+    /// crossings of the integrated trajectory ([`crate::edge_timing`]; the edge model's plant:
+    /// the floating base always samples).
+    pub edge_timing: EdgeTiming,
     /// Fusion settings (gear ratios, filter constants).
     pub fusion: FusionConfig<f64>,
     /// Which state estimate the controller gets.
@@ -50,6 +57,7 @@ impl Default for SensorSettings {
             imu: ImuModelConfig::default(),
             seed: 1,
             edge_sample_dt: 5e-4,
+            edge_timing: EdgeTiming::Sampled,
             fusion: FusionConfig::default(),
             state_estimator: StateEstimator::default(),
             tread_encoder_fails_at: None,
@@ -242,9 +250,12 @@ impl SensorChain {
         (self.observer_measurement(&readings), readings)
     }
 
-    /// Closes the encoder step at t and samples the IMU.
+    /// Closes the encoder step at t and samples the IMU. (With exact timing the step's
+    /// interpolant already reached t.)
     fn read(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> SensorReadings {
-        self.sample(t, q);
+        if self.settings.edge_timing == EdgeTiming::Sampled {
+            self.sample(t, q);
+        }
         let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
         let tread_shaft = self.tread_est.update(now);
         let tread_motor = self.motor_est.update(now);
@@ -287,6 +298,35 @@ impl crate::hybrid::Sampler for SensorChain {
             self.feed(t, q[0], q[1], q[2]);
             k += 1.0;
         }
+    }
+
+    fn exact(&self) -> bool {
+        self.settings.edge_timing == EdgeTiming::Exact
+    }
+
+    /// Both shafts' curves on the step, fed to their generators piece by monotone piece; an
+    /// edge after the tread-shaft encoder's failure time is dropped.
+    fn sample_exact(&mut self, dense: &crate::integrator::DenseOutput<{ crate::plant::DIM }>, t_from: f64, t_to: f64) {
+        let g = self.settings.fusion.gamma_t;
+        let (Some(tread), Some(motor)) = (
+            ShaftCurve::new(dense, &[0.0, 1.0, -1.0, 0.0], 1.0, self.rel0[0]),
+            ShaftCurve::new(dense, &[0.0, 0.0, 1.0, -1.0], g, self.rel0[1]),
+        ) else {
+            return;
+        };
+        let (lo, hi) = (tread.theta(t_from), tread.theta(t_to));
+        let clock = self.tread_est.config().clock_hz() as f64;
+        let fails = self.settings.tread_encoder_fails_at.map_or(u64::MAX, |tf| (tf * clock).ceil().max(0.0) as u64);
+        let mut errors = 0;
+        let est = &mut self.tread_est;
+        feed_exact(&mut self.tread_gen, &tread, lo, hi, |e| {
+            if e.tick < fails {
+                errors += u64::from(est.push_edge(e).is_err());
+            }
+        });
+        let est = &mut self.motor_est;
+        feed_exact(&mut self.motor_gen, &motor, lo, hi, |e| errors += u64::from(est.push_edge(e).is_err()));
+        self.edge_errors += errors;
     }
 
     /// Quiet when neither shaft can reach an edge boundary in the step: then the samples in

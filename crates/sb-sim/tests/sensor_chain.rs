@@ -105,3 +105,53 @@ fn the_observer_measurement_is_the_same_without_the_paper_fusion() {
     // The paper's chain did run on the one side (its x̂ exists once its IMU filter started).
     assert!(paper_estimates > 100, "{paper_estimates} paper estimates");
 }
+
+/// Edge times of the exact timing (`sb_sim::edge_timing`) against a 1 µs sampled reference on
+/// the same trajectory, and those of the 0.5 ms sampling the loop uses by default: the same
+/// edges, the exact ones on the reference's tick (25 ns) or one off, the 0.5 ms ones further.
+#[test]
+fn exact_edge_timing_is_the_fine_sampling_limit() {
+    use sb_estim::Edge;
+    use sb_estim::sensor_model::{EdgeGenerator, EncoderImperfections};
+    use sb_sim::edge_timing::{ShaftCurve, feed_exact};
+    let (y0, _) = start();
+    let mut f = rocking;
+    let tol = Tolerances { rtol: 1e-10, atol: 1e-13, ..Tolerances::default() };
+    let generator = || {
+        let mut g = EdgeGenerator::new(5000, 40_000_000, EncoderImperfections::TEN_PERCENT_TEN_DEGREES).unwrap();
+        g.start(0.0, 0.0);
+        g
+    };
+    let (mut exact, mut coarse, mut fine) = (generator(), generator(), generator());
+    let (mut e_exact, mut e_coarse, mut e_fine) = (Vec::<Edge>::new(), Vec::<Edge>::new(), Vec::<Edge>::new());
+    let c = [0.0, 1.0, -1.0, 0.0];
+    let angle = |y: &SVector<f64, DIM>| y[1] - y[2];
+    let mut stepper = Dopri5::new(&mut f, 0.0, &y0, 2.0, &tol, None).unwrap();
+    while !stepper.is_finished() {
+        let t_from = stepper.t();
+        let dense = *stepper.step(&mut f).unwrap();
+        let t_to = stepper.t();
+        let curve = ShaftCurve::new(&dense, &c, 1.0, angle(&y0)).unwrap();
+        feed_exact(&mut exact, &curve, curve.theta(t_from), curve.theta(t_to), |e| e_exact.push(e));
+        for (g, out, dt) in [(&mut coarse, &mut e_coarse, 5e-4), (&mut fine, &mut e_fine, 1e-6)] {
+            let mut k = (t_from / dt).floor() + 1.0;
+            while k * dt <= t_to {
+                let t = k * dt;
+                g.advance(t, angle(&dense.eval(t)) - angle(&y0), |e| out.push(e));
+                k += 1.0;
+            }
+        }
+    }
+    let worst = |a: &[Edge], b: &[Edge]| {
+        assert_eq!(a.len(), b.len(), "edge counts");
+        a.iter().zip(b).map(|(x, y)| {
+            assert_eq!((x.channel, x.polarity), (y.channel, y.polarity));
+            x.tick.abs_diff(y.tick)
+        }).max().unwrap()
+    };
+    let (d_exact, d_coarse) = (worst(&e_exact, &e_fine), worst(&e_coarse, &e_fine));
+    println!("{} edges; against 1 us sampling: exact within {d_exact} ticks, 0.5 ms sampling within {d_coarse} ticks (25 ns)", e_fine.len());
+    assert!(e_fine.len() > 2000, "{} edges", e_fine.len());
+    assert!(d_exact <= 1, "exact timing {d_exact} ticks off");
+    assert!(d_coarse > 10 * d_exact.max(1), "the 0.5 ms sampling is only {d_coarse} ticks off");
+}

@@ -183,17 +183,38 @@ impl EdgeGenerator {
         self.cross(t0, u0, t, u1, sink);
     }
 
+    /// Advances to time `t` \[s\] and angle `angle` \[rad\] along a stretch on which the shaft
+    /// angle was monotone since the previous call, stamping each boundary crossed at
+    /// `time_of(b)`: the time \[s\] the shaft passed angle b \[rad\] (the caller's root of its
+    /// own angle curve), instead of [`EdgeGenerator::advance`]'s linear interpolation between
+    /// samples. The first call without [`Self::start`] only starts.
+    #[inline]
+    pub fn advance_along(&mut self, t: f64, angle: f64, time_of: impl Fn(f64) -> f64, sink: impl FnMut(Edge)) {
+        let u1 = angle * self.cpr / core::f64::consts::TAU;
+        let Some((_, u0)) = self.last.replace((t, u1)) else {
+            return;
+        };
+        if self.quiet.0 <= u1 && u1 < self.quiet.1 {
+            return;
+        }
+        let per_cycle = core::f64::consts::TAU / self.cpr;
+        self.cross_with(u0, u1, |b| time_of(b * per_cycle), sink);
+    }
+
     /// The edges between samples (t0, u0) and (t, u1) in cycle units, after the quiet test failed.
     #[inline(never)]
-    fn cross(&mut self, t0: f64, u0: f64, t: f64, u1: f64, mut sink: impl FnMut(Edge)) {
+    fn cross(&mut self, t0: f64, u0: f64, t: f64, u1: f64, sink: impl FnMut(Edge)) {
+        self.cross_with(u0, u1, |b| t0 + (b - u0) / (u1 - u0) * (t - t0), sink);
+    }
+
+    /// The edges crossed from u0 to u1 (cycle units), boundary b at time `time_of(b)` \[s\].
+    #[inline]
+    fn cross_with(&mut self, u0: f64, u1: f64, time_of: impl Fn(f64) -> f64, mut sink: impl FnMut(Edge)) {
         self.quiet = self.bracket(u1);
         if !(u1.abs() < LIMIT && u0.abs() < LIMIT) || u1 == u0 {
             return;
         }
-        let stamp = |b: f64| {
-            let tc = t0 + (b - u0) / (u1 - u0) * (t - t0);
-            (tc * self.clock_hz).ceil().max(0.0) as u64
-        };
+        let stamp = |b: f64| (time_of(b) * self.clock_hz).ceil().max(0.0) as u64;
         let flip = |p: Polarity| match p {
             Polarity::Rising => Polarity::Falling,
             Polarity::Falling => Polarity::Rising,

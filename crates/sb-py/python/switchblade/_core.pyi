@@ -671,6 +671,7 @@ def simulate(
     plant_params: Optional[Union[Dict[str, float], Params]] = ...,
     plan: Optional[Dict[str, Any]] = ...,
     encoder_errors: bool = ...,
+    edge_timing: Literal["sampled", "exact"] = ...,
     seed: int = ...,
     rtol: float = ...,
     atol: float = ...,

@@ -119,6 +119,25 @@ impl<const N: usize> DenseOutput<N> {
         ((y0 + dy).min(y0) - bulge, (y0 + dy).max(y0) + bulge)
     }
 
+    /// The step's length as the interpolant normalises it, θ = (t − t_start)/span \[s\] (0 on a
+    /// degenerate segment).
+    #[must_use]
+    pub fn span(&self) -> f64 {
+        self.h
+    }
+
+    /// The interpolant of the linear functional c·y: (ρ₁, …, ρ₅) with c·y(θ) = ρ₁ + θρ₂ +
+    /// θ(1−θ)(ρ₃ + θρ₄ + θ(1−θ)ρ₅) (`c` acts on the first `R` components; on a degenerate
+    /// segment only ρ₁ is nonzero).
+    #[must_use]
+    pub fn functional<const R: usize>(&self, c: &SVector<f64, R>) -> [f64; 5] {
+        let dot = |r: &SVector<f64, N>| (0..R).map(|i| c[i] * r[i]).sum::<f64>();
+        if self.h == 0.0 {
+            return [dot(&self.r[0]), 0.0, 0.0, 0.0, 0.0];
+        }
+        core::array::from_fn(|k| dot(&self.r[k]))
+    }
+
     /// The first `R` components of [`DenseOutput::eval`] (the same arithmetic, row by row), for
     /// a caller that needs only part of the state.
     #[must_use]

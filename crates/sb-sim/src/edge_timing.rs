@@ -1,0 +1,229 @@
+//! When the modelled encoders' edges happen (issue 13): sampled, or exactly.
+//!
+//! [`EdgeTiming::Sampled`] (the default, what every closed-loop figure so far was measured
+//! with) feeds the edge generators the true angles every `SensorSettings::edge_sample_dt`
+//! (0.5 ms) from the integrator's dense output and interpolates linearly between samples: the
+//! timing error is second order in the spacing, a·dt²/8 in angle (a the shaft's angular
+//! acceleration).
+//!
+//! [`EdgeTiming::Exact`] times each edge where the dense output itself crosses the boundary:
+//! on each integrator step the shaft angle is a quartic in θ = (t − t₀)/h ([`ShaftCurve`], from
+//! the Dormand–Prince interpolant), split into monotone pieces at the zeros of its slope (sign
+//! changes on an 8-point grid, refined by bisection; two reversals closer than h/8 that cross no
+//! boundary are not seen, and if they cross one its two edges are lost together), each
+//! boundary's crossing found by safeguarded Newton to 1e-13 in θ. The edges are then those of
+//! the integrated trajectory to the integrator's own accuracy, and a step that crosses no
+//! boundary costs nothing ([`crate::hybrid::Sampler::quiet`]).
+
+use sb_estim::Edge;
+use sb_estim::sensor_model::EdgeGenerator;
+
+use crate::integrator::DenseOutput;
+use crate::plant::DIM;
+
+/// How the modelled encoders time their edges (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EdgeTiming {
+    /// Samples every `edge_sample_dt`, linear between them.
+    #[default]
+    Sampled,
+    /// The crossings of the integrator's dense output.
+    Exact,
+}
+
+impl EdgeTiming {
+    /// Parses `sampled` or `exact`.
+    ///
+    /// # Errors
+    /// A message naming the valid values.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "sampled" => Ok(Self::Sampled),
+            "exact" => Ok(Self::Exact),
+            _ => Err(format!("unknown edge timing '{s}': expected sampled or exact")),
+        }
+    }
+
+    /// The name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sampled => "sampled",
+            Self::Exact => "exact",
+        }
+    }
+}
+
+/// A shaft angle over one integrator step, angle(θ) = gain·(c·q(θ) − offset) \[rad\], θ ∈ [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShaftCurve {
+    /// ρ₁ … ρ₅ of the interpolant ([`DenseOutput::functional`]), scaled and offset.
+    rho: [f64; 5],
+    t_start: f64,
+    span: f64,
+}
+
+impl ShaftCurve {
+    /// The curve of gain·(c·q − offset) on `dense`'s step; `None` on a degenerate one.
+    #[must_use]
+    pub fn new(dense: &DenseOutput<DIM>, c: &[f64; 4], gain: f64, offset: f64) -> Option<Self> {
+        let span = dense.span();
+        if span == 0.0 {
+            return None;
+        }
+        let mut rho = dense.functional(&nalgebra::Vector4::from(*c));
+        rho[0] -= offset;
+        Some(Self { rho: rho.map(|r| gain * r), t_start: dense.t_start(), span })
+    }
+
+    /// θ at time t.
+    #[must_use]
+    pub fn theta(&self, t: f64) -> f64 {
+        (t - self.t_start) / self.span
+    }
+
+    /// Time at θ \[s\].
+    #[must_use]
+    pub fn time(&self, theta: f64) -> f64 {
+        self.t_start + theta * self.span
+    }
+
+    /// The angle at θ \[rad\].
+    #[must_use]
+    #[inline]
+    pub fn angle(&self, s: f64) -> f64 {
+        let [r1, r2, r3, r4, r5] = self.rho;
+        let p = s * (1.0 - s);
+        r1 + s * r2 + p * (r3 + s * r4 + p * r5)
+    }
+
+    /// d angle / dθ \[rad\].
+    #[must_use]
+    #[inline]
+    pub fn slope(&self, s: f64) -> f64 {
+        let [_, r2, r3, r4, r5] = self.rho;
+        let p = s * (1.0 - s);
+        let dp = 1.0 - 2.0 * s;
+        r2 + dp * (r3 + s * r4 + p * r5) + p * (r4 + dp * r5)
+    }
+
+    /// θ in [lo, hi] where the angle is `b`, the curve monotone there with `b` between its ends
+    /// (safeguarded Newton from the chord's guess; the nearer end if `b` is just outside, as
+    /// rounding can put it).
+    #[must_use]
+    pub fn solve(&self, b: f64, lo: f64, hi: f64) -> f64 {
+        let (mut a, mut c) = (lo, hi);
+        let (fa, fc) = (self.angle(a) - b, self.angle(c) - b);
+        if fa == 0.0 {
+            return a;
+        }
+        if fa.signum() == fc.signum() {
+            return if fa.abs() <= fc.abs() { a } else { c };
+        }
+        let rising = fc > 0.0;
+        let mut s = a + (c - a) * (fa / (fa - fc));
+        for _ in 0..40 {
+            let f = self.angle(s) - b;
+            if f == 0.0 {
+                return s;
+            }
+            // Keep the bracket: [a, c] with angle − b < 0 at the low side of a rising curve.
+            if (f < 0.0) == rising {
+                a = s;
+            } else {
+                c = s;
+            }
+            let d = self.slope(s);
+            let mut next = s - f / d;
+            if !(next > a && next < c) {
+                next = 0.5 * (a + c);
+            }
+            let done = (next - s).abs() < 1e-13;
+            s = next;
+            if done || c - a < 1e-13 {
+                break;
+            }
+        }
+        s
+    }
+
+    /// Whether the curve is monotone on the whole step by its coefficients alone: the slope's
+    /// variable part is within |ρ₃| + |ρ₄| + |ρ₅|/4 + (|ρ₄| + |ρ₅|)/4 of ρ₂.
+    #[must_use]
+    #[inline]
+    pub fn surely_monotone(&self) -> bool {
+        let [_, r2, r3, r4, r5] = self.rho.map(f64::abs);
+        r2 > r3 + 1.25 * r4 + 0.5 * r5
+    }
+
+    /// Bounds [lo, hi] of the angle over the whole step (the chord ± the bulge, as
+    /// [`DenseOutput::bound`]).
+    #[must_use]
+    #[inline]
+    pub fn range(&self) -> (f64, f64) {
+        let [r1, r2, r3, r4, r5] = self.rho;
+        let bulge = (r3.abs() + r4.abs() + 0.25 * r5.abs()) * 0.25;
+        ((r1 + r2).min(r1) - bulge, (r1 + r2).max(r1) + bulge)
+    }
+
+    /// The θ in (lo, hi) where the slope changes sign, in order (at most 8; see the module docs).
+    #[must_use]
+    pub fn reversals(&self, lo: f64, hi: f64) -> ([f64; 8], usize) {
+        const GRID: usize = 8;
+        let mut out = [0.0; 8];
+        let mut n = 0;
+        if self.surely_monotone() {
+            return (out, n);
+        }
+        let mut a = lo;
+        let mut da = self.slope(a);
+        for k in 1..=GRID {
+            let b = lo + (hi - lo) * (k as f64 / GRID as f64);
+            let db = self.slope(b);
+            if da != 0.0 && db != 0.0 && da.signum() != db.signum() {
+                // Bisection on the slope.
+                let (mut x0, mut x1, mut d0) = (a, b, da);
+                for _ in 0..45 {
+                    let m = 0.5 * (x0 + x1);
+                    let dm = self.slope(m);
+                    if dm == 0.0 {
+                        x0 = m;
+                        x1 = m;
+                        break;
+                    }
+                    if dm.signum() == d0.signum() {
+                        x0 = m;
+                        d0 = dm;
+                    } else {
+                        x1 = m;
+                    }
+                }
+                out[n] = 0.5 * (x0 + x1);
+                n += 1;
+            }
+            a = b;
+            da = db;
+        }
+        (out, n)
+    }
+}
+
+/// Margin on the quiet test of one curve \[rad\] (as the sensor chain's, `sensors.rs`).
+const QUIET_MARGIN: f64 = 1e-9;
+
+/// Feeds `generator` the curve from θ = `lo` to `hi`, piece by monotone piece, each boundary
+/// stamped at its exact crossing; `sink` gets the edges in time order. Nothing when the curve
+/// stays between the generator's boundaries around its last angle.
+pub fn feed_exact(generator: &mut EdgeGenerator, curve: &ShaftCurve, lo: f64, hi: f64, mut sink: impl FnMut(Edge)) {
+    let (a, b) = curve.range();
+    if generator.quiet_over(a - QUIET_MARGIN, b + QUIET_MARGIN) {
+        return;
+    }
+    let (turns, n) = curve.reversals(lo, hi);
+    let mut from = lo;
+    for &to in turns[..n].iter().chain(core::iter::once(&hi)) {
+        let solve = |b: f64| curve.time(curve.solve(b, from, to));
+        generator.advance_along(curve.time(to), curve.angle(to), solve, &mut sink);
+        from = to;
+    }
+}
