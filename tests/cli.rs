@@ -149,5 +149,15 @@ fn transfer_from_the_floor_onto_the_edge() {
     assert!(err.contains("no balance on the idler at alpha = 130.0 deg"), "{err}");
     let (code, _, err) = cli(&["transfer", "--lift", "nan"]);
     assert_eq!(code, 2, "{err}");
+    // And on up the tread with the modelled sensors at a slow pace, to its end at alpha* 150 deg.
+    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--climb", "50"]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    let pose = stdout.lines().find(|l| l.starts_with("end pose")).unwrap();
+    let w: f64 = pose.split_whitespace().nth(3).unwrap().parse().unwrap();
+    let alpha: f64 = pose.split_whitespace().nth(6).unwrap().parse().unwrap();
+    assert!((w - 0.252).abs() < 0.01 && (alpha - 150.0).abs() < 1.2, "{pose}");
+    let (code, _, err) = cli(&["transfer", "--climb", "50", "--duration", "20"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("shorter than the transfer and the climb"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

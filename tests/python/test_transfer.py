@@ -48,6 +48,21 @@ def test_a_swing_too_fast_gives_up_with_its_reason():
     assert stopped.size > 0 and (r["u"][stopped[0]:] == 0.0).all()
 
 
+def test_and_on_up_the_tread_to_its_end():
+    """climb=: after the lift, 1 s at the perch, then up a path to the main job's alpha* and the
+    tread's end (ideal sensors here: the modelled ones need the slow pace of the Rust tests)."""
+    r = sb.transfer(sb.Params(sigma_S=8.0), climb=20.0, ideal_sensors=True)
+    assert r["held"], r["end"]
+    w, alpha = r["q"][-1, 0], np.degrees(r["q"][-1, 2])
+    assert abs(w - 0.252) < 0.01 and abs(alpha - 150.0) < 1.0, (w, alpha)
+    # The default duration: the swing, the ramp, the lift, the hold, the climb and 3 s.
+    assert r["t"][-1] == pytest.approx(3 + 1 + 2 + 1 + 20 + 3, abs=0.011)
+    with pytest.raises(ValueError, match="climb must be positive"):
+        sb.transfer(climb=-1.0)
+    with pytest.raises(ValueError, match="shorter than the transfer and the climb"):
+        sb.transfer(climb=20.0, duration=10.0)
+
+
 def test_bad_settings_are_value_and_type_errors():
     with pytest.raises(ValueError, match="no balance on the idler at alpha = 130.0 deg"):
         sb.transfer(alpha_deg=130.0)

@@ -16,13 +16,15 @@ use crate::sim::rows;
 /// against the step edge (the two-contact pose at tread angle `alpha_deg` of the stair's climb
 /// start), the chassis swings over the edge (`swing` s), u1 ramps (`unload` s, and on until the
 /// tread-shaft encoder sees the belt move), the edge controller takes over and lifts the perch
-/// `lift` m up the edge. Returns {"t", "q", "qd", "x_hat", "x_ref", "u" (arrays as
+/// `lift` m up the edge; with `climb` (s), after 1 s there, on up a path to the main job's α*
+/// and the tread's end in that time (`duration` default 14 s, or the whole run and 3 s with
+/// `climb`). Returns {"t", "q", "qd", "x_hat", "x_ref", "u" (arrays as
 /// `simulate`'s), "end", "completed", "held" (on the edge in the balance phase), "phase",
 /// "stair_changes", "edge_min_normal_force", "idler_max_friction_ratio", "pose" {"w",
 /// "alpha", "theta_floor", "theta_edge"}, "energy_residual", "log"}; `out` writes the MCAP
 /// log. ValueError for bad settings, a stair the robot cannot span, or no perch at alpha.
 #[pyfunction]
-#[pyo3(signature = (params = None, *, alpha_deg = 164.0, rise = 0.178, run = 0.279, swing = 3.0, unload = 1.0, lift = 0.02, duration = 14.0, mu_edge = 1e6, ideal_sensors = false, seed = 1, out = None))]
+#[pyo3(signature = (params = None, *, alpha_deg = 164.0, rise = 0.178, run = 0.279, swing = 3.0, unload = 1.0, lift = 0.02, duration = None, mu_edge = 1e6, ideal_sensors = false, seed = 1, climb = None, out = None))]
 #[allow(clippy::too_many_arguments)]
 fn transfer<'py>(
     py: Python<'py>,
@@ -33,10 +35,11 @@ fn transfer<'py>(
     swing: f64,
     unload: f64,
     lift: f64,
-    duration: f64,
+    duration: Option<f64>,
     mu_edge: f64,
     ideal_sensors: bool,
     seed: u64,
+    climb: Option<f64>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = TransferScenario {
@@ -47,10 +50,14 @@ fn transfer<'py>(
         swing,
         unload,
         lift,
-        duration,
+        duration: duration.unwrap_or(match climb {
+            Some(c) => swing + unload + 2.0 + sb_sim::transfer_scenario::CLIMB_SETTLE + c + 3.0,
+            None => 14.0,
+        }),
         mu_edge,
         ideal_sensors,
         seed,
+        climb,
     };
     let log = out.clone();
     let o = py.detach(move || fly(&s, log.as_deref())).map_err(value)?;

@@ -1,6 +1,7 @@
 //! `switchblade transfer`: the floor → edge transfer of issue 16 on the floating base
 //! ([`crate::floating::transfer`]), from standing on the idler with the run against the step
-//! edge to balancing on the edge, 2 cm up it. Exit code 0 when the robot ends on the edge in
+//! edge to balancing on the edge, 2 cm up it (and with `--climb S` on up the tread to its end).
+//! Exit code 0 when the robot ends on the edge in
 //! the transfer law's balance phase, 1 when it fell or the law gave up (the reason printed and
 //! logged), 2 for invalid settings.
 
@@ -37,9 +38,13 @@ pub struct TransferArgs {
     /// How far the perch moves up the edge after the hand-over, in 2 s (m)
     #[arg(long, value_name = "M", value_parser = number, default_value_t = 0.02)]
     pub lift: f64,
-    /// Simulated time (s)
-    #[arg(long, value_name = "S", value_parser = number, default_value_t = 14.0)]
-    pub duration: f64,
+    /// Simulated time (s; default 14, or the transfer and the climb and 3 s with --climb)
+    #[arg(long, value_name = "S", value_parser = number)]
+    pub duration: Option<f64>,
+    /// Climb on up the tread to its end at the main job's alpha* in this time (s), after 1 s at
+    /// the lifted perch (with the modelled sensors a slow pace holds: 50 s)
+    #[arg(long, value_name = "S", value_parser = number)]
+    pub climb: Option<f64>,
     /// Coulomb coefficient of the treads on the edge (default: the paper's gripping edge)
     #[arg(long, value_name = "MU", value_parser = number, default_value_t = 1e6)]
     pub mu_edge: f64,
@@ -75,10 +80,14 @@ fn fly(a: &TransferArgs) -> Result<ExitCode, String> {
         swing: a.swing,
         unload: a.unload,
         lift: a.lift,
-        duration: a.duration,
+        duration: a.duration.unwrap_or(match a.climb {
+            Some(c) => a.swing + a.unload + 2.0 + crate::transfer_scenario::CLIMB_SETTLE + c + 3.0,
+            None => 14.0,
+        }),
         mu_edge: a.mu_edge,
         ideal_sensors: a.ideal_sensors,
         seed: a.seed,
+        climb: a.climb,
     };
     let o = transfer(&s, a.out.as_deref())?;
     let rec = o.run.stair.ok_or("the floating base reports its stair contacts")?;
@@ -86,6 +95,9 @@ fn fly(a: &TransferArgs) -> Result<ExitCode, String> {
     println!("scenario            transfer (floor -> edge, alpha {:.1} deg, w_S {:.4} m)", a.alpha, o.pose.w);
     println!("end                 {}", o.end);
     println!("phase               {:?}", o.phase);
+    if let Some(last) = o.run.trace.q.last() {
+        println!("end pose            w {:.4} m, alpha {:.2} deg, theta {:.2} deg", last[0], last[2].to_degrees(), last[3].to_degrees());
+    }
     println!("stair contact changes {}", rec.changes);
     println!("edge normal >=      {:.2} N", rec.loads[crate::floating::plant::EDGE].min_normal_force);
     println!("peak u              {:.3} {:.3}", peak[0], peak[1]);

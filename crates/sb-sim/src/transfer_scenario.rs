@@ -37,7 +37,15 @@ pub struct TransferScenario {
     pub ideal_sensors: bool,
     /// Seed of the sensor noise.
     pub seed: u64,
+    /// Climb on after the lift \[s\]: 1 s at the lifted perch, then a path to the main job's
+    /// α* and up the tread to its end in this time (`None`: hold the lifted perch). With the
+    /// modelled sensors a slow pace is what holds (50 s: 47 of seeds 1–50 reach the end,
+    /// `crates/sb-sim/tests/floor_edge_transfer.rs`).
+    pub climb: Option<f64>,
 }
+
+/// The hold at the lifted perch before a climb \[s\].
+pub const CLIMB_SETTLE: f64 = 1.0;
 
 impl Default for TransferScenario {
     /// Table I on the residential stair, the touch at 164°, 3 s swing, 1 s ramp, 2 cm lift,
@@ -55,6 +63,7 @@ impl Default for TransferScenario {
             mu_edge: 1e6,
             ideal_sensors: false,
             seed: 1,
+            climb: None,
         }
     }
 }
@@ -76,6 +85,23 @@ pub struct TransferOutcome {
     pub logged: Option<usize>,
 }
 
+/// The climb after the lift: from the lifted perch to the main job's α* 2 cm further up, then
+/// along α* to the end of the main job's climb (`Scenario::preset(Kind::Climb)` for this robot).
+///
+/// # Errors
+/// No climb for this robot at α*, or a path off the equilibrium manifold.
+pub fn climb_path(s: &TransferScenario, p: &sb_model::Params<f64>, pose: &TransferPose) -> Result<sb_control::Path<f64>, String> {
+    let mut main = crate::scenario::Scenario::preset(crate::scenario::Kind::Climb);
+    main.params = s.params;
+    let (_, w_end) = main.manifold_path(p)?.w_range();
+    let w_lifted = pose.w + s.lift;
+    let knots = [(w_lifted, pose.alpha), (w_lifted + 0.02, main.alpha), (w_end, main.alpha)];
+    if !(w_lifted + 0.02 < w_end) {
+        return Err(format!("the lifted perch (w = {w_lifted:.3} m) leaves no climb below the tread's end ({w_end:.3} m)"));
+    }
+    sb_control::Path::new(p, &knots, 8).map_err(|e| format!("no climb from the lifted perch: {e:?}"))
+}
+
 /// Flies `s`, writing the MCAP log to `log` if given (during the run).
 ///
 /// # Errors
@@ -94,6 +120,11 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     if !s.alpha.is_finite() {
         return Err("alpha must be finite".into());
     }
+    if let Some(c) = s.climb {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(format!("climb must be positive and finite, got {c}"));
+        }
+    }
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
     let pose = TransferPose::new(&p, &stair, s.alpha)?;
     let mut plant = FloatingPlant::new(p);
@@ -107,7 +138,14 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
         None => None,
     };
     let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
-    let after = AfterHandover { lift: s.lift, ..AfterHandover::LIFTED };
+    let mut after = AfterHandover { lift: s.lift, ..AfterHandover::LIFTED };
+    if let Some(move_time) = s.climb {
+        after = AfterHandover { path: Some(climb_path(s, &p, &pose)?), settle: CLIMB_SETTLE, move_time, ..after };
+        let needed = s.swing + s.unload + after.lift_time + CLIMB_SETTLE + move_time;
+        if s.duration < needed {
+            return Err(format!("duration {} s is shorter than the transfer and the climb ({needed:.1} s)", s.duration));
+        }
+    }
     let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, s.swing, s.unload, 10.0), after, s.duration, sensing, record)?;
     let held = run.end.completed() && phase == Phase::Balance;
     let end = match phase {
@@ -124,6 +162,9 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
             meta.insert("seed".to_string(), s.seed.to_string());
             meta.insert("rise_m".to_string(), format!("{:?}", stair.rise));
             meta.insert("phase".to_string(), format!("{phase:?}"));
+            if let Some(c) = s.climb {
+                meta.insert("climb_s".to_string(), format!("{c:?}"));
+            }
             crate::scenario::insert_params(&mut meta, "param.", &s.params);
             meta.insert("end".to_string(), end.clone());
             Some(stream.finish(&run.trace, &run.trace.events, &end, &meta).map_err(|e| format!("cannot finish {}: {e}", path.display()))?)

@@ -733,17 +733,20 @@ def transfer(
     swing: float = 3.0,
     unload: float = 1.0,
     lift: float = 0.02,
-    duration: float = 14.0,
+    duration: Optional[float] = None,
     mu_edge: float = 1e6,
     ideal_sensors: bool = False,
     seed: int = 1,
+    climb: Optional[float] = None,
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """The floor -> edge transfer on the floating base (issue 16, ``switchblade transfer``):
     from standing on the idler with the tread run against the edge (the climb start's
     two-contact pose at ``alpha_deg``), the chassis swings over the edge, u1 ramps until the
     tread-shaft encoder sees the belt move, and the edge controller lifts the perch ``lift`` m up
-    the edge. Returns {"t", "q" (N, 4), "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end",
+    the edge; with ``climb`` (s), after 1 s there, on up a path to the main job's alpha* and the
+    tread's end in that time (``duration`` defaults to 14 s, or the whole run and 3 s with
+    ``climb``). Returns {"t", "q" (N, 4), "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end",
     "completed", "held", "phase", "stair_changes", "edge_min_normal_force",
     "idler_max_friction_ratio", "pose" {"w", "alpha", "theta_floor", "theta_edge"},
     "energy_residual", "log"}. ValueError for bad settings, a stair the robot cannot span, or
