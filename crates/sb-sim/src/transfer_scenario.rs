@@ -120,10 +120,8 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     if !s.alpha.is_finite() {
         return Err("alpha must be finite".into());
     }
-    if let Some(c) = s.climb {
-        if !(c.is_finite() && c > 0.0) {
-            return Err(format!("climb must be positive and finite, got {c}"));
-        }
+    if let Some(c) = s.climb.filter(|c| !(c.is_finite() && *c > 0.0)) {
+        return Err(format!("climb must be positive and finite, got {c}"));
     }
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
     let pose = TransferPose::new(&p, &stair, s.alpha)?;
