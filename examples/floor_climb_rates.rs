@@ -14,6 +14,7 @@ use switchblade::sim::floating::transfer::{AfterHandover, Recording, TransferPos
 use switchblade::sim::floating::{FloatingPlant, TreadFriction};
 use switchblade::sim::scenario::{Kind, Scenario};
 use switchblade::sim::sensors::SensorSettings;
+use switchblade::sim::transfer_scenario::{CLIMB_SETTLE, TransferScenario, climb_path};
 
 fn main() -> Result<(), String> {
     let a: Vec<String> = std::env::args().collect();
@@ -28,14 +29,14 @@ fn main() -> Result<(), String> {
     plant.model.mu_edge = 1e6;
     plant.model.tread_friction = TreadFriction::EdgeNormal;
     let pose = TransferPose::new(&p, &stair, 164f64.to_radians()).map_err(|e| e.to_string())?;
-    let mut main = Scenario::preset(Kind::Climb);
-    main.params.sigma_s = 8.0;
+    let main = Scenario { params: b, ..Scenario::preset(Kind::Climb) };
     let (_, w1) = main.manifold_path(&p)?.w_range();
     let alpha = main.alpha;
-    let w_lifted = pose.w + AfterHandover::LIFTED.lift;
-    let path = switchblade::control::Path::new(&p, &[(w_lifted, pose.alpha), (w_lifted + 0.02, alpha), (w1, alpha)], 8).map_err(|e| format!("{e:?}"))?;
+    // The path `switchblade transfer --climb` flies.
+    let s = TransferScenario { params: b, climb: Some(move_time), ..TransferScenario::default() };
+    let path = climb_path(&s, &p, &pose)?;
     let (_, b_s, a_t, b_t) = AfterHandover::LIFTED.compensator;
-    let after = AfterHandover { path: Some(path), settle: 1.0, move_time, compensator: (a_s, b_s, a_t, b_t), ..AfterHandover::LIFTED };
+    let after = AfterHandover { path: Some(path), settle: CLIMB_SETTLE, move_time, compensator: (a_s, b_s, a_t, b_t), ..AfterHandover::LIFTED };
     let mut reached = 0;
     for seed in 1..=seeds {
         let sensing = Sensing::Models(SensorSettings { seed, ..Default::default() });

@@ -18,6 +18,7 @@ fn invalid_settings_are_rejected_with_exit_code_2() {
         (vec!["balance", "--frobnicate"], "unexpected argument '--frobnicate'"),
         (vec!["balance", "--estimator", "magic"], "estimator"),
         (vec!["balance", "--edge-timing", "sometimes"], "expected sampled or exact"),
+        (vec!["balance", "--floating-base", "--edge-timing", "exact"], "the floating base samples its encoders"),
         (vec!["climb", "--duration", "2"], "shorter than the move time 20 s"),
     ] {
         let (code, _, err) = cli(&args);

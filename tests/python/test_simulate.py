@@ -194,3 +194,5 @@ def test_exact_edge_timing_from_python(tmp_path):
         sb.simulate("balance", edge_timing="sometimes")
     with pytest.raises(TypeError, match="edge_timing must be a str"):
         sb.simulate("balance", edge_timing=1)
+    with pytest.raises(ValueError, match="floating base samples"):
+        sb.simulate("balance", floating_base=True, edge_timing="exact")

@@ -50,6 +50,24 @@ pub struct SymMass<T: Real> {
 }
 
 impl<T: Real> SymMass<T> {
+    /// M(q) from the tread position w and sin/cos(α − θ) (`sd`, `cd`): the only ways q enters it.
+    #[inline]
+    #[must_use]
+    pub fn with(k: &ModelConstants<T>, w: T, sd: T, cd: T) -> Self {
+        let (m, big_r, a) = (k.m, k.big_r, k.a);
+        Self {
+            m11: m,
+            m13: -big_r * m,
+            m14: -a * sd,
+            m22: k.m22,
+            m24: k.m24,
+            // J_T + J_TM + m_T l_T (l_T − 2w) + m (R² + w²)
+            m33: k.m33_0 + w * (m * w - T::lit(2.0) * k.mt_lt),
+            m34: a * (big_r * sd - w * cd) - k.j_tm,
+            m44: k.m44,
+        }
+    }
+
     /// M s.
     #[inline]
     #[must_use]
@@ -75,25 +93,6 @@ impl<T: Real> SymMass<T> {
     }
 }
 
-impl<T: Real> SymMass<T> {
-    /// M(q) from the tread position w and sin/cos(α − θ) (`sd`, `cd`): the only ways q enters it.
-    #[inline]
-    #[must_use]
-    pub fn with(k: &ModelConstants<T>, w: T, sd: T, cd: T) -> Self {
-        let (m, big_r, a) = (k.m, k.big_r, k.a);
-        Self {
-            m11: m,
-            m13: -big_r * m,
-            m14: -a * sd,
-            m22: k.m22,
-            m24: k.m24,
-            // J_T + J_TM + m_T l_T (l_T − 2w) + m (R² + w²)
-            m33: k.m33_0 + w * (m * w - T::lit(2.0) * k.mt_lt),
-            m34: a * (big_r * sd - w * cd) - k.j_tm,
-            m44: k.m44,
-        }
-    }
-}
 
 /// Mechanical energy T + V \[J\] the fast way, for a simulator that reads it at every control
 /// instant: T = ½ q̇ᵀ M(q) q̇ with M from [`SymMass::with`] and

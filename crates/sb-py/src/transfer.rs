@@ -50,10 +50,7 @@ fn transfer<'py>(
         swing,
         unload,
         lift,
-        duration: duration.unwrap_or(match climb {
-            Some(c) => swing + unload + 2.0 + sb_sim::transfer_scenario::CLIMB_SETTLE + c + 3.0,
-            None => 14.0,
-        }),
+        duration: duration.unwrap_or(TransferScenario::default_duration(swing, unload, climb)),
         mu_edge,
         ideal_sensors,
         seed,

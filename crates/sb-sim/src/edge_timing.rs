@@ -9,16 +9,18 @@
 //! [`EdgeTiming::Exact`] times each edge where the dense output itself crosses the boundary:
 //! on each integrator step the shaft angle is a quartic in θ = (t − t₀)/h ([`ShaftCurve`], from
 //! the Dormand–Prince interpolant), split into monotone pieces at the zeros of its slope (sign
-//! changes on an 8-point grid, refined by bisection; two reversals closer than h/8 that cross no
-//! boundary are not seen, and if they cross one its two edges are lost together), each
-//! boundary's crossing found by safeguarded Newton to 1e-13 in θ. The edges are then those of
-//! the integrated trajectory to the integrator's own accuracy, and a step that crosses no
-//! boundary costs nothing ([`crate::hybrid::Sampler::quiet`]).
+//! changes on an 8-cell grid over the part of the step kept, refined by bisection; two reversals
+//! in one cell are not seen, and if the wiggle between them crosses a boundary its two edges
+//! are lost together), each boundary's crossing found by safeguarded Newton to 1e-13 in θ. The
+//! edges are then those of the integrated trajectory to the integrator's own accuracy. A step
+//! whose curve stays between the generator's boundaries around its last angle (a conservative
+//! bound of the interpolant) costs that bound alone.
 
 use sb_estim::Edge;
 use sb_estim::sensor_model::EdgeGenerator;
 
 use crate::integrator::DenseOutput;
+use crate::integrator::dopri5::interpolant_range;
 use crate::plant::DIM;
 
 /// How the modelled encoders time their edges (module docs).
@@ -120,7 +122,7 @@ impl ShaftCurve {
         if fa.signum() == fc.signum() {
             return if fa.abs() <= fc.abs() { a } else { c };
         }
-        let rising = fc > 0.0;
+        let rising = fc > fa;
         let mut s = a + (c - a) * (fa / (fa - fc));
         for _ in 0..40 {
             let f = self.angle(s) - b;
@@ -156,17 +158,17 @@ impl ShaftCurve {
         r2 > r3 + 1.25 * r4 + 0.5 * r5
     }
 
-    /// Bounds [lo, hi] of the angle over the whole step (the chord ± the bulge, as
+    /// Bounds [lo, hi] of the angle over the whole step ([`interpolant_range`], as
     /// [`DenseOutput::bound`]).
     #[must_use]
     #[inline]
     pub fn range(&self) -> (f64, f64) {
-        let [r1, r2, r3, r4, r5] = self.rho;
-        let bulge = (r3.abs() + r4.abs() + 0.25 * r5.abs()) * 0.25;
-        ((r1 + r2).min(r1) - bulge, (r1 + r2).max(r1) + bulge)
+        interpolant_range(&self.rho)
     }
 
-    /// The θ in (lo, hi) where the slope changes sign, in order (at most 8; see the module docs).
+    /// The θ in (lo, hi) where the slope changes sign, in order (the slope is a cubic: at most
+    /// three; see the module docs). A grid point where the slope is exactly zero (a shaft at
+    /// rest at the step's start) is passed over: the sign is compared with the last nonzero one.
     #[must_use]
     pub fn reversals(&self, lo: f64, hi: f64) -> ([f64; 8], usize) {
         const GRID: usize = 8;
@@ -177,10 +179,21 @@ impl ShaftCurve {
         }
         let mut a = lo;
         let mut da = self.slope(a);
+        if da == 0.0 {
+            // At rest at the start: the direction it leaves in.
+            da = self.slope(lo + (hi - lo) * 1e-6);
+        }
         for k in 1..=GRID {
             let b = lo + (hi - lo) * (k as f64 / GRID as f64);
             let db = self.slope(b);
-            if da != 0.0 && db != 0.0 && da.signum() != db.signum() {
+            if db == 0.0 || db.is_nan() {
+                continue;
+            }
+            if da == 0.0 {
+                (a, da) = (b, db);
+                continue;
+            }
+            if da.signum() != db.signum() && n < out.len() {
                 // Bisection on the slope.
                 let (mut x0, mut x1, mut d0) = (a, b, da);
                 for _ in 0..45 {
@@ -208,15 +221,13 @@ impl ShaftCurve {
     }
 }
 
-/// Margin on the quiet test of one curve \[rad\] (as the sensor chain's, `sensors.rs`).
-const QUIET_MARGIN: f64 = 1e-9;
-
 /// Feeds `generator` the curve from θ = `lo` to `hi`, piece by monotone piece, each boundary
-/// stamped at its exact crossing; `sink` gets the edges in time order. Nothing when the curve
-/// stays between the generator's boundaries around its last angle.
-pub fn feed_exact(generator: &mut EdgeGenerator, curve: &ShaftCurve, lo: f64, hi: f64, mut sink: impl FnMut(Edge)) {
+/// stamped at its exact crossing; `sink` gets the edges in time order. Nothing when the curve,
+/// widened by `margin` \[rad\] (the rounding between its bound and its values), stays between
+/// the generator's boundaries around its last angle.
+pub fn feed_exact(generator: &mut EdgeGenerator, curve: &ShaftCurve, lo: f64, hi: f64, margin: f64, mut sink: impl FnMut(Edge)) {
     let (a, b) = curve.range();
-    if generator.quiet_over(a - QUIET_MARGIN, b + QUIET_MARGIN) {
+    if generator.quiet_over(a - margin, b + margin) {
         return;
     }
     let (turns, n) = curve.reversals(lo, hi);

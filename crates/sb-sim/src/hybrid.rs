@@ -180,8 +180,8 @@ pub trait Sampler {
         false
     }
 
-    /// The part [t_from, t_to] of one integrator step, whole (for [`Sampler::exact`]). Called
-    /// only for steps that are not [`Sampler::quiet`]. Default: nothing.
+    /// The part [t_from, t_to] of one integrator step, whole (for [`Sampler::exact`]; the
+    /// sampler makes its own quiet test). Default: nothing.
     fn sample_exact(&mut self, _dense: &DenseOutput<DIM>, _t_from: f64, _t_to: f64) {}
 
     /// Samples one integrator step: [`Sampler::sample`] at the grid times `k·dt` for
@@ -216,10 +216,7 @@ impl EventFunctions<DIM, 2> for Sampled<'_, '_> {
 
     fn on_step(&mut self, dense: &DenseOutput<DIM>, t_from: f64, t_to: f64) {
         if self.exact {
-            // A quiet step crosses no boundary: the generators' memory may stay where it is.
-            if !self.sampler.quiet(&|c| dense.bound(c)) {
-                self.sampler.sample_exact(dense, t_from, t_to);
-            }
+            self.sampler.sample_exact(dense, t_from, t_to);
             return;
         }
         // Grid points k·dt in (t_from, t_to].

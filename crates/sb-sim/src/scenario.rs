@@ -320,6 +320,9 @@ impl Scenario {
         finite(self.pitch0, "pitch0")?;
         positive(self.phi_gain_scale, "phi gain scale")?;
         positive(self.mu_edge, "mu_edge")?;
+        if self.floating_base && self.edge_timing == crate::edge_timing::EdgeTiming::Exact && !self.ideal_sensors {
+            return Err("exact edge timing is for the edge model's plant: the floating base samples its encoders (edge timing sampled)".into());
+        }
         positive(self.rtol, "rtol")?;
         positive(self.atol, "atol")?;
         if self.kind != Kind::Balance {

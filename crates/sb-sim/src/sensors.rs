@@ -250,12 +250,10 @@ impl SensorChain {
         (self.observer_measurement(&readings), readings)
     }
 
-    /// Closes the encoder step at t and samples the IMU. (With exact timing the step's
-    /// interpolant already reached t.)
+    /// Closes the encoder step at t and samples the IMU. (The sample at t repeats the step's last
+    /// point, sampled or exact, so it adds no edge; it is there for a plant that fed nothing.)
     fn read(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> SensorReadings {
-        if self.settings.edge_timing == EdgeTiming::Sampled {
-            self.sample(t, q);
-        }
+        self.sample(t, q);
         let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
         let tread_shaft = self.tread_est.update(now);
         let tread_motor = self.motor_est.update(now);
@@ -278,7 +276,7 @@ impl SensorChain {
 
 /// Margin added to the integrator's bounds of the shaft angles before the quiet test \[rad\]: it
 /// covers the rounding between the bound and the sampled angles (both ~1e-14 rad).
-const QUIET_MARGIN: f64 = 1e-9;
+pub(crate) const QUIET_MARGIN: f64 = 1e-9;
 
 impl crate::hybrid::Sampler for SensorChain {
     fn sample(&mut self, t: f64, q: &Coords<f64>) {
@@ -305,7 +303,8 @@ impl crate::hybrid::Sampler for SensorChain {
     }
 
     /// Both shafts' curves on the step, fed to their generators piece by monotone piece; an
-    /// edge after the tread-shaft encoder's failure time is dropped.
+    /// edge stamped at or after the tread-shaft encoder's failure time is dropped (sampled
+    /// timing drops the edges of every sample at or after it: the same cut to one sample).
     fn sample_exact(&mut self, dense: &crate::integrator::DenseOutput<{ crate::plant::DIM }>, t_from: f64, t_to: f64) {
         let g = self.settings.fusion.gamma_t;
         let (Some(tread), Some(motor)) = (
@@ -319,13 +318,13 @@ impl crate::hybrid::Sampler for SensorChain {
         let fails = self.settings.tread_encoder_fails_at.map_or(u64::MAX, |tf| (tf * clock).ceil().max(0.0) as u64);
         let mut errors = 0;
         let est = &mut self.tread_est;
-        feed_exact(&mut self.tread_gen, &tread, lo, hi, |e| {
+        feed_exact(&mut self.tread_gen, &tread, lo, hi, QUIET_MARGIN, |e| {
             if e.tick < fails {
                 errors += u64::from(est.push_edge(e).is_err());
             }
         });
         let est = &mut self.motor_est;
-        feed_exact(&mut self.motor_gen, &motor, lo, hi, |e| errors += u64::from(est.push_edge(e).is_err()));
+        feed_exact(&mut self.motor_gen, &motor, lo, hi, QUIET_MARGIN * g.abs().max(1.0), |e| errors += u64::from(est.push_edge(e).is_err()));
         self.edge_errors += errors;
     }
 

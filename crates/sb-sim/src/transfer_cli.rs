@@ -80,10 +80,7 @@ fn fly(a: &TransferArgs) -> Result<ExitCode, String> {
         swing: a.swing,
         unload: a.unload,
         lift: a.lift,
-        duration: a.duration.unwrap_or(match a.climb {
-            Some(c) => a.swing + a.unload + 2.0 + crate::transfer_scenario::CLIMB_SETTLE + c + 3.0,
-            None => 14.0,
-        }),
+        duration: a.duration.unwrap_or(TransferScenario::default_duration(a.swing, a.unload, a.climb)),
         mu_edge: a.mu_edge,
         ideal_sensors: a.ideal_sensors,
         seed: a.seed,

@@ -47,6 +47,18 @@ pub struct TransferScenario {
 /// The hold at the lifted perch before a climb \[s\].
 pub const CLIMB_SETTLE: f64 = 1.0;
 
+impl TransferScenario {
+    /// The duration a run of these phases needs: 14 s without a climb; with one, the swing,
+    /// the ramp, the lift, the hold, the climb and 3 s (what the CLI and Python default to).
+    #[must_use]
+    pub fn default_duration(swing: f64, unload: f64, climb: Option<f64>) -> f64 {
+        match climb {
+            Some(c) => swing + unload + AfterHandover::LIFTED.lift_time + CLIMB_SETTLE + c + 3.0,
+            None => 14.0,
+        }
+    }
+}
+
 impl Default for TransferScenario {
     /// Table I on the residential stair, the touch at 164°, 3 s swing, 1 s ramp, 2 cm lift,
     /// 14 s, the paper's gripping edge (μ = 10⁶), modelled sensors, seed 1.
@@ -109,6 +121,9 @@ pub fn climb_path(s: &TransferScenario, p: &sb_model::Params<f64>, pose: &Transf
 /// robot cannot span, no perch on the idler or the edge at α), or the log's failure.
 pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutcome, String> {
     let p = s.params.build::<f64>().map_err(|e| e.to_string())?;
+    if let Some(c) = s.climb.filter(|c| !(c.is_finite() && *c > 0.0)) {
+        return Err(format!("climb must be positive and finite, got {c}"));
+    }
     for (v, what) in [(s.swing, "swing"), (s.unload, "unload"), (s.duration, "duration"), (s.mu_edge, "mu_edge")] {
         if !(v.is_finite() && v > 0.0) {
             return Err(format!("{what} must be positive and finite, got {v}"));
@@ -119,9 +134,6 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     }
     if !s.alpha.is_finite() {
         return Err("alpha must be finite".into());
-    }
-    if let Some(c) = s.climb.filter(|c| !(c.is_finite() && *c > 0.0)) {
-        return Err(format!("climb must be positive and finite, got {c}"));
     }
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
     let pose = TransferPose::new(&p, &stair, s.alpha)?;

@@ -179,7 +179,7 @@ fn from_the_floor_up_the_edge() {
 ///
 /// The pace is what holds it (2026-12-15, seeds 1–10, the balance compensator): a 12 s climb
 /// completes 3 of 10, 20 s 5, 30 s 8, 45 s 10; over seeds 1–50 (`cargo run --release --example
-/// floor_climb_rates -- MOVE_S 50`), 45 s 40/50, 50 s 47/50 (seed 19 tips in the transfer, as in
+/// floor_climb_rates -- 50 50`, the first number the climb's seconds), 45 s 40/50, 50 s 47/50 (seed 19 tips in the transfer, as in
 /// the lifted-perch test's 30 seeds; seed 39 runs past the tread's end at 35 s; seed 35 ends
 /// 1.3° off α*), 60 s 46/50. The failures mid-climb saturate both motors and bounce on the edge
 /// (w jumps by 2 cm between instants). The compensator's a_S is sharp: at 45 s, a_S = 0.05 or
@@ -188,15 +188,18 @@ fn from_the_floor_up_the_edge() {
 #[test]
 fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
     use sb_sim::scenario::{Kind, Scenario};
+    use sb_sim::transfer_scenario::{CLIMB_SETTLE, TransferScenario, climb_path};
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    let mut main = Scenario::preset(Kind::Climb);
-    main.params.sigma_s = 8.0;
+    let mut robot = sb_model::ParamsBuilder::default();
+    robot.sigma_s = 8.0;
+    let main = Scenario { params: robot, ..Scenario::preset(Kind::Climb) };
     let (_, w1) = main.manifold_path(&p).unwrap().w_range();
     let alpha = main.alpha;
-    let w_lifted = pose.w + AfterHandover::LIFTED.lift;
-    let path = sb_control::Path::new(&p, &[(w_lifted, pose.alpha), (w_lifted + 0.02, alpha), (w1, alpha)], 8).unwrap();
-    let after = AfterHandover { path: Some(path), settle: 1.0, move_time: 50.0, ..AfterHandover::LIFTED };
+    // The path `switchblade transfer --climb` flies.
+    let s = TransferScenario { params: robot, climb: Some(50.0), ..TransferScenario::default() };
+    let path = climb_path(&s, &p, &pose).unwrap();
+    let after = AfterHandover { path: Some(path), settle: CLIMB_SETTLE, move_time: 50.0, ..AfterHandover::LIFTED };
     let mut reached = 0;
     for seed in 1..=10 {
         let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });

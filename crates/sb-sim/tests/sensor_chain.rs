@@ -21,7 +21,7 @@ fn rocking(t: f64, _y: &SVector<f64, DIM>) -> SVector<f64, DIM> {
 }
 
 /// A value's every field as printed (the shortest round-trip form of each float, so equal text
-/// is equal bits, NaN included).
+/// is equal bits, but for NaN payloads: every NaN prints as NaN).
 fn bits(v: &impl std::fmt::Debug) -> String {
     format!("{v:?}")
 }
@@ -132,7 +132,7 @@ fn exact_edge_timing_is_the_fine_sampling_limit() {
         let dense = *stepper.step(&mut f).unwrap();
         let t_to = stepper.t();
         let curve = ShaftCurve::new(&dense, &c, 1.0, angle(&y0)).unwrap();
-        feed_exact(&mut exact, &curve, curve.theta(t_from), curve.theta(t_to), |e| e_exact.push(e));
+        feed_exact(&mut exact, &curve, curve.theta(t_from), curve.theta(t_to), 1e-9, |e| e_exact.push(e));
         for (g, out, dt) in [(&mut coarse, &mut e_coarse, 5e-4), (&mut fine, &mut e_fine, 1e-6)] {
             let mut k = (t_from / dt).floor() + 1.0;
             while k * dt <= t_to {
@@ -154,4 +154,47 @@ fn exact_edge_timing_is_the_fine_sampling_limit() {
     assert!(e_fine.len() > 2000, "{} edges", e_fine.len());
     assert!(d_exact <= 1, "exact timing {d_exact} ticks off");
     assert!(d_coarse > 10 * d_exact.max(1), "the 0.5 ms sampling is only {d_coarse} ticks off");
+}
+
+/// The sensor chain with exact timing (`SensorSettings::edge_timing`) against the same chain
+/// sampling every 1 µs, on the rocking trajectory with both encoders' imperfections: the same
+/// counts and edges at every reading (the shafts' curves, their gains and power-up offsets are
+/// the chain's), velocities within 1e-3.
+#[test]
+fn the_chain_with_exact_timing_reads_as_a_fine_sampling_does() {
+    use sb_estim::sensor_model::EncoderImperfections;
+    use sb_sim::edge_timing::EdgeTiming;
+    let (y0, q0) = start();
+    let base = SensorSettings { imperfections: EncoderImperfections::TEN_PERCENT_TEN_DEGREES, ..SensorSettings::default() };
+    let mut exact = SensorChain::new(SensorSettings { edge_timing: EdgeTiming::Exact, ..base }, 0.0, &q0).unwrap();
+    let dt = 1e-6;
+    let mut fine = SensorChain::new(SensorSettings { edge_sample_dt: dt, ..base }, 0.0, &q0).unwrap();
+    assert!(exact.exact() && !fine.exact());
+    let mut f = rocking;
+    let tol = Tolerances { rtol: 1e-10, atol: 1e-13, ..Tolerances::default() };
+    let mut stepper = Dopri5::new(&mut f, 0.0, &y0, 2.0, &tol, None).unwrap();
+    let (mut edges, mut steps) = ([0u64; 2], 0);
+    while !stepper.is_finished() {
+        let t_from = stepper.t();
+        let dense = *stepper.step(&mut f).unwrap();
+        let t_to = stepper.t();
+        exact.sample_exact(&dense, t_from, t_to);
+        fine.sample_step(&dense, (t_from / dt).floor() + 1.0, dt, t_to);
+        steps += 1;
+        if steps % 3 == 0 {
+            let q = dense.eval(t_to).fixed_rows::<4>(0).into_owned();
+            let d = rocking(t_to, &y0);
+            let qd = Coords::new(0.0, d[1], d[2], d[3]);
+            let (_, a) = exact.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            let (_, b) = fine.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            for (x, y, i) in [(a.tread_shaft, b.tread_shaft, 0), (a.tread_motor, b.tread_motor, 1)] {
+                assert_eq!((x.counts, x.edges), (y.counts, y.edges), "encoder {i} at t = {t_to}");
+                assert!((x.velocity - y.velocity).abs() <= 1e-3 * y.velocity.abs().max(1e-3), "encoder {i} velocity at t = {t_to}: {} vs {}", x.velocity, y.velocity);
+                edges[i] += u64::from(x.edges);
+            }
+        }
+    }
+    assert_eq!((exact.edge_errors(), fine.edge_errors()), (0, 0));
+    // Both encoders saw traffic.
+    assert!(edges[0] > 1000 && edges[1] > 1000, "edges {edges:?}");
 }

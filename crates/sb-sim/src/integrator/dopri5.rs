@@ -111,12 +111,11 @@ impl<const N: usize> DenseOutput<N> {
     pub fn bound<const R: usize>(&self, c: &SVector<f64, R>) -> (f64, f64) {
         let dot = |r: &SVector<f64, N>| (0..R).map(|i| c[i] * r[i]).sum::<f64>();
         let [r1, r2, r3, r4, r5] = &self.r;
-        let (y0, dy) = (dot(r1), dot(r2));
         if self.h == 0.0 {
+            let y0 = dot(r1);
             return (y0, y0);
         }
-        let bulge = (dot(r3).abs() + dot(r4).abs() + 0.25 * dot(r5).abs()) * 0.25;
-        ((y0 + dy).min(y0) - bulge, (y0 + dy).max(y0) + bulge)
+        interpolant_range(&[dot(r1), dot(r2), dot(r3), dot(r4), dot(r5)])
     }
 
     /// The step's length as the interpolant normalises it, θ = (t − t_start)/span \[s\] (0 on a
@@ -143,13 +142,7 @@ impl<const N: usize> DenseOutput<N> {
     #[must_use]
     #[inline]
     pub fn eval_head<const R: usize>(&self, t: f64) -> SVector<f64, R> {
-        let [r1, r2, r3, r4, r5] = &self.r;
-        if self.h == 0.0 {
-            return SVector::from_fn(|i, _| r1[i]);
-        }
-        let theta = (t - self.t_old) / self.h;
-        let theta1 = 1.0 - theta;
-        SVector::from_fn(|i, _| r1[i] + (r2[i] + (r3[i] + (r4[i] + r5[i] * theta1) * theta) * theta1) * theta)
+        self.eval_rows::<0, R>(t)
     }
 
     /// Components `FROM` … `FROM + R − 1` of [`DenseOutput::eval`] (the same arithmetic, row by
@@ -185,6 +178,17 @@ impl<const N: usize> DenseOutput<N> {
         let [r1, r2, r3, r4, r5] = &self.r;
         r1 + (r2 + (r3 + (r4 + r5 * theta1) * theta) * theta1) * theta
     }
+}
+
+/// Bounds [lo, hi] over θ ∈ [0, 1] of ρ₁ + θρ₂ + θ(1−θ)(ρ₃ + θρ₄ + θ(1−θ)ρ₅), the interpolant of
+/// a linear functional ([`DenseOutput::functional`]): within (|ρ₃| + |ρ₄| + |ρ₅|/4)/4 of the
+/// chord from ρ₁ to ρ₁ + ρ₂. Conservative.
+#[must_use]
+#[inline]
+pub fn interpolant_range(rho: &[f64; 5]) -> (f64, f64) {
+    let [y0, dy, r3, r4, r5] = *rho;
+    let bulge = (r3.abs() + r4.abs() + 0.25 * r5.abs()) * 0.25;
+    ((y0 + dy).min(y0) - bulge, (y0 + dy).max(y0) + bulge)
 }
 
 /// The quantities of one step attempt.
