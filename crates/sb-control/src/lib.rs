@@ -38,6 +38,7 @@
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+pub mod approach;
 pub mod augment;
 pub mod bryson;
 pub mod c2d;

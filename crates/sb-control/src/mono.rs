@@ -47,3 +47,28 @@ pub fn transfer_step_f64(
 ) -> Command<f64> {
     crate::Law::step(t, x, r)
 }
+
+/// The approach's step (issue 16): the floor controller, then the transfer, f32 and f64.
+pub type ApproachF32 = crate::approach::Approach<
+    f32,
+    Controller<f32, 1>,
+    crate::transfer::Transfer<f32, 16, Controller<f32, 5>, fn(f32, &Reference<f32>) -> Reference<f32>>,
+    fn(f32) -> Reference<f32>,
+>;
+/// See [`ApproachF32`].
+pub type ApproachF64 = crate::approach::Approach<
+    f64,
+    Controller<f64, 1>,
+    crate::transfer::Transfer<f64, 16, Controller<f64, 5>, fn(f64, &Reference<f64>) -> Reference<f64>>,
+    fn(f64) -> Reference<f64>,
+>;
+
+/// [`ApproachF32`]'s step.
+pub fn approach_step_f32(a: &mut ApproachF32, x: &State<f32>, r: &Reference<f32>) -> Command<f32> {
+    crate::Law::step(a, x, r)
+}
+
+/// [`ApproachF64`]'s step.
+pub fn approach_step_f64(a: &mut ApproachF64, x: &State<f64>, r: &Reference<f64>) -> Command<f64> {
+    crate::Law::step(a, x, r)
+}

@@ -216,3 +216,39 @@ fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
     }
     assert_eq!(reached, 10, "reached the tread's end in {reached} of 10 seeds");
 }
+
+/// The approach in the same run (ideal sensors, the σ_S = 8 robot): perched on the idler at the
+/// transfer's α, 2 cm short of the touch, the floor perch's design drives toward the step at
+/// 1 cm/s; the run touches the edge (2.47 s), the sprocket's rate stops against the commanded
+/// one, the approach hands over 50 ms later and the transfer lifts the perch and holds it (end
+/// 2.5 mm short of it, 0.13° off α).
+///
+/// Not yet with the modelled sensors (2026-12-15, seeds 1–5): the Kalman filter is the edge
+/// model's and on the floor its estimate sends the robot over within 0.2 s; the approach needs
+/// an estimator of the floor perch. The floor law runs without eq (20)'s sprocket term: at 164°
+/// its a_S / sin α makes the sprocket loop chatter at half the control rate.
+#[test]
+fn the_approach_touches_the_edge_and_hands_over_to_the_transfer() {
+    use sb_control::approach::ApproachPhase;
+    use sb_sim::floating::transfer::{ApproachStart, fly_approach};
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    let lifted = sb_model::equilibrium::equilibrium_at_w(&p, pose.w + AfterHandover::LIFTED.lift, pose.alpha).unwrap();
+    let (run, approach, phase, handed) =
+        fly_approach(&plant, &pose, ApproachStart::DEFAULT, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::LIFTED, 18.0, Sensing::Ideal, Recording::memory()).unwrap();
+    let rec = run.stair.unwrap();
+    let last = run.trace.q.last().unwrap();
+    // The plant's own touch: the edge contact closing.
+    let touch = rec.first_touchdown[EDGE];
+    println!(
+        "{}; approach {approach:?} handed at {handed:?} s (the edge touched at {touch:?} s); transfer {phase:?}; end w {:.4} (perch {:.4}) alpha {:.2} theta {:.2} deg; stair changes {}; edge min normal {:.2} N; peak u {:?}",
+        run.end, last[0], lifted.w, last[2].to_degrees(), last[3].to_degrees(), rec.changes, rec.loads[EDGE].min_normal_force, run.trace.peak_u()
+    );
+    assert_eq!(approach, ApproachPhase::Handed);
+    assert_eq!(phase, Phase::Balance);
+    assert!(run.end.completed(), "{}", run.end);
+    let (handed, touch) = (handed.unwrap(), touch.unwrap());
+    assert!(handed >= touch - 0.05 && handed <= touch + 0.1, "handed over at {handed} s, touched at {touch} s");
+    assert!((last[0] - lifted.w).abs() < 0.005 && (last[2] - pose.alpha).abs() < 0.01, "end w {} alpha {}", last[0], last[2]);
+}
+

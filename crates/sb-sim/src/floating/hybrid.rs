@@ -130,6 +130,9 @@ pub struct StairRecord {
     pub loads: [ContactLoad; POINTS],
     /// Touchdowns, lift-offs, slips and sticks.
     pub changes: usize,
+    /// When each contact first closed from open \[s\] (`None`: it never did, or was closed
+    /// from the start).
+    pub first_touchdown: [Option<f64>; POINTS],
 }
 
 impl<'a> FloatingHybrid<'a> {
@@ -327,7 +330,10 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
     }
 
     fn stair(&self) -> Option<StairRecord> {
-        Some(StairRecord { loads: self.loads, changes: self.touches.len() })
+        let first_touchdown = core::array::from_fn(|i| {
+            self.touches.iter().find(|e| e.point == i && e.from == Touch::Open && e.to != Touch::Open).map(|e| e.t)
+        });
+        Some(StairRecord { loads: self.loads, changes: self.touches.len(), first_touchdown })
     }
 
     fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError> {

@@ -27,6 +27,7 @@
 //! free with no slip direction (held by the two contacts, its stiction torque and the contact
 //! forces would be indeterminate); it takes one when it moves ([`super::plant::SLIP_ONSET`]).
 
+use sb_control::approach::{Approach, ApproachPhase, ApproachSettings};
 use sb_control::transfer::{Phase, Transfer, TransferSettings, TransferTable};
 use sb_model::equilibrium::equilibrium_at_w;
 use sb_model::floating_base::FbCoords;
@@ -266,6 +267,141 @@ pub fn fly_transfer(
     sensing: crate::closed_loop::Sensing,
     record: Recording<'_>,
 ) -> Result<(crate::closed_loop::Run, Phase), String> {
+    let (mut law, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
+    let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
+    // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
+    // contacts' forces would be indeterminate), the chassis in stiction at rest.
+    let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
+    let run = fly(plant, &z0, &zd0, two_contacts(joints), &mut law, observer.as_mut(), perch, duration, sensing, record)?;
+    Ok((run, law.phase()))
+}
+
+/// The approach before the transfer: where it starts and how it drives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachStart {
+    /// How far back from the touch the robot starts, perched at rest on the floor \[m\].
+    pub back: f64,
+    /// Driving speed along the floor \[m/s\] (reached in 1 s).
+    pub speed: f64,
+    /// The touch test and timeout ([`sb_control::approach`]).
+    pub settings: ApproachSettings<f64>,
+}
+
+impl ApproachStart {
+    /// 2 cm back, 1 cm/s, the touch when the sprocket's rate stays below a third of the
+    /// commanded one for 3 steps (while it is above 0.1 rad/s), 10 s timeout.
+    pub const DEFAULT: Self = Self {
+        back: 0.02,
+        speed: 0.01,
+        settings: ApproachSettings { h: 0.01, min_rate: 0.1, ratio: 1.0 / 3.0, confirm: 3, timeout: 10.0 },
+    };
+}
+
+/// What an approach flight ended with: the run, the approach's phase, the transfer's phase and
+/// when the touch was declared \[s\].
+pub type ApproachFlight = (crate::closed_loop::Run, ApproachPhase, Phase, Option<f64>);
+
+/// [`fly_transfer`] from further back: perched on the floor on the idler at the transfer's α,
+/// `start.back` m short of the touch, the floor perch's design ([`super::floor_perch`]) drives
+/// toward the step at `start.speed` until the run touches the edge, detected from the sensors
+/// ([`sb_control::approach`]); then the transfer from its start, and `after`.
+///
+/// # Errors
+/// As [`fly_transfer`]; no balance on the idler at the transfer's α; a non-positive `back` or
+/// `speed`.
+#[allow(clippy::too_many_arguments)]
+pub fn fly_approach(
+    plant: &FloatingPlant,
+    pose: &TransferPose,
+    start: ApproachStart,
+    settings: TransferSettings<f64>,
+    after: AfterHandover,
+    duration: f64,
+    sensing: crate::closed_loop::Sensing,
+    record: Recording<'_>,
+) -> Result<ApproachFlight, String> {
+    use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
+    if !(start.back.is_finite() && start.back > 0.0 && start.speed.is_finite() && start.speed > 0.0) {
+        return Err(format!("the approach needs a positive distance and speed, got {} m at {} m/s", start.back, start.speed));
+    }
+    let (transfer, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
+    let p = *plant.params();
+    let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
+    let design = floor.design(&DesignSettings::default()).map_err(|e| e.to_string())?;
+    // No sprocket term on the floor: no edge presses the belt (`TreadFriction::EdgeNormal`), and
+    // eq (20)'s a_S / sin α at 164° (a slope of 5.4 in ũ₁) makes the sprocket loop chatter at
+    // half the control rate (±0.35 in u₁ from step to step).
+    let (_, b_s, a_t, b_t) = BALANCE_COMPENSATOR;
+    let compensator = FrictionCompensator::new(0.0, b_s, a_t, b_t).map_err(|e| e.to_string())?;
+    let floor_law = Controller::new(GainSchedule::<f64, 1>::constant(design.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    // The touch pose, rolled back along the floor by `back` (x and φ together, the idler rolling).
+    let (z_touch, zd0) = two_contact_state(plant, pose, pose.theta_floor);
+    let toward = -z_touch[0].signum();
+    let mut z0 = z_touch;
+    z0[0] -= toward * start.back;
+    z0[3] -= toward * start.back / p.r();
+    // φ*(τ): the rate eases in over 1 s (smoothstep), then holds.
+    let (phi0, rate, ramp) = (z0[3], toward * start.speed / p.r(), 1.0);
+    let eq = floor.equilibrium;
+    let drive = move |tau: f64| {
+        let sigma = (tau / ramp).clamp(0.0, 1.0);
+        let (phi, phid) = if tau < ramp {
+            (phi0 + rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma), rate * sigma * sigma * (3.0 - 2.0 * sigma))
+        } else {
+            (phi0 + rate * (tau - 0.5 * ramp), rate)
+        };
+        let mut r = Reference::from(eq);
+        r.x[0] = phi;
+        r.x[3] = phid;
+        r
+    };
+    let mut law = Approach::new(floor_law, transfer, drive, ApproachSettings { h: settings.h, ..start.settings });
+    let contacts = super::floor_perch::perched_contacts(Contacts::stuck());
+    let run = fly(plant, &z0, &zd0, contacts, &mut law, observer.as_mut(), perch, duration, sensing, record)?;
+    Ok((run, law.phase(), law.next().phase(), law.handed_at()))
+}
+
+/// The closed loop of a transfer flight from (z, ż) on `contacts`.
+#[allow(clippy::too_many_arguments)]
+fn fly(
+    plant: &FloatingPlant,
+    z0: &FbCoords<f64>,
+    zd0: &FbCoords<f64>,
+    contacts: super::plant::FbContacts,
+    law: &mut dyn sb_control::Law<f64>,
+    observer: Option<&mut sb_control::Observer<f64, 5>>,
+    perch: sb_control::Reference<f64>,
+    duration: f64,
+    sensing: crate::closed_loop::Sensing,
+    record: Recording<'_>,
+) -> Result<crate::closed_loop::Run, String> {
+    let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, retention: record.retention, scene: record.scene, ..Default::default() };
+    let h = super::FloatingHybrid::from_state(plant, z0, zd0, contacts, loop_settings.tolerances).map_err(|e| e.to_string())?;
+    let mut quiet = |_: f64| {};
+    let progress = match record.progress {
+        Some(p) => p,
+        None => &mut quiet,
+    };
+    crate::closed_loop::run_flown::<_, 5>(h, law, observer, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())
+}
+
+/// The transfer law of a flight (the table, the edge controller and what follows the hand-over),
+/// the loop's reference (the edge perch) and the Kalman filter when `sensing` asks for it.
+#[allow(clippy::type_complexity)]
+fn transfer_law(
+    plant: &FloatingPlant,
+    pose: &TransferPose,
+    settings: TransferSettings<f64>,
+    after: AfterHandover,
+    sensing: crate::closed_loop::Sensing,
+) -> Result<
+    (
+        Transfer<f64, TABLE_POINTS, sb_control::Controller<f64, GAIN_POINTS>, impl FnMut(f64, &sb_control::Reference<f64>) -> sb_control::Reference<f64>>,
+        sb_control::Reference<f64>,
+        Option<sb_control::Observer<f64, 5>>,
+    ),
+    String,
+> {
     use sb_control::schedule::{NormRule, PAPER_POINTS, schedule};
     use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
     let p = *plant.params();
@@ -303,18 +439,12 @@ pub fn fly_transfer(
             None => held,
         }
     };
-    let mut law = Transfer::new(table, settings, edge, next);
-    let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
-    let loop_settings = crate::closed_loop::LoopSettings { duration, sensing, retention: record.retention, scene: record.scene, ..Default::default() };
-    // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
-    // contacts' forces would be indeterminate), the chassis in stiction at rest.
-    let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
-    let h = super::FloatingHybrid::from_state(plant, &z0, &zd0, two_contacts(joints), loop_settings.tolerances).map_err(|e| e.to_string())?;
+    let law = Transfer::new(table, settings, edge, next);
     // The Kalman filter (when the sensing asks for it) is the edge model's, scheduled along the
     // path like the gains; on two contacts its model is wrong (the assembly is held), and its
     // measurements correct it.
     let kalman = matches!(sensing, crate::closed_loop::Sensing::Models(s) if s.state_estimator == crate::sensors::StateEstimator::Kalman);
-    let mut observer = if kalman {
+    let observer = if kalman {
         let designs: Vec<_> = match after.path {
             Some(path) => schedule::<f64, PAPER_POINTS>(&p, &path, &design_settings, NormRule::None).map_err(|e| e.to_string())?.1.to_vec(),
             None => perch_design.into_iter().collect(),
@@ -323,11 +453,5 @@ pub fn fly_transfer(
     } else {
         None
     };
-    let mut quiet = |_: f64| {};
-    let progress = match record.progress {
-        Some(p) => p,
-        None => &mut quiet,
-    };
-    let run = crate::closed_loop::run_flown::<_, 5>(h, &mut law, observer.as_mut(), &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
-    Ok((run, law.phase()))
+    Ok((law, perch, observer))
 }

@@ -1,0 +1,140 @@
+//! The approach (issue 16, the sequence's first phase, §I): perched on the floor on the idler,
+//! the robot drives toward the step along a reference until its tread run touches the edge,
+//! then the next law (the floor → edge transfer, [`crate::transfer`]) takes over from its start.
+//!
+//! **The touch, from the sensors alone.** While the robot drives, the belt rolls on the floor
+//! and the sprocket's rate φ̇ follows the commanded φ̇*. When the run meets the edge the robot is
+//! held on two contacts and φ̇ stops: the touch is declared when |φ̇̂| stays below
+//! `ratio`·|φ̇*| for `confirm` consecutive steps while |φ̇*| ≥ `min_rate` (so neither the
+//! start from rest nor a lagging acceleration counts). The hand-over must be prompt: under the
+//! floor controller, still driving, a gripping belt pressed on the edge climbs it.
+//!
+//! **Phases.** [`ApproachPhase::Driving`] (the floor law on the drive reference) →
+//! [`ApproachPhase::Handed`] (the next law, every step from the hand-over's on, with the loop's
+//! reference); [`ApproachPhase::Safe`] (u = 0) when no touch comes within `timeout` s or the
+//! estimate is not finite. No allocation, `f32` or `f64`.
+
+use crate::controller::{Command, Law};
+use crate::trajectory::Reference;
+use sb_model::{Real, State};
+
+/// Settings of the approach and its touch test.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApproachSettings<T: Real> {
+    /// Control period \[s\].
+    pub h: T,
+    /// Commanded sprocket rate below which the touch test is off \[rad/s\].
+    pub min_rate: T,
+    /// The measured rate's fraction of the commanded one that counts as stopped.
+    pub ratio: T,
+    /// Consecutive stopped steps that declare the touch.
+    pub confirm: u32,
+    /// Longest drive before giving up \[s\].
+    pub timeout: T,
+}
+
+/// Why the approach gave up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ApproachAbort {
+    /// No touch within the timeout.
+    Timeout,
+    /// A non-finite estimate.
+    NonFinite,
+}
+
+/// Where the approach is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ApproachPhase {
+    /// Driving on the floor toward the step.
+    Driving,
+    /// The touch was seen; the next law runs.
+    Handed,
+    /// Motors off, with the reason.
+    Safe(ApproachAbort),
+}
+
+/// The approach law around the floor law `F` and the next law `N`; `D` gives the drive's
+/// reference at the time since the start \[s\].
+#[derive(Clone, Copy)]
+pub struct Approach<T: Real, F, N, D> {
+    floor: F,
+    next: N,
+    drive: D,
+    settings: ApproachSettings<T>,
+    phase: ApproachPhase,
+    tau: T,
+    stopped: u32,
+    last: Option<Reference<T>>,
+    /// Time of the hand-over since the start \[s\].
+    handed_at: Option<T>,
+}
+
+impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, N, D> {
+    /// Starts driving.
+    #[must_use]
+    pub fn new(floor: F, next: N, drive: D, settings: ApproachSettings<T>) -> Self {
+        Self { floor, next, drive, settings, phase: ApproachPhase::Driving, tau: T::zero(), stopped: 0, last: None, handed_at: None }
+    }
+
+    /// The phase now.
+    #[must_use]
+    pub fn phase(&self) -> ApproachPhase {
+        self.phase
+    }
+
+    /// The next law (the transfer), to read its own phase.
+    #[must_use]
+    pub fn next(&self) -> &N {
+        &self.next
+    }
+
+    /// When the touch was declared, in time since the start \[s\] (`None` before).
+    #[must_use]
+    pub fn handed_at(&self) -> Option<T> {
+        self.handed_at
+    }
+}
+
+impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Approach<T, F, N, D> {
+    fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
+        match self.phase {
+            ApproachPhase::Safe(_) => return Command::safe(),
+            ApproachPhase::Handed => return self.next.step(estimate, reference),
+            ApproachPhase::Driving => {}
+        }
+        if !estimate.iter().all(|v| v.finite()) {
+            self.phase = ApproachPhase::Safe(ApproachAbort::NonFinite);
+            return Command::safe();
+        }
+        let st = self.settings;
+        let r = (self.drive)(self.tau);
+        let (commanded, measured) = (r.x[3], estimate[3]);
+        let stopped = commanded.abs() >= st.min_rate && measured.abs() < st.ratio * commanded.abs();
+        self.stopped = if stopped { self.stopped + 1 } else { 0 };
+        if self.stopped >= st.confirm {
+            self.phase = ApproachPhase::Handed;
+            self.handed_at = Some(self.tau);
+            return self.next.step(estimate, reference);
+        }
+        if self.tau >= st.timeout {
+            self.phase = ApproachPhase::Safe(ApproachAbort::Timeout);
+            return Command::safe();
+        }
+        self.last = Some(r);
+        self.tau += st.h;
+        self.floor.step(estimate, &r)
+    }
+
+    /// The drive's reference while driving, the next law's after.
+    fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
+        match (self.phase, self.last) {
+            (ApproachPhase::Handed, _) => self.next.tracking(reference),
+            (_, Some(r)) => r,
+            (_, None) => *reference,
+        }
+    }
+
+    fn anchor(&mut self) -> Option<State<T>> {
+        if self.phase == ApproachPhase::Handed { self.next.anchor() } else { None }
+    }
+}
