@@ -160,5 +160,16 @@ fn transfer_from_the_floor_onto_the_edge() {
     let (code, _, err) = cli(&["transfer", "--climb", "50", "--duration", "20"]);
     assert_eq!(code, 2);
     assert!(err.contains("shorter than the transfer and the climb"), "{err}");
+    // The whole step with ideal sensors: the approach from 2 cm back, the touch seen, the
+    // transfer, the climb to the tread's end.
+    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.02", "--ideal-sensors", "--climb", "20"]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(stdout.contains("approach            handed over at"), "{stdout}");
+    let pose = stdout.lines().find(|l| l.starts_with("end pose")).unwrap();
+    let w: f64 = pose.split_whitespace().nth(3).unwrap().parse().unwrap();
+    assert!((w - 0.252).abs() < 0.01, "{pose}");
+    let (code, _, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.02"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("ideal sensors only"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -63,6 +63,20 @@ def test_and_on_up_the_tread_to_its_end():
         sb.transfer(climb=20.0, duration=10.0)
 
 
+def test_the_approach_touches_and_hands_over():
+    """approach=: perched on the idler 2 cm short, driving at 1 cm/s to the touch, which the
+    sprocket's rate shows; then the transfer (ideal sensors: the only ones it runs with yet)."""
+    r = sb.transfer(sb.Params(sigma_S=8.0), approach=0.02, ideal_sensors=True)
+    assert r["held"], r["end"]
+    assert 2.0 < r["approach_handed_at"] < 3.5, r["approach_handed_at"]
+    assert r["t"][-1] == pytest.approx(14.0 + 0.02 / 0.01 + 1.0, abs=0.011)
+    assert sb.transfer(sb.Params(sigma_S=8.0), ideal_sensors=True, duration=1.0)["approach_handed_at"] is None
+    with pytest.raises(ValueError, match="ideal sensors only"):
+        sb.transfer(approach=0.02)
+    with pytest.raises(ValueError, match="approach must be a positive distance"):
+        sb.transfer(approach=-0.02, ideal_sensors=True)
+
+
 def test_bad_settings_are_value_and_type_errors():
     with pytest.raises(ValueError, match="no balance on the idler at alpha = 130.0 deg"):
         sb.transfer(alpha_deg=130.0)

@@ -18,13 +18,15 @@ use crate::sim::rows;
 /// tread-shaft encoder sees the belt move), the edge controller takes over and lifts the perch
 /// `lift` m up the edge; with `climb` (s), after 1 s there, on up a path to the main job's α*
 /// and the tread's end in that time (`duration` default 14 s, or the whole run and 3 s with
-/// `climb`). Returns {"t", "q", "qd", "x_hat", "x_ref", "u" (arrays as
+/// `climb`); with `approach` (m, ideal sensors only for now), it starts that far back perched on
+/// the idler and drives to the touch at 1 cm/s first ("approach_handed_at" [s], else None).
+/// Returns {"t", "q", "qd", "x_hat", "x_ref", "u" (arrays as
 /// `simulate`'s), "end", "completed", "held" (on the edge in the balance phase), "phase",
 /// "stair_changes", "edge_min_normal_force", "idler_max_friction_ratio", "pose" {"w",
 /// "alpha", "theta_floor", "theta_edge"}, "energy_residual", "log"}; `out` writes the MCAP
 /// log. ValueError for bad settings, a stair the robot cannot span, or no perch at alpha.
 #[pyfunction]
-#[pyo3(signature = (params = None, *, alpha_deg = 164.0, rise = 0.178, run = 0.279, swing = 3.0, unload = 1.0, lift = 0.02, duration = None, mu_edge = 1e6, ideal_sensors = false, seed = 1, climb = None, out = None))]
+#[pyo3(signature = (params = None, *, alpha_deg = 164.0, rise = 0.178, run = 0.279, swing = 3.0, unload = 1.0, lift = 0.02, duration = None, mu_edge = 1e6, ideal_sensors = false, seed = 1, climb = None, approach = None, out = None))]
 #[allow(clippy::too_many_arguments)]
 fn transfer<'py>(
     py: Python<'py>,
@@ -40,6 +42,7 @@ fn transfer<'py>(
     ideal_sensors: bool,
     seed: u64,
     climb: Option<f64>,
+    approach: Option<f64>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = TransferScenario {
@@ -50,11 +53,12 @@ fn transfer<'py>(
         swing,
         unload,
         lift,
-        duration: duration.unwrap_or(TransferScenario::default_duration(swing, unload, climb)),
+        duration: duration.unwrap_or(TransferScenario::default_duration(swing, unload, climb, approach)),
         mu_edge,
         ideal_sensors,
         seed,
         climb,
+        approach,
     };
     let log = out.clone();
     let o = py.detach(move || fly(&s, log.as_deref())).map_err(value)?;
@@ -70,6 +74,7 @@ fn transfer<'py>(
     d.set_item("completed", o.run.end.completed())?;
     d.set_item("held", o.held)?;
     d.set_item("phase", format!("{:?}", o.phase))?;
+    d.set_item("approach_handed_at", o.approach.and_then(|(_, h)| h))?;
     let rec = o.run.stair.ok_or_else(|| value("the floating base reports its stair contacts".to_string()))?;
     d.set_item("stair_changes", rec.changes)?;
     d.set_item("edge_min_normal_force", rec.loads[sb_sim::floating::plant::EDGE].min_normal_force)?;

@@ -45,6 +45,10 @@ pub struct TransferArgs {
     /// the lifted perch (with the modelled sensors a slow pace holds: 50 s)
     #[arg(long, value_name = "S", value_parser = number)]
     pub climb: Option<f64>,
+    /// Start this far back from the touch (m), perched on the idler, and drive to it at 1 cm/s;
+    /// the touch is seen from the sprocket's rate (ideal sensors only, for now)
+    #[arg(long, value_name = "M", value_parser = number)]
+    pub approach: Option<f64>,
     /// Coulomb coefficient of the treads on the edge (default: the paper's gripping edge)
     #[arg(long, value_name = "MU", value_parser = number, default_value_t = 1e6)]
     pub mu_edge: f64,
@@ -80,17 +84,25 @@ fn fly(a: &TransferArgs) -> Result<ExitCode, String> {
         swing: a.swing,
         unload: a.unload,
         lift: a.lift,
-        duration: a.duration.unwrap_or(TransferScenario::default_duration(a.swing, a.unload, a.climb)),
+        duration: a.duration.unwrap_or(TransferScenario::default_duration(a.swing, a.unload, a.climb, a.approach)),
         mu_edge: a.mu_edge,
         ideal_sensors: a.ideal_sensors,
         seed: a.seed,
         climb: a.climb,
+        approach: a.approach,
     };
     let o = transfer(&s, a.out.as_deref())?;
     let rec = o.run.stair.ok_or("the floating base reports its stair contacts")?;
     let peak = o.run.trace.peak_u();
     println!("scenario            transfer (floor -> edge, alpha {:.1} deg, w_S {:.4} m)", a.alpha, o.pose.w);
     println!("end                 {}", o.end);
+    if let Some((phase, handed)) = o.approach {
+        let touched = rec.first_touchdown[crate::floating::plant::EDGE];
+        match (handed, touched) {
+            (Some(h), Some(t)) => println!("approach            handed over at {h:.2} s (the edge touched at {t:.2} s)"),
+            _ => println!("approach            {phase:?}"),
+        }
+    }
     println!("phase               {:?}", o.phase);
     if let Some(last) = o.run.trace.q.last() {
         println!("end pose            w {:.4} m, alpha {:.2} deg, theta {:.2} deg", last[0], last[2].to_degrees(), last[3].to_degrees());

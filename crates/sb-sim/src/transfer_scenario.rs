@@ -9,7 +9,8 @@ use sb_model::{ParamsBuilder, Stair};
 
 use crate::closed_loop::{Run, Sensing};
 use crate::floating::FloatingPlant;
-use crate::floating::transfer::{AfterHandover, Recording, TransferPose, fly_transfer, transfer_settings};
+use crate::floating::transfer::{AfterHandover, ApproachStart, Recording, TransferPose, fly_approach, fly_transfer, transfer_settings};
+use sb_control::approach::ApproachPhase;
 use crate::trace::Retention;
 
 /// The settings of a transfer.
@@ -42,20 +43,29 @@ pub struct TransferScenario {
     /// modelled sensors a slow pace is what holds (50 s: 47 of seeds 1–50 reach the end,
     /// `crates/sb-sim/tests/floor_edge_transfer.rs`).
     pub climb: Option<f64>,
+    /// Start this far back from the touch \[m\], perched on the idler, and drive to it at
+    /// `APPROACH_SPEED` ([`crate::floating::transfer::fly_approach`]; ideal sensors only: the
+    /// Kalman filter is the edge model's). `None`: start at the touch.
+    pub approach: Option<f64>,
 }
+
+/// The approach's speed along the floor \[m/s\] ([`ApproachStart::DEFAULT`]).
+pub const APPROACH_SPEED: f64 = ApproachStart::DEFAULT.speed;
 
 /// The hold at the lifted perch before a climb \[s\].
 pub const CLIMB_SETTLE: f64 = 1.0;
 
 impl TransferScenario {
     /// The duration a run of these phases needs: 14 s without a climb; with one, the swing,
-    /// the ramp, the lift, the hold, the climb and 3 s (what the CLI and Python default to).
+    /// the ramp, the lift, the hold, the climb and 3 s; with an approach, its drive and 1 s
+    /// more (what the CLI and Python default to).
     #[must_use]
-    pub fn default_duration(swing: f64, unload: f64, climb: Option<f64>) -> f64 {
-        match climb {
+    pub fn default_duration(swing: f64, unload: f64, climb: Option<f64>, approach: Option<f64>) -> f64 {
+        let transfer = match climb {
             Some(c) => swing + unload + AfterHandover::LIFTED.lift_time + CLIMB_SETTLE + c + 3.0,
             None => 14.0,
-        }
+        };
+        transfer + approach.map_or(0.0, |back| back / APPROACH_SPEED + 1.0)
     }
 }
 
@@ -76,6 +86,7 @@ impl Default for TransferScenario {
             ideal_sensors: false,
             seed: 1,
             climb: None,
+            approach: None,
         }
     }
 }
@@ -95,6 +106,8 @@ pub struct TransferOutcome {
     pub end: String,
     /// Messages written to the log, if one was.
     pub logged: Option<usize>,
+    /// With an approach: its phase at the end and when it handed over \[s\].
+    pub approach: Option<(ApproachPhase, Option<f64>)>,
 }
 
 /// The climb after the lift: from the lifted perch to the main job's α* 2 cm further up, then
@@ -123,6 +136,14 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     let p = s.params.build::<f64>().map_err(|e| e.to_string())?;
     if let Some(c) = s.climb.filter(|c| !(c.is_finite() && *c > 0.0)) {
         return Err(format!("climb must be positive and finite, got {c}"));
+    }
+    if let Some(b) = s.approach {
+        if !(b.is_finite() && b > 0.0) {
+            return Err(format!("approach must be a positive distance, got {b}"));
+        }
+        if !s.ideal_sensors {
+            return Err("the approach runs with ideal sensors only for now: the Kalman filter is the edge model's, and on the floor its estimate tips the robot (add --ideal-sensors)".into());
+        }
     }
     for (v, what) in [(s.swing, "swing"), (s.unload, "unload"), (s.duration, "duration"), (s.mu_edge, "mu_edge")] {
         if !(v.is_finite() && v > 0.0) {
@@ -156,10 +177,24 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
             return Err(format!("duration {} s is shorter than the transfer and the climb ({needed:.1} s)", s.duration));
         }
     }
-    let (run, phase) = fly_transfer(&plant, &pose, transfer_settings(&p, s.swing, s.unload, 10.0), after, s.duration, sensing, record)?;
-    let held = run.end.completed() && phase == Phase::Balance;
-    let end = match phase {
-        Phase::Safe(why) => format!("the transfer gave up ({why:?}), motors off; then: {}", run.end),
+    let settings = transfer_settings(&p, s.swing, s.unload, 10.0);
+    let (run, phase, approach) = match s.approach {
+        None => {
+            let (run, phase) = fly_transfer(&plant, &pose, settings, after, s.duration, sensing, record)?;
+            (run, phase, None)
+        }
+        Some(back) => {
+            let start = ApproachStart { back, ..ApproachStart::DEFAULT };
+            let (run, approach, phase, handed) = fly_approach(&plant, &pose, start, settings, after, s.duration, sensing, record)?;
+            (run, phase, Some((approach, handed)))
+        }
+    };
+    let approached = approach.is_none_or(|(a, _)| a == ApproachPhase::Handed);
+    let held = run.end.completed() && phase == Phase::Balance && approached;
+    let end = match (approach, phase) {
+        (Some((ApproachPhase::Safe(why), _)), _) => format!("the approach gave up ({why:?}), motors off; then: {}", run.end),
+        (Some((ApproachPhase::Driving, _)), _) => format!("still approaching at the end: {}", run.end),
+        (_, Phase::Safe(why)) => format!("the transfer gave up ({why:?}), motors off; then: {}", run.end),
         _ => run.end.to_string(),
     };
     let logged = match (stream, log) {
@@ -175,11 +210,14 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
             if let Some(c) = s.climb {
                 meta.insert("climb_s".to_string(), format!("{c:?}"));
             }
+            if let Some(b) = s.approach {
+                meta.insert("approach_m".to_string(), format!("{b:?}"));
+            }
             crate::scenario::insert_params(&mut meta, "param.", &s.params);
             meta.insert("end".to_string(), end.clone());
             Some(stream.finish(&run.trace, &run.trace.events, &end, &meta).map_err(|e| format!("cannot finish {}: {e}", path.display()))?)
         }
         _ => None,
     };
-    Ok(TransferOutcome { run, phase, pose, held, end, logged })
+    Ok(TransferOutcome { run, phase, pose, held, end, logged, approach })
 }

@@ -191,8 +191,7 @@ fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
     use sb_sim::transfer_scenario::{CLIMB_SETTLE, TransferScenario, climb_path};
     let (plant, pose) = setup(Some(8.0));
     let p = *plant.params();
-    let mut robot = sb_model::ParamsBuilder::default();
-    robot.sigma_s = 8.0;
+    let robot = sb_model::ParamsBuilder { sigma_s: 8.0, ..Default::default() };
     let main = Scenario { params: robot, ..Scenario::preset(Kind::Climb) };
     let (_, w1) = main.manifold_path(&p).unwrap().w_range();
     let alpha = main.alpha;

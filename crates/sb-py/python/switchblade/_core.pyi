@@ -738,6 +738,7 @@ def transfer(
     ideal_sensors: bool = False,
     seed: int = 1,
     climb: Optional[float] = None,
+    approach: Optional[float] = None,
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """The floor -> edge transfer on the floating base (issue 16, ``switchblade transfer``):
@@ -746,7 +747,9 @@ def transfer(
     tread-shaft encoder sees the belt move, and the edge controller lifts the perch ``lift`` m up
     the edge; with ``climb`` (s), after 1 s there, on up a path to the main job's alpha* and the
     tread's end in that time (``duration`` defaults to 14 s, or the whole run and 3 s with
-    ``climb``). Returns {"t", "q" (N, 4), "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end",
+    ``climb``); with ``approach`` (m; ideal sensors only for now) it starts that far back,
+    perched on the idler, and drives to the touch at 1 cm/s first. Returns {"t", "q" (N, 4),
+    "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end", "approach_handed_at",
     "completed", "held", "phase", "stair_changes", "edge_min_normal_force",
     "idler_max_friction_ratio", "pose" {"w", "alpha", "theta_floor", "theta_edge"},
     "energy_residual", "log"}. ValueError for bad settings, a stair the robot cannot span, or
