@@ -11,10 +11,9 @@ use switchblade::model::stair::Stair;
 use switchblade::model::Params;
 use switchblade::sim::closed_loop::Sensing;
 use switchblade::sim::floating::transfer::{AfterHandover, Recording, TransferPose, fly_transfer, transfer_settings};
-use switchblade::sim::floating::{FloatingPlant, TreadFriction};
 use switchblade::sim::scenario::{Kind, Scenario};
 use switchblade::sim::sensors::SensorSettings;
-use switchblade::sim::transfer_scenario::{CLIMB_SETTLE, TransferScenario, climb_path};
+use switchblade::sim::transfer_scenario::{CLIMB_SETTLE, TransferScenario, climb_path, transfer_plant};
 
 fn main() -> Result<(), String> {
     let a: Vec<String> = std::env::args().collect();
@@ -24,10 +23,7 @@ fn main() -> Result<(), String> {
     b.sigma_s = 8.0;
     let p = b.build().map_err(|e| e.to_string())?;
     let stair = Stair::<f64>::residential();
-    let mut plant = FloatingPlant::new(p);
-    plant.terrain.floor = Some(p.rho() - stair.rise);
-    plant.model.mu_edge = 1e6;
-    plant.model.tread_friction = TreadFriction::EdgeNormal;
+    let plant = transfer_plant(p, &stair, 1e6);
     let pose = TransferPose::new(&p, &stair, 164f64.to_radians()).map_err(|e| e.to_string())?;
     let main = Scenario { params: b, ..Scenario::preset(Kind::Climb) };
     let (_, w1) = main.manifold_path(&p)?.w_range();

@@ -274,6 +274,13 @@ impl SensorChain {
     }
 }
 
+impl SensorChain {
+    /// [`QUIET_MARGIN`] in the motor encoder's angle (γ_T times the relative angle's).
+    fn motor_margin(&self) -> f64 {
+        QUIET_MARGIN * self.settings.fusion.gamma_t.abs().max(1.0)
+    }
+}
+
 /// Margin added to the integrator's bounds of the shaft angles before the quiet test \[rad\]: it
 /// covers the rounding between the bound and the sampled angles (both ~1e-14 rad).
 pub(crate) const QUIET_MARGIN: f64 = 1e-9;
@@ -323,8 +330,9 @@ impl crate::hybrid::Sampler for SensorChain {
                 errors += u64::from(est.push_edge(e).is_err());
             }
         });
+        let margin = self.motor_margin();
         let est = &mut self.motor_est;
-        feed_exact(&mut self.motor_gen, &motor, lo, hi, QUIET_MARGIN * g.abs().max(1.0), |e| errors += u64::from(est.push_edge(e).is_err()));
+        feed_exact(&mut self.motor_gen, &motor, lo, hi, margin, |e| errors += u64::from(est.push_edge(e).is_err()));
         self.edge_errors += errors;
     }
 
@@ -336,7 +344,7 @@ impl crate::hybrid::Sampler for SensorChain {
         let (a, b) = range(&Coords::new(0.0, 0.0, 1.0, -1.0));
         let g = self.settings.fusion.gamma_t;
         let (m0, m1) = (g * (a - self.rel0[1]), g * (b - self.rel0[1]));
-        let margin = QUIET_MARGIN * g.abs().max(1.0);
+        let margin = self.motor_margin();
         self.tread_gen.quiet_over(tread.0, tread.1) && self.motor_gen.quiet_over(m0.min(m1) - margin, m0.max(m1) + margin)
     }
 }

@@ -62,11 +62,27 @@ impl TransferScenario {
     #[must_use]
     pub fn default_duration(swing: f64, unload: f64, climb: Option<f64>, approach: Option<f64>) -> f64 {
         let transfer = match climb {
-            Some(c) => swing + unload + AfterHandover::LIFTED.lift_time + CLIMB_SETTLE + c + 3.0,
+            Some(c) => Self::transfer_time(swing, unload, c) + 3.0,
             None => 14.0,
         };
         transfer + approach.map_or(0.0, |back| back / APPROACH_SPEED + 1.0)
     }
+
+    /// The swing, the ramp, the lift, the hold and a climb of `climb` s \[s\].
+    fn transfer_time(swing: f64, unload: f64, climb: f64) -> f64 {
+        swing + unload + AfterHandover::LIFTED.lift_time + CLIMB_SETTLE + climb
+    }
+}
+
+/// The floating plant of a transfer on `stair`: its lower floor, its edge at the origin with
+/// Coulomb coefficient `mu_edge`, the treads' friction from the edge's normal force.
+#[must_use]
+pub fn transfer_plant(p: sb_model::Params<f64>, stair: &Stair<f64>, mu_edge: f64) -> FloatingPlant {
+    let mut plant = FloatingPlant::new(p);
+    plant.terrain.floor = Some(p.rho() - stair.rise);
+    plant.model.mu_edge = mu_edge;
+    plant.model.tread_friction = crate::floating::TreadFriction::EdgeNormal;
+    plant
 }
 
 impl Default for TransferScenario {
@@ -158,10 +174,7 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     }
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
     let pose = TransferPose::new(&p, &stair, s.alpha)?;
-    let mut plant = FloatingPlant::new(p);
-    plant.terrain.floor = Some(p.rho() - stair.rise);
-    plant.model.mu_edge = s.mu_edge;
-    plant.model.tread_friction = crate::floating::TreadFriction::EdgeNormal;
+    let plant = transfer_plant(p, &stair, s.mu_edge);
     let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
     let scene = crate::scene::Scene::new(p, Some(stair.rise));
     let mut stream = match log {
@@ -172,7 +185,7 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     let mut after = AfterHandover { lift: s.lift, ..AfterHandover::LIFTED };
     if let Some(move_time) = s.climb {
         after = AfterHandover { path: Some(climb_path(s, &p, &pose)?), settle: CLIMB_SETTLE, move_time, ..after };
-        let needed = s.swing + s.unload + after.lift_time + CLIMB_SETTLE + move_time;
+        let needed = TransferScenario::transfer_time(s.swing, s.unload, move_time);
         if s.duration < needed {
             return Err(format!("duration {} s is shorter than the transfer and the climb ({needed:.1} s)", s.duration));
         }

@@ -36,10 +36,7 @@ fn setup(sigma_s: Option<f64>) -> (FloatingPlant, TransferPose) {
     }
     let p = b.build().unwrap();
     let stair = Stair::<f64>::residential();
-    let mut plant = FloatingPlant::new(p);
-    plant.terrain.floor = Some(p.rho() - stair.rise);
-    plant.model.mu_edge = 1e6;
-    plant.model.tread_friction = sb_sim::floating::TreadFriction::EdgeNormal;
+    let plant = sb_sim::transfer_scenario::transfer_plant(p, &stair, 1e6);
     let pose = TransferPose::new(&p, &stair, 164f64.to_radians()).unwrap();
     (plant, pose)
 }

@@ -109,13 +109,8 @@ impl<const N: usize> DenseOutput<N> {
     #[must_use]
     #[inline]
     pub fn bound<const R: usize>(&self, c: &SVector<f64, R>) -> (f64, f64) {
-        let dot = |r: &SVector<f64, N>| (0..R).map(|i| c[i] * r[i]).sum::<f64>();
-        let [r1, r2, r3, r4, r5] = &self.r;
-        if self.h == 0.0 {
-            let y0 = dot(r1);
-            return (y0, y0);
-        }
-        interpolant_range(&[dot(r1), dot(r2), dot(r3), dot(r4), dot(r5)])
+        // On a degenerate segment the functional is (y₀, 0, 0, 0, 0): the range (y₀, y₀).
+        interpolant_range(&self.functional(c))
     }
 
     /// The step's length as the interpolant normalises it, θ = (t − t_start)/span \[s\] (0 on a
