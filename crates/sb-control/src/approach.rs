@@ -5,9 +5,18 @@
 //! **The touch, from the sensors alone.** While the robot drives, the belt rolls on the floor
 //! and the sprocket's rate φ̇ follows the commanded φ̇*. When the run meets the edge the robot is
 //! held on two contacts and φ̇ stops: the touch is declared when |φ̇̂| stays below
-//! `ratio`·|φ̇*| for `confirm` consecutive steps while |φ̇*| ≥ `min_rate` (so neither the
-//! start from rest nor a lagging acceleration counts). The hand-over must be prompt: under the
-//! floor controller, still driving, a gripping belt pressed on the edge climbs it.
+//! `ratio`·|φ̇*| for `confirm` consecutive steps while |φ̇*| ≥ `min_rate` and the estimate is
+//! behind the drive's reference ((φ* − φ̂) sgn φ̇* > 0: a held robot falls behind, one slowing
+//! after a surge is ahead), and only once it has rolled at the pace (φ̇̂ at least
+//! (1 − `ratio`)·|φ̇*| in φ̇*'s direction for `arm` consecutive steps): neither the start from
+//! rest nor a sluggish acceleration counts. The hand-over must be prompt: under the floor
+//! controller, still driving, a gripping belt pressed on the edge climbs it.
+//!
+//! With the modelled sensors the floor perch's speed wanders ±120 % of a 1 cm/s pace
+//! (φ̇ −0.04 to −0.41 rad/s against −0.152), so a rate test alone fires early: over seeds 1–20
+//! (`examples/approach_rates.rs`) no run held without the "behind" condition, 5–6 with it,
+//! 6 of 20 with `arm` = 20; 9 of the 14 failures are still early hand-overs, 5 tip in the
+//! transfer after a hand-over 0.06–0.23 s late.
 //!
 //! **Phases.** [`ApproachPhase::Driving`] (the floor law on the drive reference) →
 //! [`ApproachPhase::Handed`] (the next law, every step from the hand-over's on, with the loop's
@@ -15,6 +24,7 @@
 //! estimate is not finite. No allocation, `f32` or `f64`.
 
 use crate::controller::{Command, Law};
+use crate::estimator::Support;
 use crate::trajectory::Reference;
 use sb_model::{Real, State};
 
@@ -29,6 +39,8 @@ pub struct ApproachSettings<T: Real> {
     pub ratio: T,
     /// Consecutive stopped steps that declare the touch.
     pub confirm: u32,
+    /// Consecutive steps rolling at the pace that arm the test.
+    pub arm: u32,
     /// Longest drive before giving up \[s\].
     pub timeout: T,
 }
@@ -64,6 +76,9 @@ pub struct Approach<T: Real, F, N, D> {
     phase: ApproachPhase,
     tau: T,
     stopped: u32,
+    /// Consecutive steps rolling at the pace, and whether that has happened (the test armed).
+    rolling: u32,
+    armed: bool,
     last: Option<Reference<T>>,
     /// Time of the hand-over since the start \[s\].
     handed_at: Option<T>,
@@ -72,8 +87,23 @@ pub struct Approach<T: Real, F, N, D> {
 impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, N, D> {
     /// Starts driving.
     #[must_use]
-    pub fn new(floor: F, next: N, drive: D, settings: ApproachSettings<T>) -> Self {
-        Self { floor, next, drive, settings, phase: ApproachPhase::Driving, tau: T::zero(), stopped: 0, last: None, handed_at: None }
+    pub fn new(floor: F, next: N, mut drive: D, settings: ApproachSettings<T>) -> Self {
+        // Tracked from the start: the state estimator's first correction is relative to it (a
+        // filter's deviation taken from another reference would jump at the first step).
+        let first = drive(T::zero());
+        Self {
+            floor,
+            next,
+            drive,
+            settings,
+            phase: ApproachPhase::Driving,
+            tau: T::zero(),
+            stopped: 0,
+            rolling: 0,
+            armed: false,
+            last: Some(first),
+            handed_at: None,
+        }
     }
 
     /// The phase now.
@@ -109,7 +139,20 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
         let st = self.settings;
         let r = (self.drive)(self.tau);
         let (commanded, measured) = (r.x[3], estimate[3]);
-        let stopped = commanded.abs() >= st.min_rate && measured.abs() < st.ratio * commanded.abs();
+        let driven = commanded.abs() >= st.min_rate;
+        // Armed once the robot has rolled at the pace (a sluggish start is not a touch).
+        let rolling =
+            driven && measured * commanded.signum() >= (T::one() - st.ratio) * commanded.abs();
+        self.rolling = if rolling {
+            self.rolling.saturating_add(1)
+        } else {
+            0
+        };
+        if self.rolling >= st.arm {
+            self.armed = true;
+        }
+        let behind = (r.x[0] - estimate[0]) * commanded.signum() > T::zero();
+        let stopped = self.armed && driven && behind && measured.abs() < st.ratio * commanded.abs();
         self.stopped = if stopped { self.stopped + 1 } else { 0 };
         if self.stopped >= st.confirm {
             self.phase = ApproachPhase::Handed;
@@ -136,5 +179,15 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
 
     fn anchor(&mut self) -> Option<State<T>> {
         if self.phase == ApproachPhase::Handed { self.next.anchor() } else { None }
+    }
+
+    /// The floor until the hand-over (and in the safe state, still perched), the next law's
+    /// after.
+    fn support(&self) -> Support {
+        if self.phase == ApproachPhase::Handed {
+            self.next.support()
+        } else {
+            Support::Floor
+        }
     }
 }

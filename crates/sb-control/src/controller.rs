@@ -112,6 +112,12 @@ pub trait Law<T: Real> {
     fn anchor(&mut self) -> Option<State<T>> {
         None
     }
+
+    /// What the robot stands on after the last step, i.e. whose model the state estimator runs
+    /// ([`crate::estimator`]). Default: the edge.
+    fn support(&self) -> crate::estimator::Support {
+        crate::estimator::Support::Edge
+    }
 }
 
 impl<T: Real, const N: usize> Law<T> for Controller<T, N> {

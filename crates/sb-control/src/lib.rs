@@ -47,6 +47,7 @@ pub mod controller;
 pub mod dense;
 pub mod design;
 pub mod error;
+pub mod estimator;
 pub mod expm;
 pub mod friction_comp;
 pub mod kalman;
@@ -58,8 +59,8 @@ pub mod path;
 #[cfg(feature = "alloc")]
 pub mod planner;
 pub mod riccati;
-pub mod telemetry;
 pub mod schedule;
+pub mod telemetry;
 pub mod trajectory;
 pub mod transfer;
 
@@ -67,14 +68,17 @@ pub use bryson::Bryson;
 pub use controller::{Command, Controller, ControllerSettings, Faults, Law};
 pub use design::{Design, DesignSettings, design};
 pub use error::DesignError;
+pub use estimator::{Estimator, PerSupport, Support};
 pub use friction_comp::FrictionCompensator;
-pub use linearize::Jacobian;
 pub use kalman::{Lqe, dlqe};
+pub use linearize::Jacobian;
 pub use observer::{Estimate, Measurement, Observer, ObserverFaults, ObserverSchedule};
-pub use observer_design::{ObserverDesign, ObserverSettings, observer_design, output_feedback_radius};
+pub use observer_design::{
+    ObserverDesign, ObserverSettings, observer_design, output_feedback_radius,
+};
+pub use path::{ManifoldPath, Path, PathError};
 pub use riccati::{Lqr, RiccatiMethod, RiccatiSettings, dlqr};
 pub use schedule::{GainSchedule, NormRule, schedule};
-pub use path::{ManifoldPath, Path, PathError};
 pub use trajectory::{Climb, Reference};
 
 #[cfg(feature = "mono-check")]

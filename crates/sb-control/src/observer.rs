@@ -327,9 +327,10 @@ impl<T: Real, const N: usize> Observer<T, N> {
         self.missing = 0;
     }
 
-    /// Takes `x` as the estimate (relative to `reference`, the one of this instant's
-    /// [`Observer::correct`]) with no friction estimate, and goes on from there: a state known
-    /// from elsewhere, e.g. the pose two contacts held ([`crate::Law::anchor`]).
+    /// Takes `x` as the estimate (relative to `reference`, this instant's) with no friction
+    /// estimate, and goes on from there: a state known from elsewhere, e.g. the pose two
+    /// contacts held ([`crate::Law::anchor`]), or another filter's last estimate
+    /// ([`crate::estimator::PerSupport`]). The next [`Observer::predict`] is from here.
     pub fn anchor(&mut self, x: &State<T>, reference: &Reference<T>) {
         if !(x.iter().all(|v| v.finite()) && reference.is_finite()) {
             return;
@@ -337,6 +338,11 @@ impl<T: Real, const N: usize> Observer<T, N> {
         self.z = SVector::zeros();
         self.z.fixed_rows_mut::<6>(0).copy_from(&(x - reference.x));
         self.initialised = true;
+        // What `predict` takes from the instant's reference (the same values as this instant's
+        // `correct` set, when there was one with this reference).
+        self.at = bracket(&self.table.phi, reference.x[0]);
+        self.u_star = reference.u;
+        self.rates_ref = reference.x.fixed_rows::<3>(3).into_owned();
     }
 
     /// Step 1 (module docs): corrects the prediction with the measurement of this instant.

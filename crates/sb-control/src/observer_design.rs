@@ -236,17 +236,59 @@ pub fn observer_design(
     h: f64,
     settings: &ObserverSettings,
 ) -> Result<ObserverDesign<f64>, DesignError> {
+    let lin = linearize(p, eq, Jacobian::Consistent).ok_or(DesignError::Singular)?;
+    let e = friction_input(p, &eq.state()).ok_or(DesignError::Singular)?;
+    let accel = accelerometer_rows(p, eq).ok_or(DesignError::Singular)?;
+    observer_from_model(eq, &lin, &e, accel, h, settings)
+}
+
+/// The friction input E from the input matrix B of a linearization: eq (3)'s tread torque acts
+/// along (φ, α) = (−1, 1), which is u₁/σ_S − u₂/σ_T of eq (4)'s B (τ₁ on (φ, θ) = (−1, 1), τ₂ on
+/// (α, θ) = (−1, 1)), and the chassis torque along (α, θ) = (−1, 1) is u₂/σ_T: E = B S with
+/// S = [[1/σ_S, 0], [−1/σ_T, 1/σ_T]]. For any model whose torques enter through eq (4), e.g. the
+/// floor perch's, whose friction directions are the same joints'.
+#[must_use]
+pub fn friction_from_input(
+    p: &Params<f64>,
+    b: &nalgebra::Matrix6x2<f64>,
+) -> nalgebra::Matrix6x2<f64> {
+    b * friction_per_command(p)
+}
+
+/// S of [`friction_from_input`]: the commands that make eq (3)'s two friction torques of 1 N·m.
+#[must_use]
+pub fn friction_per_command(p: &Params<f64>) -> Matrix2<f64> {
+    Matrix2::new(
+        1.0 / p.sigma_s(),
+        0.0,
+        -1.0 / p.sigma_t(),
+        1.0 / p.sigma_t(),
+    )
+}
+
+/// The filter of [`observer_design`] for any linear model at `eq`: A, B (§III-C), the friction
+/// input E (8-state model of the module docs) and the accelerometer rows (H, H_u). What the edge
+/// model's [`observer_design`] and the floor perch's (sb-sim) share.
+///
+/// # Errors
+/// As [`observer_design`].
+pub fn observer_from_model(
+    eq: &Equilibrium<f64>,
+    lin: &crate::linearize::Linearization<f64>,
+    e: &nalgebra::Matrix6x2<f64>,
+    (accel, accel_u): (SMatrix<f64, 2, NZ>, Matrix2<f64>),
+    h: f64,
+    settings: &ObserverSettings,
+) -> Result<ObserverDesign<f64>, DesignError> {
     if !settings.is_valid() {
         return Err(DesignError::InvalidSetting { what: "observer noise levels must be positive and finite" });
     }
     if !(h.is_finite() && h > 0.0) {
         return Err(DesignError::InvalidSetting { what: "sample time h must be positive and finite" });
     }
-    let lin = linearize(p, eq, Jacobian::Consistent).ok_or(DesignError::Singular)?;
-    let e = friction_input(p, &eq.state()).ok_or(DesignError::Singular)?;
     let mut a = AugA::<f64>::zeros();
     a.fixed_view_mut::<6, 6>(0, 0).copy_from(&lin.a);
-    a.fixed_view_mut::<6, 2>(0, 6).copy_from(&e);
+    a.fixed_view_mut::<6, 2>(0, 6).copy_from(e);
     let mut b = SMatrix::<f64, NZ, 2>::zeros();
     b.fixed_view_mut::<6, 2>(0, 0).copy_from(&lin.b);
     let noise = SVector::<f64, NZ>::from_column_slice(&[
@@ -281,7 +323,6 @@ pub fn observer_design(
         settings.rate_sigma,
         settings.rate_sigma,
     ];
-    let (accel, accel_u) = accelerometer_rows(p, eq).ok_or(DesignError::Singular)?;
     let c_all = measurement_matrix::<f64>(&accel);
     let design_mode = |mode: Mode| -> Result<(Lqe<f64, NZ, NY>, f64), DesignError> {
         let rows = active_rows(mode);

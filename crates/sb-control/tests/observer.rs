@@ -218,3 +218,90 @@ fn an_anchor_sets_the_estimate() {
     println!("one period on: anchored max error {err:.2e}, fresh {fresh_err:.2e}; friction {:.2e}", e.friction.amax());
     assert!(err < 2e-3 && err < 0.05 * fresh_err, "{err} vs {fresh_err}");
 }
+
+/// The friction input from the input matrix (E = B S, what the floor perch's filter uses)
+/// agrees with sb-model's own friction input on the edge model, at the horizontal perch and
+/// along the climb: eq (3)'s torques enter the same joints as eq (4)'s motors.
+#[test]
+fn friction_input_is_the_input_matrix_times_s() {
+    use sb_control::linearize::{Jacobian, linearize};
+    use sb_control::observer_design::friction_from_input;
+    use sb_model::reduced::friction_input;
+    let p = Params::<f64>::switchblade();
+    let climb = Climb::new(&p, 150f64.to_radians(), 8).unwrap();
+    let mut points = vec![horizontal_equilibrium(&p).unwrap()];
+    points.extend((0..5).map(|i| climb.at(&p, i as f64 / 4.0).unwrap()));
+    for eq in points {
+        let lin = linearize(&p, &eq, Jacobian::Consistent).unwrap();
+        let e = friction_input(&p, &eq.state()).unwrap();
+        let from_b = friction_from_input(&p, &lin.b);
+        let err = (e - from_b).amax() / e.amax();
+        assert!(
+            err < 1e-12,
+            "alpha {:.1} deg: relative difference {err:e}",
+            eq.alpha.to_degrees()
+        );
+    }
+}
+
+/// One filter per support (`sb_control::estimator::PerSupport`): the floor filter runs until
+/// the law's support changes; the edge filter then starts from the floor filter's last
+/// estimate (rates and all) and is the one corrected and predicted from then on; a fresh
+/// filter that has nothing to start from initializes from its next measurement.
+#[test]
+fn a_change_of_support_starts_the_next_filter_from_the_last_estimate() {
+    use sb_control::{Estimator, PerSupport, Support};
+    let (o, r, p) = horizontal_observer();
+    let z = SVector::<f64, NZ>::from_column_slice(&[0.02, -0.01, 0.03, 0.1, -0.2, 0.15, 0.0, 0.0]);
+    let x = r.x + z.fixed_rows::<6>(0);
+    let y = measure::<f64>(&z, &Vector2::zeros(), &r, &o, p.g());
+    let table = ObserverSchedule::constant(&o, p.g());
+    let mut floor = Observer::<f64, 1>::new(table);
+    floor.anchor(&x, &r);
+    let mut per = PerSupport::new(Observer::<f64, 1>::new(table), floor, Support::Floor);
+    let on_floor = Estimator::correct(&mut per, &y, &r);
+    per.select(Support::Floor, &r);
+    assert_eq!((per.active(), per.switches()), (Support::Floor, 0));
+    per.select(Support::Edge, &r);
+    assert_eq!((per.active(), per.switches()), (Support::Edge, 1));
+    Estimator::predict(&mut per, &r.u);
+    let y1 = measure::<f64>(&(o.f * z), &Vector2::zeros(), &r, &o, p.g());
+    let on_edge = Estimator::correct(&mut per, &y1, &r);
+    // Exactly a filter anchored at the floor's estimate, predicted and corrected.
+    let mut by_hand = Observer::<f64, 1>::new(table);
+    by_hand.anchor(&on_floor.x, &r);
+    by_hand.predict(&r.u);
+    assert_eq!(on_edge.x, by_hand.correct(&y1, &r).x);
+    // And close to the plant, unlike a filter that starts from the sensors (no rates).
+    let mut fresh = Observer::<f64, 1>::new(table);
+    fresh.correct(&y, &r);
+    fresh.predict(&r.u);
+    let truth = r.x + (o.f * z).fixed_rows::<6>(0);
+    let (err, fresh_err) = (
+        (on_edge.x - truth).amax(),
+        (fresh.correct(&y1, &r).x - truth).amax(),
+    );
+    println!(
+        "floor estimate error {:.2e}; one period after the switch {err:.2e} (fresh filter {fresh_err:.2e})",
+        (on_floor.x - x).amax()
+    );
+    assert!(
+        err < 0.1 * fresh_err,
+        "the edge filter after the switch: error {err} vs {fresh_err}"
+    );
+    // Nothing to start from: the next filter reads its state from the sensors.
+    let mut cold = PerSupport::new(
+        Observer::<f64, 1>::new(table),
+        Observer::<f64, 1>::new(table),
+        Support::Floor,
+    );
+    cold.select(Support::Edge, &r);
+    let at_rest = measure::<f64>(&SVector::zeros(), &Vector2::zeros(), &r, &o, p.g());
+    let e = Estimator::correct(&mut cold, &at_rest, &r);
+    assert!(
+        !e.faults.not_initialised && (e.x - r.x).amax() < 1e-9,
+        "{:?} {:?}",
+        e.faults,
+        e.x - r.x
+    );
+}

@@ -2,7 +2,7 @@
 //! the controller, and its command is held (zero-order hold) on the hybrid plant until the next
 //! control instant. The same estimator and controller code runs here as in the firmware.
 
-use sb_control::{Command, Controller, Law, Observer, Reference};
+use sb_control::{Command, Controller, Estimator, Law, Observer, Reference};
 use sb_estim::EncoderWatchdog;
 use sb_model::reduced::reduced_state;
 use sb_model::{Coords, Input, State};
@@ -199,7 +199,7 @@ pub fn run_with_progress<const N: usize, const M: usize>(
 ) -> Result<Run, LoopError> {
     check(settings)?;
     let hybrid = Hybrid::new(plant, q0, qd0, contacts, settings.tolerances).map_err(LoopError::Tolerance)?;
-    fly(hybrid, controller, observer, reference, settings, progress, sink)
+    fly(hybrid, controller, observer.map(|o| o as &mut dyn Estimator<f64>), reference, settings, progress, sink)
 }
 
 /// The settings [`fly`] cannot start without.
@@ -215,15 +215,16 @@ fn check(settings: &LoopSettings) -> Result<(), LoopError> {
 
 /// The loop on any [`Flown`] plant already started, e.g. the floating base from a floating
 /// state anywhere on the stair ([`crate::floating::FloatingHybrid::from_state`], perched on the
-/// floor: [`crate::floating::floor_perch`]).
+/// floor: [`crate::floating::floor_perch`]), with any state estimator (an [`Observer`], or one
+/// per support the law switches between: [`sb_control::PerSupport`]).
 ///
 /// # Errors
 /// As [`run`].
 #[allow(clippy::too_many_arguments)]
-pub fn run_flown<H: Flown, const M: usize>(
+pub fn run_flown<H: Flown>(
     hybrid: H,
     controller: &mut dyn Law<f64>,
-    observer: Option<&mut Observer<f64, M>>,
+    observer: Option<&mut dyn Estimator<f64>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
     progress: &mut dyn FnMut(f64),
@@ -235,10 +236,10 @@ pub fn run_flown<H: Flown, const M: usize>(
 
 /// The loop itself, on any [`Flown`] plant.
 #[allow(clippy::too_many_arguments)]
-fn fly<H: Flown, const M: usize>(
+fn fly<H: Flown>(
     mut hybrid: H,
     controller: &mut dyn Law<f64>,
-    mut observer: Option<&mut Observer<f64, M>>,
+    mut observer: Option<&mut dyn Estimator<f64>>,
     reference: &mut dyn FnMut(f64) -> Result<Reference<f64>, String>,
     settings: &LoopSettings,
     progress: &mut dyn FnMut(f64),
@@ -315,6 +316,7 @@ fn fly<H: Flown, const M: usize>(
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
         let r = controller.tracking(&r);
         if let Some(obs) = observer.as_deref_mut() {
+            obs.select(controller.support(), &r);
             if let Some(x) = controller.anchor() {
                 obs.anchor(&x, &r_observed);
             }

@@ -601,7 +601,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         // The same loop on the floating base, started from the edge model's state embedded on
         // its edge (issue 16).
         let hybrid = crate::floating::FloatingHybrid::new(&floating, &q0, &Coords::zeros(), contacts, loop_settings.tolerances).map_err(|e| e.to_string())?;
-        crate::closed_loop::run_flown(hybrid, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
+        crate::closed_loop::run_flown(hybrid, &mut controller, observer.as_mut().map(|o| o as _), &mut *reference, &loop_settings, progress, sink)
     } else {
         run_with_progress(&plant, &q0, &Coords::zeros(), contacts, &mut controller, observer.as_mut(), &mut *reference, &loop_settings, progress, sink)
     }

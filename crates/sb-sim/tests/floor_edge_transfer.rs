@@ -219,10 +219,10 @@ fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
 /// one, the approach hands over 50 ms later and the transfer lifts the perch and holds it (end
 /// 2.5 mm short of it, 0.13° off α).
 ///
-/// Not yet with the modelled sensors (2026-12-15, seeds 1–5): the Kalman filter is the edge
-/// model's and on the floor its estimate sends the robot over within 0.2 s; the approach needs
-/// an estimator of the floor perch. The floor law runs without eq (20)'s sprocket term: at 164°
-/// its a_S / sin α makes the sprocket loop chatter at half the control rate.
+/// With the modelled sensors (the floor perch's filter, then the edge model's) 5 of seeds 1–20
+/// hold (`examples/approach_rates.rs`): the touch test fires early on the floor perch's speed
+/// wander. The floor law runs without eq (20)'s sprocket term: at 164° its a_S / sin α makes
+/// the sprocket loop chatter at half the control rate.
 #[test]
 fn the_approach_touches_the_edge_and_hands_over_to_the_transfer() {
     use sb_control::approach::ApproachPhase;

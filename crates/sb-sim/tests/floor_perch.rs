@@ -3,6 +3,8 @@
 //! - The balance is one: at θ* and u* nothing accelerates, the floor carries m g through the
 //!   idler with no friction, and an α* without a balance is refused.
 //! - The paper's design path at it gives a stable loop (spectral radius < 1).
+//! - The floor perch's own Kalman filter holds it with the modelled sensors (seeds 1–10); the
+//!   edge model's filter in its place does not.
 //! - Closed loop on the floating plant, ideal sensors: from the chassis pitched 0.05 rad the
 //!   robot settles on the perch (within 0.005 rad after 30 s) without the idler lifting or
 //!   slipping. With the tread friction of eq (2)'s static normal force (μ_k m g r sin α): the
@@ -38,9 +40,29 @@ fn fly_perch(f: &FloorPerch) -> sb_sim::closed_loop::Run {
     let mut x0 = f.equilibrium.state();
     x0[2] += 0.05;
     let (z0, zd0) = floor_state(&p, f.plant.terrain.floor.unwrap(), &x0);
-    let settings = sb_sim::closed_loop::LoopSettings { duration: 30.0, sensing: sb_sim::closed_loop::Sensing::Ideal, ..Default::default() };
-    let h = sb_sim::floating::FloatingHybrid::from_state(&f.plant, &z0, &zd0, perched_contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    sb_sim::closed_loop::run_flown::<_, 1>(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap()
+    let settings = sb_sim::closed_loop::LoopSettings {
+        duration: 30.0,
+        sensing: sb_sim::closed_loop::Sensing::Ideal,
+        ..Default::default()
+    };
+    let h = sb_sim::floating::FloatingHybrid::from_state(
+        &f.plant,
+        &z0,
+        &zd0,
+        perched_contacts(Contacts::stuck()),
+        settings.tolerances,
+    )
+    .unwrap();
+    sb_sim::closed_loop::run_flown(
+        h,
+        &mut controller,
+        None,
+        &mut |_| Ok(r),
+        &settings,
+        &mut |_| {},
+        None,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -106,4 +128,108 @@ fn the_edge_normal_friction_law() {
     let err = (last[2] - f.equilibrium.alpha).abs().max((last[3] - f.equilibrium.theta).abs());
     println!("edge-normal law on the floor: {}, end error {err:.2e} rad, peak u {:?}, {} joint mode changes", run.end, run.trace.peak_u(), run.trace.events.len());
     assert!(run.end.completed() && err < 0.005 && run.stair.unwrap().changes == 0);
+}
+
+/// The floor perch's own Kalman filter (`FloorPerch::observer_design`: the floor's A, B,
+/// E = B S and accelerometer rows) holds the approach's perch with the modelled sensors: the
+/// σ_S = 8 robot on the transfer's plant at α* = 164°, the approach's floor law
+/// (`transfer::floor_controller`), 10 s at rest from the perch 5 cm short of the touch, seeds
+/// 1–10: every run completes with α and θ within 0.02 and 0.05 rad of the perch (measured
+/// 0.0033 and 0.0033) and the belt rolls less than 2 cm (2.9 mm). The edge model's filter in
+/// its place (designed at the edge perch of the same α) lets the robot fall in all ten.
+#[test]
+fn the_floor_perchs_filter_holds_the_perch_with_the_modelled_sensors() {
+    use sb_sim::floating::transfer::{floor_controller, floor_observer};
+    let mut b = Params::<f64>::builder();
+    b.sigma_s = 8.0;
+    let p = b.build().unwrap();
+    let plant =
+        sb_sim::transfer_scenario::transfer_plant(p, &sb_model::Stair::<f64>::residential(), 1e6);
+    let stair = sb_model::Stair::<f64>::residential();
+    let pose =
+        sb_sim::floating::transfer::TransferPose::new(&p, &stair, 164f64.to_radians()).unwrap();
+    let f = FloorPerch::new(plant, pose.alpha).unwrap();
+    // 5 cm back from the touch (the idler rolled back with the belt).
+    let (mut z0, zd0) =
+        sb_sim::floating::transfer::two_contact_state(&plant, &pose, pose.theta_floor);
+    let toward = -z0[0].signum();
+    z0[0] -= toward * 0.05;
+    z0[3] -= toward * 0.05 / p.r();
+    let mut r = sb_control::Reference::from(f.equilibrium);
+    r.x[0] = z0[3];
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    // The edge model's filter (at the edge perch of the same α) in its place tips the robot.
+    let edge = sb_control::observer_design(
+        &p,
+        &pose.edge,
+        0.01,
+        &sb_control::ObserverSettings::default(),
+    )
+    .unwrap();
+    let mut tipped = 0;
+    for seed in 1..=10 {
+        let mut controller = floor_controller(&f).unwrap();
+        let mut observer = floor_observer(&f, 0.01).unwrap();
+        let mut wrong = sb_control::Observer::<f64, 1>::new(
+            sb_control::ObserverSchedule::constant(&edge, p.g()),
+        );
+        let sensing = sb_sim::closed_loop::Sensing::Models(sb_sim::sensors::SensorSettings {
+            seed,
+            ..Default::default()
+        });
+        let settings = sb_sim::closed_loop::LoopSettings {
+            duration: 10.0,
+            sensing,
+            ..Default::default()
+        };
+        let h = sb_sim::floating::FloatingHybrid::from_state(
+            &plant,
+            &z0,
+            &zd0,
+            perched_contacts(Contacts::stuck()),
+            settings.tolerances,
+        )
+        .unwrap();
+        let run = sb_sim::closed_loop::run_flown(
+            h.clone(),
+            &mut controller,
+            Some(&mut observer),
+            &mut |_| Ok(r),
+            &settings,
+            &mut |_| {},
+            None,
+        )
+        .unwrap();
+        let mut controller = floor_controller(&f).unwrap();
+        let with_edge_filter = sb_sim::closed_loop::run_flown(
+            h,
+            &mut controller,
+            Some(&mut wrong),
+            &mut |_| Ok(r),
+            &settings,
+            &mut |_| {},
+            None,
+        )
+        .unwrap();
+        if !with_edge_filter.end.completed() {
+            tipped += 1;
+        } else {
+            println!("seed {seed}: the edge model's filter held too");
+        }
+        assert!(run.end.completed(), "seed {seed}: {}", run.end);
+        for q in &run.trace.q {
+            worst.0 = worst.0.max((q[2] - f.equilibrium.alpha).abs());
+            worst.1 = worst.1.max((q[3] - f.equilibrium.theta).abs());
+            worst.2 = worst.2.max(((q[1] - z0[3]) * p.r()).abs());
+        }
+    }
+    println!(
+        "seeds 1-10, 10 s: max |alpha - alpha*| {:.4} rad, |theta - theta*| {:.4} rad, belt travel {:.4} m; with the edge model's filter {tipped}/10 fell",
+        worst.0, worst.1, worst.2
+    );
+    assert!(
+        worst.0 < 0.02 && worst.1 < 0.05 && worst.2 < 0.02,
+        "{worst:?}"
+    );
+    assert_eq!(tipped, 10, "the edge model's filter on the floor");
 }

@@ -21,12 +21,13 @@
 //! weights. The joints are free in the linearization (mode NS, friction compensated), as in
 //! the paper's.
 
-use nalgebra::{Matrix6, Matrix6x2, SMatrix};
+use nalgebra::{Matrix2, Matrix6, Matrix6x2, SMatrix, SVector, Vector2};
 use sb_control::augment::augment;
 use sb_control::c2d::c2d;
 use sb_control::linearize::Linearization;
+use sb_control::observer_design::{NZ, friction_from_input, observer_from_model};
 use sb_control::riccati::{dare_residual, dlqr, spectral_radius};
-use sb_control::{Design, DesignError, DesignSettings};
+use sb_control::{Design, DesignError, DesignSettings, ObserverDesign, ObserverSettings};
 use sb_model::floating_base::FbCoords;
 use sb_model::{Equilibrium, Input, Mode, Params, State};
 
@@ -146,6 +147,77 @@ impl FloorPerch {
             b.set_column(k, &rich(k, false)?);
         }
         Some(Linearization { a, b })
+    }
+
+    /// The chassis centre of mass's acceleration \[m/s²\] at reduced state `x` under `u`, with
+    /// generalized friction torques `d` = (d_T, d_C) on the joints (eq 3's directions, entered
+    /// as the commands S d of [`sb_control::observer_design::friction_per_command`]): what the
+    /// accelerometer feels perched. `None` where the plant cannot be evaluated.
+    #[must_use]
+    pub fn chassis_acceleration(
+        &self,
+        x: &State<f64>,
+        u: &Input<f64>,
+        d: &Input<f64>,
+    ) -> Option<nalgebra::Vector2<f64>> {
+        let p = self.plant.params();
+        let (z, zd) = floor_state(p, self.plant.terrain.floor?, x);
+        let u = u + sb_control::observer_design::friction_per_command(p) * d;
+        let e = self
+            .plant
+            .evaluate(&perched_contacts(free_joints()), &z, &zd, &u)?;
+        Some(super::hybrid::chassis_acceleration(p, &z, &zd, &e.zdd))
+    }
+
+    /// The accelerometer rows (H, H_u) of the floor perch's filter: the reading
+    /// (a_X − g (θ − θ*), a_Y) of [`sb_control::observer_design`](mod@sb_control::observer_design)'s module docs, by central
+    /// differences (step 1e-6) of [`Self::chassis_acceleration`] in x, u and the friction
+    /// torques.
+    #[must_use]
+    pub fn accelerometer_rows(&self) -> Option<(SMatrix<f64, 2, NZ>, Matrix2<f64>)> {
+        let (x0, u0) = (self.equilibrium.state(), self.equilibrium.u);
+        let g = self.plant.params().g();
+        let y = |dx: &SVector<f64, 10>| -> Option<Vector2<f64>> {
+            let x = x0 + dx.fixed_rows::<6>(0);
+            let u = u0 + dx.fixed_rows::<2>(6);
+            let a = self.chassis_acceleration(&x, &u, &dx.fixed_rows::<2>(8).into_owned())?;
+            Some(Vector2::new(a.x - g * (x[2] - x0[2]), a.y))
+        };
+        let delta = 1e-6;
+        let mut jac = SMatrix::<f64, 2, 10>::zeros();
+        for j in 0..10 {
+            let mut plus = SVector::<f64, 10>::zeros();
+            plus[j] = delta;
+            jac.set_column(j, &((y(&plus)? - y(&(-plus))?) / (2.0 * delta)));
+        }
+        let mut h = SMatrix::<f64, 2, NZ>::zeros();
+        h.fixed_view_mut::<2, 6>(0, 0)
+            .copy_from(&jac.fixed_view::<2, 6>(0, 0));
+        h.fixed_view_mut::<2, 2>(0, 6)
+            .copy_from(&jac.fixed_view::<2, 2>(0, 8));
+        let hu: Matrix2<f64> = jac.fixed_view::<2, 2>(0, 6).into_owned();
+        h.iter()
+            .chain(hu.iter())
+            .all(|v| v.is_finite())
+            .then_some((h, hu))
+    }
+
+    /// The state estimator of this balance: the Kalman filter of [`sb_control::observer_design`](mod@sb_control::observer_design)
+    /// on the floor perch's model (A, B of [`Self::linearize`], E = B S, the rows of
+    /// [`Self::accelerometer_rows`]), with sample time `h` \[s\].
+    ///
+    /// # Errors
+    /// As [`sb_control::observer_design::observer_from_model`]; [`DesignError::Singular`] where
+    /// the plant cannot be linearized.
+    pub fn observer_design(
+        &self,
+        h: f64,
+        settings: &ObserverSettings,
+    ) -> Result<ObserverDesign<f64>, DesignError> {
+        let linear = self.linearize().ok_or(DesignError::Singular)?;
+        let e = friction_from_input(self.plant.params(), &linear.b);
+        let accel = self.accelerometer_rows().ok_or(DesignError::Singular)?;
+        observer_from_model(&self.equilibrium, &linear, &e, accel, h, settings)
     }
 
     /// The paper's design path at this balance (module docs).

@@ -2,7 +2,7 @@
 //! integrate with a held command, switching the Coulomb contacts at located events.
 
 use sb_model::floating_base::FbCoords;
-use sb_model::{Coords, Input};
+use sb_model::{Coords, Input, Params};
 
 use super::plant::{EDGE, FB_DIM, FB_EVENTS, FbContacts, FbY, FloatingPlant, POINTS, Touch, fb_join, fb_split};
 use crate::hybrid::{AdvanceError, Sampler};
@@ -303,9 +303,7 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
     fn chassis_acceleration(&self, u: &Input<f64>) -> nalgebra::Vector2<f64> {
         let (z, zd) = fb_split(&self.y);
         let Some(e) = self.plant.evaluate(&self.contacts, &z, &zd, u) else { return nalgebra::Vector2::zeros() };
-        let (st, ct) = z[4].sin_cos();
-        let l = self.plant.params().l_c();
-        nalgebra::Vector2::new(e.zdd[0] + l * (e.zdd[4] * ct - zd[4] * zd[4] * st), e.zdd[1] + l * (-e.zdd[4] * st - zd[4] * zd[4] * ct))
+        chassis_acceleration(self.plant.params(), &z, &zd, &e.zdd)
     }
 
     fn energy(&self) -> f64 {
@@ -344,4 +342,14 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         let stats = self.stats();
         (self.events, self.mode_time, stats)
     }
+}
+
+/// The chassis centre of mass's acceleration \[m/s²\] on the floating base: the sprocket axis's
+/// (ẍ, ÿ) plus the chassis's rotation about it at L_C (the frame of
+/// [`sb_model::kinematics::chassis_acceleration`]).
+#[must_use]
+pub fn chassis_acceleration(p: &Params<f64>, z: &FbCoords<f64>, zd: &FbCoords<f64>, zdd: &FbCoords<f64>) -> nalgebra::Vector2<f64> {
+    let (st, ct) = z[4].sin_cos();
+    let l = p.l_c();
+    nalgebra::Vector2::new(zdd[0] + l * (zdd[4] * ct - zd[4] * zd[4] * st), zdd[1] + l * (-zdd[4] * st - zd[4] * zd[4] * ct))
 }

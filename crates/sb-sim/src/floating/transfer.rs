@@ -271,8 +271,24 @@ pub fn fly_transfer(
     let (z0, zd0) = two_contact_state(plant, pose, pose.theta_floor);
     // The belt free on its assembly (the two contacts hold it; in stiction its torque and the
     // contacts' forces would be indeterminate), the chassis in stiction at rest.
-    let joints = Contacts { mode: Mode::Chassis, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 };
-    let run = fly(plant, &z0, &zd0, two_contacts(joints), &mut law, observer.as_mut(), perch, duration, sensing, record)?;
+    let joints = Contacts {
+        mode: Mode::Chassis,
+        tread_slip: 0.0,
+        chassis_slip: 0.0,
+        impact_loss: 0.0,
+    };
+    let run = fly(
+        plant,
+        &z0,
+        &zd0,
+        two_contacts(joints),
+        &mut law,
+        observer.as_mut().map(|o| o as _),
+        perch,
+        duration,
+        sensing,
+        record,
+    )?;
     Ok((run, law.phase()))
 }
 
@@ -289,11 +305,19 @@ pub struct ApproachStart {
 
 impl ApproachStart {
     /// 2 cm back, 1 cm/s, the touch when the sprocket's rate stays below a third of the
-    /// commanded one for 3 steps (while it is above 0.1 rad/s), 10 s timeout.
+    /// commanded one for 3 steps behind the drive (while it is above 0.1 rad/s), armed after
+    /// 0.2 s at the pace, 10 s timeout.
     pub const DEFAULT: Self = Self {
         back: 0.02,
         speed: 0.01,
-        settings: ApproachSettings { h: 0.01, min_rate: 0.1, ratio: 1.0 / 3.0, confirm: 3, timeout: 10.0 },
+        settings: ApproachSettings {
+            h: 0.01,
+            min_rate: 0.1,
+            ratio: 1.0 / 3.0,
+            confirm: 3,
+            arm: 20,
+            timeout: 10.0,
+        },
     };
 }
 
@@ -320,20 +344,18 @@ pub fn fly_approach(
     sensing: crate::closed_loop::Sensing,
     record: Recording<'_>,
 ) -> Result<ApproachFlight, String> {
-    use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
-    if !(start.back.is_finite() && start.back > 0.0 && start.speed.is_finite() && start.speed > 0.0) {
-        return Err(format!("the approach needs a positive distance and speed, got {} m at {} m/s", start.back, start.speed));
+    use sb_control::Reference;
+    if !(start.back.is_finite() && start.back > 0.0 && start.speed.is_finite() && start.speed > 0.0)
+    {
+        return Err(format!(
+            "the approach needs a positive distance and speed, got {} m at {} m/s",
+            start.back, start.speed
+        ));
     }
     let (transfer, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
     let p = *plant.params();
     let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
-    let design = floor.design(&DesignSettings::default()).map_err(|e| e.to_string())?;
-    // No sprocket term on the floor: no edge presses the belt (`TreadFriction::EdgeNormal`), and
-    // eq (20)'s a_S / sin α at 164° (a slope of 5.4 in ũ₁) makes the sprocket loop chatter at
-    // half the control rate (±0.35 in u₁ from step to step).
-    let (_, b_s, a_t, b_t) = BALANCE_COMPENSATOR;
-    let compensator = FrictionCompensator::new(0.0, b_s, a_t, b_t).map_err(|e| e.to_string())?;
-    let floor_law = Controller::new(GainSchedule::<f64, 1>::constant(design.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let floor_law = floor_controller(&floor)?;
     // The touch pose, rolled back along the floor by `back` (x and φ together, the idler rolling).
     let (z_touch, zd0) = two_contact_state(plant, pose, pose.theta_floor);
     let toward = -z_touch[0].signum();
@@ -355,10 +377,94 @@ pub fn fly_approach(
         r.x[3] = phid;
         r
     };
-    let mut law = Approach::new(floor_law, transfer, drive, ApproachSettings { h: settings.h, ..start.settings });
+    let mut law = Approach::new(
+        floor_law,
+        transfer,
+        drive,
+        ApproachSettings {
+            h: settings.h,
+            ..start.settings
+        },
+    );
+    // With the Kalman filter: the floor perch's own on the floor, the edge model's from the
+    // hand-over on (`sb_control::estimator`).
+    let mut estimators = match observer.take() {
+        Some(edge) => Some(sb_control::PerSupport::new(
+            edge,
+            floor_observer(&floor, settings.h)?,
+            sb_control::Support::Floor,
+        )),
+        None => None,
+    };
     let contacts = super::floor_perch::perched_contacts(Contacts::stuck());
-    let run = fly(plant, &z0, &zd0, contacts, &mut law, observer.as_mut(), perch, duration, sensing, record)?;
+    let run = fly(
+        plant,
+        &z0,
+        &zd0,
+        contacts,
+        &mut law,
+        estimators.as_mut().map(|o| o as _),
+        perch,
+        duration,
+        sensing,
+        record,
+    )?;
     Ok((run, law.phase(), law.next().phase(), law.handed_at()))
+}
+
+/// R_C's scale in the floor perch's design for the approach: 3. With the paper's weights
+/// (scale 1) the floor law and the modelled sensors chatter at half the control rate (the
+/// sprocket's rate steps ±0.4 rad/s, RMS step-to-step change 0.22–0.54 rad/s from 0.5 s to the
+/// touch, seeds 1–5); at 3 it is 0.07–0.11, at 10 0.03–0.05 but the start lags the drive by
+/// ~0.5 s (`examples/approach_rates.rs`, 2026-12-15). On the floor u₁ moves the sprocket 3×
+/// harder than on the edge (B's φ̈ row −907 against −288 rad/s² at 164°).
+pub const FLOOR_R_SCALE: f64 = 3.0;
+
+/// The approach's law on the floor perch: the paper's design path at it (R_C × [`FLOOR_R_SCALE`])
+/// with eq (20)'s compensator less its sprocket term: no edge presses the belt
+/// ([`super::TreadFriction::EdgeNormal`]), and a_S / sin α at 164° (a slope of 5.4 in ũ₁) makes
+/// the sprocket loop chatter at half the control rate (±0.35 in u₁ from step to step).
+///
+/// # Errors
+/// No design at the perch.
+pub fn floor_controller(
+    floor: &super::floor_perch::FloorPerch,
+) -> Result<sb_control::Controller<f64, 1>, String> {
+    use sb_control::{
+        Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule,
+    };
+    let design = floor
+        .design(&DesignSettings {
+            r_scale: FLOOR_R_SCALE,
+            ..DesignSettings::default()
+        })
+        .map_err(|e| e.to_string())?;
+    let (_, b_s, a_t, b_t) = BALANCE_COMPENSATOR;
+    let compensator = FrictionCompensator::new(0.0, b_s, a_t, b_t).map_err(|e| e.to_string())?;
+    Ok(Controller::new(
+        GainSchedule::constant(design.k_paper()),
+        ControllerSettings {
+            friction: compensator,
+            ..ControllerSettings::default()
+        },
+    ))
+}
+
+/// The floor perch's Kalman filter ([`super::floor_perch::FloorPerch::observer_design`], the
+/// default noise levels) at sample time `h` \[s\].
+///
+/// # Errors
+/// No filter at the perch.
+pub fn floor_observer(
+    floor: &super::floor_perch::FloorPerch,
+    h: f64,
+) -> Result<sb_control::Observer<f64, 1>, String> {
+    let d = floor
+        .observer_design(h, &sb_control::ObserverSettings::default())
+        .map_err(|e| format!("the floor perch's observer: {e}"))?;
+    Ok(sb_control::Observer::new(
+        sb_control::ObserverSchedule::constant(&d, floor.plant.params().g()),
+    ))
 }
 
 /// The closed loop of a transfer flight from (z, ż) on `contacts`.
@@ -369,7 +475,7 @@ fn fly(
     zd0: &FbCoords<f64>,
     contacts: super::plant::FbContacts,
     law: &mut dyn sb_control::Law<f64>,
-    observer: Option<&mut sb_control::Observer<f64, 5>>,
+    observer: Option<&mut dyn sb_control::Estimator<f64>>,
     perch: sb_control::Reference<f64>,
     duration: f64,
     sensing: crate::closed_loop::Sensing,
@@ -382,7 +488,16 @@ fn fly(
         Some(p) => p,
         None => &mut quiet,
     };
-    crate::closed_loop::run_flown::<_, 5>(h, law, observer, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())
+    crate::closed_loop::run_flown(
+        h,
+        law,
+        observer,
+        &mut |_| Ok(perch),
+        &loop_settings,
+        progress,
+        record.sink,
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// The transfer law of a flight (the table, the edge controller and what follows the hand-over),
