@@ -178,6 +178,14 @@ pub fn accelerometer_rows(p: &Params<f64>, eq: &Equilibrium<f64>) -> Option<(SMa
         let a = chassis_acceleration(p, &q, &qd, &qdd);
         Some(nalgebra::Vector2::new(a.x - p.g() * (x[2] - x0[2]), a.y))
     };
+    accelerometer_rows_of(y)
+}
+
+/// (H, H_u) of [`accelerometer_rows`] for any model's reading `y`(δx̃, δũ, d) (10 entries:
+/// the state's 6, the command's 2, the friction torques' 2), by central differences of step
+/// 1e-6 about zero. What the edge model's rows and the floor perch's (sb-sim) share.
+#[must_use]
+pub fn accelerometer_rows_of(y: impl Fn(&SVector<f64, 10>) -> Option<nalgebra::Vector2<f64>>) -> Option<(SMatrix<f64, 2, NZ>, Matrix2<f64>)> {
     let delta = 1e-6;
     let mut jac = SMatrix::<f64, 2, 10>::zeros();
     for j in 0..10 {

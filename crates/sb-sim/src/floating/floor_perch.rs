@@ -170,9 +170,9 @@ impl FloorPerch {
     }
 
     /// The accelerometer rows (H, H_u) of the floor perch's filter: the reading
-    /// (a_X − g (θ − θ*), a_Y) of [`sb_control::observer_design`](mod@sb_control::observer_design)'s module docs, by central
-    /// differences (step 1e-6) of [`Self::chassis_acceleration`] in x, u and the friction
-    /// torques.
+    /// (a_X − g (θ − θ*), a_Y) of [`sb_control::observer_design`](mod@sb_control::observer_design)'s module docs, by
+    /// [`sb_control::observer_design::accelerometer_rows_of`] of [`Self::chassis_acceleration`]
+    /// in x, u and the friction torques.
     #[must_use]
     pub fn accelerometer_rows(&self) -> Option<(SMatrix<f64, 2, NZ>, Matrix2<f64>)> {
         let (x0, u0) = (self.equilibrium.state(), self.equilibrium.u);
@@ -183,23 +183,7 @@ impl FloorPerch {
             let a = self.chassis_acceleration(&x, &u, &dx.fixed_rows::<2>(8).into_owned())?;
             Some(Vector2::new(a.x - g * (x[2] - x0[2]), a.y))
         };
-        let delta = 1e-6;
-        let mut jac = SMatrix::<f64, 2, 10>::zeros();
-        for j in 0..10 {
-            let mut plus = SVector::<f64, 10>::zeros();
-            plus[j] = delta;
-            jac.set_column(j, &((y(&plus)? - y(&(-plus))?) / (2.0 * delta)));
-        }
-        let mut h = SMatrix::<f64, 2, NZ>::zeros();
-        h.fixed_view_mut::<2, 6>(0, 0)
-            .copy_from(&jac.fixed_view::<2, 6>(0, 0));
-        h.fixed_view_mut::<2, 2>(0, 6)
-            .copy_from(&jac.fixed_view::<2, 2>(0, 8));
-        let hu: Matrix2<f64> = jac.fixed_view::<2, 2>(0, 6).into_owned();
-        h.iter()
-            .chain(hu.iter())
-            .all(|v| v.is_finite())
-            .then_some((h, hu))
+        sb_control::observer_design::accelerometer_rows_of(y)
     }
 
     /// The state estimator of this balance: the Kalman filter of [`sb_control::observer_design`](mod@sb_control::observer_design)
