@@ -8,7 +8,7 @@
 //! Also prints the sprocket's chatter while driving (RMS step-to-step change of φ̇ from 0.5 s
 //! to the hand-over).
 //!
-//!   cargo run --release --example approach_rates [SEEDS=10] [BACK=0.02] [DURATION=18] [SPEED=0.01] [CONFIRM=3]
+//!   cargo run --release --example approach_rates [SEEDS=10] [BACK=0.02] [DURATION=18] [SPEED=0.01] [CONFIRM=3] [RATIO=1/3] [ARM=20]
 
 use switchblade::control::approach::ApproachPhase;
 use switchblade::control::transfer::Phase;
@@ -44,6 +44,8 @@ fn main() -> Result<(), String> {
     };
     start.speed = arg(4, start.speed);
     start.settings.confirm = arg(5, f64::from(start.settings.confirm)) as u32;
+    start.settings.ratio = arg(6, start.settings.ratio);
+    start.settings.arm = arg(7, f64::from(start.settings.arm)) as u32;
     let mut held = 0;
     for seed in 1..=seeds {
         let sensing = Sensing::Models(SensorSettings {
@@ -79,6 +81,11 @@ fn main() -> Result<(), String> {
             n += 1;
         }
         print!("chatter {:.3} rad/s; ", (sum / n.max(1) as f64).sqrt());
+        if let Some(th) = handed {
+            let k = ((th / 0.01).round() as usize).min(run.trace.q.len() - 1);
+            let (q, qd, x) = (run.trace.q[k], run.trace.qd[k], run.trace.x_hat[k]);
+            print!("at hand-over: theta - theta0 {:+.2} deg, thetad {:+.3}, alpha err {:+.3} deg, alpha-hat err {:+.3} deg, u {:.3?}; ", (q[3] - pose.theta_floor).to_degrees(), qd[3], (q[2] - pose.alpha).to_degrees(), (x[1] - q[2]).to_degrees(), run.trace.u[k]);
+        }
         println!(
             "seed {seed}: {} {}; approach {approach:?}, touch {touch:.2?} s, handed {handed:.2?} s; transfer {phase:?}; end w {:.4} (perch {:.4}) alpha {:.2} deg",
             if ok { "held" } else { "FAILED" },

@@ -14,9 +14,11 @@
 //!
 //! With the modelled sensors the floor perch's speed wanders ±120 % of a 1 cm/s pace
 //! (φ̇ −0.04 to −0.41 rad/s against −0.152), so a rate test alone fires early: over seeds 1–20
-//! (`examples/approach_rates.rs`) no run held without the "behind" condition, 5–6 with it,
-//! 6 of 20 with `arm` = 20; 9 of the 14 failures are still early hand-overs, 5 tip in the
-//! transfer after a hand-over 0.06–0.23 s late.
+//! (`examples/approach_rates.rs`, 3 cm back) no run held without the "behind" condition and
+//! 6 with it (`ratio` 1/3, `confirm` 3, `arm` 20), 9 of the 14 failures early hand-overs; with
+//! `ratio` 0.2 and `confirm` 5 (a held robot's estimate stays under 0.03 rad/s of the
+//! commanded 0.152) none of seeds 1–20 hands over early, and the failures left tip in the
+//! transfer after the hand-over.
 //!
 //! **Phases.** [`ApproachPhase::Driving`] (the floor law on the drive reference) →
 //! [`ApproachPhase::Handed`] (the next law, every step from the hand-over's on, with the loop's

@@ -304,20 +304,16 @@ pub struct ApproachStart {
 }
 
 impl ApproachStart {
-    /// 2 cm back, 1 cm/s, the touch when the sprocket's rate stays below a third of the
-    /// commanded one for 3 steps behind the drive (while it is above 0.1 rad/s), armed after
-    /// 0.2 s at the pace, 10 s timeout.
+    /// 2 cm back, 1 cm/s, the touch when the sprocket's rate stays below a fifth of the
+    /// commanded one for 5 steps behind the drive (while it is above 0.1 rad/s), armed after
+    /// 0.2 s at the pace, 10 s timeout. With the modelled sensors a fifth and 5 steps hold 14 of
+    /// seeds 1–20 where a third and 3 hold 6 (`examples/approach_rates.rs`, 3 cm back): the floor
+    /// perch's speed dips to a third of a 1 cm/s pace without a touch, a held robot's estimate
+    /// stays under 0.03 rad/s.
     pub const DEFAULT: Self = Self {
         back: 0.02,
         speed: 0.01,
-        settings: ApproachSettings {
-            h: 0.01,
-            min_rate: 0.1,
-            ratio: 1.0 / 3.0,
-            confirm: 3,
-            arm: 20,
-            timeout: 10.0,
-        },
+        settings: ApproachSettings { h: 0.01, min_rate: 0.1, ratio: 0.2, confirm: 5, arm: 20, timeout: 10.0 },
     };
 }
 
