@@ -8,7 +8,7 @@
 //! Also prints the sprocket's chatter while driving (RMS step-to-step change of φ̇ from 0.5 s
 //! to the hand-over).
 //!
-//!   cargo run --release --example approach_rates [SEEDS=10] [BACK=0.02] [DURATION=18] [SPEED=0.01] [CONFIRM=3] [RATIO=1/3] [ARM=20]
+//!   cargo run --release --example approach_rates [SEEDS=10] [BACK=0.02] [DURATION=18] [SPEED=0.01] [CONFIRM=5] [RATIO=0.2] [ARM=20]
 
 use switchblade::control::approach::ApproachPhase;
 use switchblade::control::transfer::Phase;
@@ -80,15 +80,18 @@ fn main() -> Result<(), String> {
             sum += d * d;
             n += 1;
         }
-        print!("chatter {:.3} rad/s; ", (sum / n.max(1) as f64).sqrt());
-        if let Some(th) = handed {
+        let chatter = (sum / n.max(1) as f64).sqrt();
+        // How far α̂ wanders from the perch's α* while driving, before the touch.
+        let until = touch.map_or(0, |t| ((t / 0.01) as usize).min(run.trace.q.len()));
+        let wander = (100..until).map(|k| (run.trace.x_hat[k][1] - pose.alpha).abs()).fold(0.0f64, f64::max).to_degrees();
+        // The state where the approach hands over: α against the design's, α̂'s error.
+        let at = handed.map(|th| {
             let k = ((th / 0.01).round() as usize).min(run.trace.q.len() - 1);
-            let (q, qd, x) = (run.trace.q[k], run.trace.qd[k], run.trace.x_hat[k]);
-            print!("at hand-over: theta - theta0 {:+.2} deg, thetad {:+.3}, alpha err {:+.3} deg, alpha-hat err {:+.3} deg, u {:.3?}; ", (q[3] - pose.theta_floor).to_degrees(), qd[3], (q[2] - pose.alpha).to_degrees(), (x[1] - q[2]).to_degrees(), run.trace.u[k]);
-        }
+            ((run.trace.q[k][2] - pose.alpha).to_degrees(), (run.trace.x_hat[k][1] - run.trace.q[k][2]).to_degrees())
+        });
         println!(
-            "seed {seed}: {} {}; approach {approach:?}, touch {touch:.2?} s, handed {handed:.2?} s; transfer {phase:?}; end w {:.4} (perch {:.4}) alpha {:.2} deg",
-            if ok { "held" } else { "FAILED" },
+            "seed {seed:3}: {} ({}); touch {touch:.2?} s, handed {handed:.2?} s ({approach:?}, transfer {phase:?}); at the hand-over alpha - alpha_design, alpha-hat error {at:+.3?} deg; end w {:.4} (perch {:.4}), alpha {:.2} deg; chatter {chatter:.3} rad/s; alpha-hat wander before the touch {wander:.3} deg",
+            if ok { "held  " } else { "FAILED" },
             run.end,
             last[0],
             lifted.w,

@@ -53,6 +53,7 @@ pub mod friction_comp;
 pub mod kalman;
 pub mod linearize;
 pub mod margin;
+pub mod nearest;
 pub mod observer;
 pub mod observer_design;
 pub mod path;

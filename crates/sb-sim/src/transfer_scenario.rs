@@ -45,8 +45,8 @@ pub struct TransferScenario {
     pub climb: Option<f64>,
     /// Start this far back from the touch \[m\], perched on the idler, and drive to it at
     /// `APPROACH_SPEED` ([`crate::floating::transfer::fly_approach`]; ideal sensors only: with
-    /// the modelled sensors and the floor perch's filter 15 of seeds 1–50 hold, most failures
-    /// tipping in the transfer after the hand-over). `None`: start at the touch.
+    /// the modelled sensors and the floor perch's filter 22 of seeds 1–50 hold, the failures
+    /// tipping in the transfer after a touch that turned the assembly). `None`: start at the touch.
     pub approach: Option<f64>,
 }
 
@@ -159,7 +159,7 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
             return Err(format!("approach must be a positive distance, got {b}"));
         }
         if !s.ideal_sensors {
-            return Err("the approach runs with ideal sensors only for now: with the modelled sensors (the floor perch's filter) 15 of seeds 1-50 hold, most failures tipping in the transfer after the hand-over (add --ideal-sensors; examples/approach_rates.rs measures it)".into());
+            return Err("the approach runs with ideal sensors only for now: with the modelled sensors (the floor perch's filter) 22 of seeds 1-50 hold, the failures tipping in the transfer after a touch that turned the assembly (add --ideal-sensors; examples/approach_rates.rs measures it)".into());
         }
     }
     for (v, what) in [(s.swing, "swing"), (s.unload, "unload"), (s.duration, "duration"), (s.mu_edge, "mu_edge")] {

@@ -219,9 +219,9 @@ fn with_the_modelled_sensors_from_the_floor_up_the_edge_at_a_slow_pace() {
 /// one, the approach hands over 50 ms later and the transfer lifts the perch and holds it (end
 /// 2.5 mm short of it, 0.13° off α).
 ///
-/// With the modelled sensors (the floor perch's filter, then the edge model's) 15 of seeds 1–50
-/// hold from 2 cm back, 24 from 3 cm (`examples/approach_rates.rs`): most failures tip in the
-/// transfer after the hand-over. The floor law runs without eq (20)'s sprocket term: at 164° its a_S / sin α makes
+/// With the modelled sensors (the floor perch's filter, then the edge model's) 22 of seeds 1–50
+/// hold from 2 cm back, 29 from 3 cm (`examples/approach_rates.rs`): the failures tip in the
+/// transfer after a touch that turned the assembly by 0.5–4° before the hand-over. The floor law runs without eq (20)'s sprocket term: at 164° its a_S / sin α makes
 /// the sprocket loop chatter at half the control rate.
 #[test]
 fn the_approach_touches_the_edge_and_hands_over_to_the_transfer() {

@@ -70,6 +70,8 @@ pub struct TransferPose {
     pub theta_floor: f64,
     /// The edge perch's chassis angle θ₁ \[rad\] and its u*.
     pub edge: sb_model::Equilibrium<f64>,
+    /// The stair.
+    pub stair: Stair<f64>,
 }
 
 impl TransferPose {
@@ -84,7 +86,15 @@ impl TransferPose {
         if s.is_nan() || s.abs() >= 1.0 {
             return Err(format!("no balance on the idler at alpha = {:.1} deg", alpha.to_degrees()));
         }
-        Ok(Self { w, alpha, phi: edge.phi, theta_floor: s.asin(), edge })
+        Ok(Self { w, alpha, phi: edge.phi, theta_floor: s.asin(), edge, stair: *stair })
+    }
+
+    /// The pose at another α on the same stair.
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn at(&self, p: &Params<f64>, alpha: f64) -> Result<Self, String> {
+        Self::new(p, &self.stair, alpha)
     }
 
     /// The edge model's q at chassis angle θ.
@@ -317,6 +327,13 @@ impl ApproachStart {
     };
 }
 
+/// Members of the approach's transfer family ([`sb_control::nearest`]): 41, α of the touch
+/// ± 20 × [`FAMILY_STEP`].
+pub const FAMILY: usize = 41;
+
+/// Spacing of the family's α \[rad\]: 0.05°.
+pub const FAMILY_STEP: f64 = 0.05 * core::f64::consts::PI / 180.0;
+
 /// What an approach flight ended with: the run, the approach's phase, the transfer's phase and
 /// when the touch was declared \[s\].
 pub type ApproachFlight = (crate::closed_loop::Run, ApproachPhase, Phase, Option<f64>);
@@ -348,8 +365,18 @@ pub fn fly_approach(
             start.back, start.speed
         ));
     }
-    let (transfer, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
     let p = *plant.params();
+    // The transfer designed at the touch's α and at its neighbours (`sb_control::nearest`): the
+    // floor perch's estimate of α at the hand-over picks one.
+    let (_, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
+    let mut keys = [0.0; FAMILY];
+    let mut laws = Vec::with_capacity(FAMILY);
+    for (k, key) in keys.iter_mut().enumerate() {
+        *key = pose.alpha + (k as f64 - (FAMILY / 2) as f64) * FAMILY_STEP;
+        laws.push(transfer_law(plant, &pose.at(&p, *key)?, settings, after, crate::closed_loop::Sensing::Ideal)?.0);
+    }
+    let laws: [_; FAMILY] = laws.try_into().map_err(|_| "transfer family size".to_string())?;
+    let transfer = sb_control::nearest::Nearest::new(laws, keys, 1, FAMILY / 2);
     let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
     let floor_law = floor_controller(&floor)?;
     // The touch pose, rolled back along the floor by `back` (x and φ together, the idler rolling).
@@ -405,7 +432,7 @@ pub fn fly_approach(
         sensing,
         record,
     )?;
-    Ok((run, law.phase(), law.next().phase(), law.handed_at()))
+    Ok((run, law.phase(), law.next().active().phase(), law.handed_at()))
 }
 
 /// R_C's scale in the floor perch's design for the approach: 3. With the paper's weights
@@ -507,7 +534,7 @@ fn transfer_law(
     sensing: crate::closed_loop::Sensing,
 ) -> Result<
     (
-        Transfer<f64, TABLE_POINTS, sb_control::Controller<f64, GAIN_POINTS>, impl FnMut(f64, &sb_control::Reference<f64>) -> sb_control::Reference<f64>>,
+        Transfer<f64, TABLE_POINTS, sb_control::Controller<f64, GAIN_POINTS>, impl FnMut(f64, &sb_control::Reference<f64>) -> sb_control::Reference<f64> + use<>>,
         sb_control::Reference<f64>,
         Option<sb_control::Observer<f64, 5>>,
     ),
