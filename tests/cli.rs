@@ -168,8 +168,13 @@ fn transfer_from_the_floor_onto_the_edge() {
     let pose = stdout.lines().find(|l| l.starts_with("end pose")).unwrap();
     let w: f64 = pose.split_whitespace().nth(3).unwrap().parse().unwrap();
     assert!((w - 0.252).abs() < 0.01, "{pose}");
-    let (code, _, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.02"]);
-    assert_eq!(code, 2);
-    assert!(err.contains("ideal sensors only"), "{err}");
+    // With the robot's own sensors from 3 cm back: seed 1 holds; seed 2 tips in the transfer
+    // after the touch, exit code 1 with the reason (29 of seeds 1-50 hold).
+    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.03", "--seed", "1"]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(stdout.contains("approach            handed over at"), "{stdout}");
+    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.03", "--seed", "2"]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    assert!(stdout.contains("tipped past recovery"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -65,14 +65,16 @@ def test_and_on_up_the_tread_to_its_end():
 
 def test_the_approach_touches_and_hands_over():
     """approach=: perched on the idler 2 cm short, driving at 1 cm/s to the touch, which the
-    sprocket's rate shows; then the transfer (ideal sensors: the only ones it runs with yet)."""
+    sprocket's rate shows; then the transfer (ideal sensors, and the modelled ones)."""
     r = sb.transfer(sb.Params(sigma_S=8.0), approach=0.02, ideal_sensors=True)
     assert r["held"], r["end"]
     assert 2.0 < r["approach_handed_at"] < 3.5, r["approach_handed_at"]
     assert r["t"][-1] == pytest.approx(14.0 + 0.02 / 0.01 + 1.0, abs=0.011)
     assert sb.transfer(sb.Params(sigma_S=8.0), ideal_sensors=True, duration=1.0)["approach_handed_at"] is None
-    with pytest.raises(ValueError, match="ideal sensors only"):
-        sb.transfer(approach=0.02)
+    # With the robot's own sensors (seed 1, 3 cm back; 29 of seeds 1-50 hold).
+    m = sb.transfer(sb.Params(sigma_S=8.0), approach=0.03)
+    assert m["held"], m["end"]
+    assert m["approach_handed_at"] is not None
     with pytest.raises(ValueError, match="approach must be a positive distance"):
         sb.transfer(approach=-0.02, ideal_sensors=True)
 

@@ -18,8 +18,8 @@ use crate::sim::rows;
 /// tread-shaft encoder sees the belt move), the edge controller takes over and lifts the perch
 /// `lift` m up the edge; with `climb` (s), after 1 s there, on up a path to the main job's α*
 /// and the tread's end in that time (`duration` default 14 s, or the whole run and 3 s with
-/// `climb`); with `approach` (m, ideal sensors only for now), it starts that far back perched on
-/// the idler and drives to the touch at 1 cm/s first ("approach_handed_at" [s], else None).
+/// `climb`); with `approach` (m; with the modelled sensors 29 of seeds 1–50 hold from 0.03),
+/// it starts that far back perched on the idler and drives to the touch at 1 cm/s first ("approach_handed_at" [s], else None).
 /// Returns {"t", "q", "qd", "x_hat", "x_ref", "u" (arrays as
 /// `simulate`'s), "end", "completed", "held" (on the edge in the balance phase), "phase",
 /// "stair_changes", "edge_min_normal_force", "idler_max_friction_ratio", "pose" {"w",

@@ -46,7 +46,8 @@ pub struct TransferArgs {
     #[arg(long, value_name = "S", value_parser = number)]
     pub climb: Option<f64>,
     /// Start this far back from the touch (m), perched on the idler, and drive to it at 1 cm/s;
-    /// the touch is seen from the sprocket's rate (ideal sensors only, for now)
+    /// the touch is seen from the sprocket's rate (with the modelled sensors 29 of seeds 1-50
+    /// hold from 0.03, 22 from 0.02)
     #[arg(long, value_name = "M", value_parser = number)]
     pub approach: Option<f64>,
     /// Coulomb coefficient of the treads on the edge (default: the paper's gripping edge)

@@ -44,9 +44,9 @@ pub struct TransferScenario {
     /// `crates/sb-sim/tests/floor_edge_transfer.rs`).
     pub climb: Option<f64>,
     /// Start this far back from the touch \[m\], perched on the idler, and drive to it at
-    /// `APPROACH_SPEED` ([`crate::floating::transfer::fly_approach`]; ideal sensors only: with
-    /// the modelled sensors and the floor perch's filter 22 of seeds 1–50 hold, the failures
-    /// tipping in the transfer after a touch that turned the assembly). `None`: start at the touch.
+    /// `APPROACH_SPEED` ([`crate::floating::transfer::fly_approach`]; with the modelled sensors
+    /// 29 of seeds 1–50 hold from 3 cm back, 22 from 2 cm, the failures tipping in the transfer
+    /// after a touch that turned the assembly). `None`: start at the touch.
     pub approach: Option<f64>,
 }
 
@@ -157,9 +157,6 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     if let Some(b) = s.approach {
         if !(b.is_finite() && b > 0.0) {
             return Err(format!("approach must be a positive distance, got {b}"));
-        }
-        if !s.ideal_sensors {
-            return Err("the approach runs with ideal sensors only for now: with the modelled sensors (the floor perch's filter) 22 of seeds 1-50 hold, the failures tipping in the transfer after a touch that turned the assembly (add --ideal-sensors; examples/approach_rates.rs measures it)".into());
         }
     }
     for (v, what) in [(s.swing, "swing"), (s.unload, "unload"), (s.duration, "duration"), (s.mu_edge, "mu_edge")] {

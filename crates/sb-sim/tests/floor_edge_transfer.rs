@@ -248,3 +248,35 @@ fn the_approach_touches_the_edge_and_hands_over_to_the_transfer() {
     assert!((last[0] - lifted.w).abs() < 0.005 && (last[2] - pose.alpha).abs() < 0.01, "end w {} alpha {}", last[0], last[2]);
 }
 
+
+/// The approach with the robot's own sensors (the σ_S = 8 robot): the floor perch's Kalman
+/// filter while driving, the touch from the estimated sprocket rate, the transfer family picked
+/// by the floor filter's α̂, the edge model's filter from the hand-over on. From 3 cm back, seeds
+/// 1–10: at least 7 end on the lifted perch (measured 8: seeds 2 and 8 tip in the transfer after
+/// the touch; 29 of seeds 1–50, `cargo run --release --example approach_rates -- 50 0.03`), and
+/// every run hands over after the edge touched, never before.
+#[test]
+fn with_the_modelled_sensors_the_approach_reaches_the_lifted_perch_in_most_seeds() {
+    use sb_control::approach::ApproachPhase;
+    use sb_sim::floating::transfer::{ApproachStart, fly_approach};
+    let (plant, pose) = setup(Some(8.0));
+    let p = *plant.params();
+    let lifted = sb_model::equilibrium::equilibrium_at_w(&p, pose.w + AfterHandover::LIFTED.lift, pose.alpha).unwrap();
+    let start = ApproachStart { back: 0.03, ..ApproachStart::DEFAULT };
+    let mut held = 0;
+    for seed in 1..=10 {
+        let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
+        let (run, approach, phase, handed) =
+            fly_approach(&plant, &pose, start, transfer_settings(&p, 3.0, 1.0, 10.0), AfterHandover::LIFTED, 20.0, sensing, Recording::memory()).unwrap();
+        let last = run.trace.q.last().unwrap();
+        let touch = run.stair.unwrap().first_touchdown[EDGE];
+        let ok = run.end.completed() && phase == Phase::Balance && (last[0] - lifted.w).abs() < 0.005 && (last[2] - pose.alpha).abs() < 0.02;
+        println!("seed {seed}: {} ({}; approach {approach:?}, touch {touch:.2?} s, handed {handed:.2?} s)", if ok { "held" } else { "FAILED" }, run.end);
+        if let (Some(h), Some(t)) = (handed, touch) {
+            assert!(h > t, "seed {seed}: handed over at {h} s, before the edge touched at {t} s");
+        }
+        assert_ne!(approach, ApproachPhase::Driving, "seed {seed}: still driving at the end");
+        held += usize::from(ok);
+    }
+    assert!(held >= 7, "{held} of 10 held");
+}

@@ -747,7 +747,8 @@ def transfer(
     tread-shaft encoder sees the belt move, and the edge controller lifts the perch ``lift`` m up
     the edge; with ``climb`` (s), after 1 s there, on up a path to the main job's alpha* and the
     tread's end in that time (``duration`` defaults to 14 s, or the whole run and 3 s with
-    ``climb``); with ``approach`` (m; ideal sensors only for now) it starts that far back,
+    ``climb``); with ``approach`` (m; with the modelled sensors 29 of seeds 1-50 hold from
+    0.03) it starts that far back,
     perched on the idler, and drives to the touch at 1 cm/s first. Returns {"t", "q" (N, 4),
     "qd", "x_hat" (N, 6), "x_ref", "u" (N, 2), "end", "approach_handed_at",
     "completed", "held", "phase", "stair_changes", "edge_min_normal_force",
