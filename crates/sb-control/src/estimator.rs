@@ -37,9 +37,11 @@ pub trait Estimator<T: Real> {
     fn correct(&mut self, y: &Measurement<T>, reference: &Reference<T>) -> Estimate<T>;
 
     /// The support the law is on after its step, with the reference it tracks now: a change
-    /// switches the filter. Default: one filter for every support.
-    fn select(&mut self, support: Support, reference: &Reference<T>) {
+    /// switches the filter, and returns true (an anchor of the same step is then relative to
+    /// this reference, the new filter's). Default: one filter for every support.
+    fn select(&mut self, support: Support, reference: &Reference<T>) -> bool {
         let _ = (support, reference);
+        false
     }
 
     /// Takes `x` as the state, relative to `reference` ([`Observer::anchor`]).
@@ -126,9 +128,9 @@ impl<T: Real, const N: usize> Estimator<T> for PerSupport<T, N> {
 
     /// A change of support starts the new filter from the last estimate (or, without one, from
     /// its next measurement) relative to `reference`.
-    fn select(&mut self, support: Support, reference: &Reference<T>) {
+    fn select(&mut self, support: Support, reference: &Reference<T>) -> bool {
         if support == self.active {
-            return;
+            return false;
         }
         self.active = support;
         self.switches = self.switches.saturating_add(1);
@@ -138,6 +140,7 @@ impl<T: Real, const N: usize> Estimator<T> for PerSupport<T, N> {
             Some(x) => next.anchor(&x, reference),
             None => next.reset(),
         }
+        true
     }
 
     fn reset(&mut self) {

@@ -38,6 +38,7 @@ impl<T: Real, L: Law<T>, const M: usize> Nearest<T, L, M> {
     /// and `default` are clamped to the state's and the family's range).
     #[must_use]
     pub fn new(laws: [L; M], keys: [T; M], component: usize, default: usize) -> Self {
+        const { assert!(M > 0, "a family needs at least one law") };
         Self { laws, keys, component: component.min(5), chosen: None, default: default.min(M.saturating_sub(1)) }
     }
 
@@ -53,14 +54,15 @@ impl<T: Real, L: Law<T>, const M: usize> Nearest<T, L, M> {
         &self.laws[self.chosen.unwrap_or(self.default)]
     }
 
-    /// The key of the member designed nearest to `v` (the default for a non-finite `v`).
+    /// The index of the member designed nearest to `v` (the default for a non-finite `v`; a
+    /// non-finite key is never nearest).
     fn nearest(&self, v: T) -> usize {
         if !v.finite() {
             return self.default;
         }
-        let mut best = self.default;
+        let mut best = if self.keys[self.default].finite() { self.default } else { self.keys.iter().position(|k| k.finite()).unwrap_or(self.default) };
         for (i, k) in self.keys.iter().enumerate() {
-            if (*k - v).abs() < (self.keys[best] - v).abs() {
+            if k.finite() && (*k - v).abs() < (self.keys[best] - v).abs() {
                 best = i;
             }
         }

@@ -293,15 +293,15 @@ pub struct Observer<T: Real, const N: usize> {
     /// Prior (before `correct`) or posterior (after it) of z = (x̃, d).
     z: SVector<T, NZ>,
     initialised: bool,
-    /// Interpolation bracket of the last `correct`, reused by `predict`.
+    /// Interpolation bracket of the last `correct` (or `anchor`), reused by `predict`.
     at: (usize, usize, T),
-    /// u* of the last `correct`'s reference.
+    /// u* of the last `correct`'s (or `anchor`'s) reference.
     u_star: Input<T>,
     /// Consecutive steps with a missing row.
     missing: u32,
     /// The command applied over the last period (what the accelerometer sample felt).
     u_prev: Input<T>,
-    /// Reference rates (φ̇*, α̇*, θ̇*) of the last `correct`.
+    /// Reference rates (φ̇*, α̇*, θ̇*) of the last `correct` (or `anchor`).
     rates_ref: nalgebra::Vector3<T>,
     /// (θ*, sin θ*, cos θ*) of the last rotation (recomputed only when θ* changes).
     trig: (T, T, T),
@@ -327,7 +327,8 @@ impl<T: Real, const N: usize> Observer<T, N> {
         self.missing = 0;
     }
 
-    /// Takes `x` as the estimate (relative to `reference`, this instant's) with no friction
+    /// Takes `x` as the estimate (relative to `reference`: this instant's, the one the next
+    /// `predict` steps from) with no friction
     /// estimate, and goes on from there: a state known from elsewhere, e.g. the pose two
     /// contacts held ([`crate::Law::anchor`]), or another filter's last estimate
     /// ([`crate::estimator::PerSupport`]). The next [`Observer::predict`] is from here.

@@ -56,4 +56,7 @@ fn the_first_step_picks_the_member_nearest_the_estimate_and_keeps_it() {
     assert_eq!(g.step(&at_alpha(2.8149), &r).u[0], 11.0);
     let mut h = family();
     assert_eq!(h.step(&at_alpha(f64::NAN), &r).u[0], 12.0, "a non-finite estimate takes the default");
+    // A non-finite key (the default's, here) is never the nearest.
+    let mut nan_key = Nearest::new([Member(10.0), Member(11.0), Member(12.0)], [2.80, 2.81, f64::NAN], 1, 2);
+    assert_eq!(nan_key.step(&at_alpha(2.812), &r).u[0], 11.0);
 }

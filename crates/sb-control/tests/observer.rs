@@ -260,9 +260,9 @@ fn a_change_of_support_starts_the_next_filter_from_the_last_estimate() {
     floor.anchor(&x, &r);
     let mut per = PerSupport::new(Observer::<f64, 1>::new(table), floor, Support::Floor);
     let on_floor = Estimator::correct(&mut per, &y, &r);
-    per.select(Support::Floor, &r);
+    assert!(!per.select(Support::Floor, &r));
     assert_eq!((per.active(), per.switches()), (Support::Floor, 0));
-    per.select(Support::Edge, &r);
+    assert!(per.select(Support::Edge, &r));
     assert_eq!((per.active(), per.switches()), (Support::Edge, 1));
     Estimator::predict(&mut per, &r.u);
     let y1 = measure::<f64>(&(o.f * z), &Vector2::zeros(), &r, &o, p.g());

@@ -316,9 +316,11 @@ fn fly<H: Flown>(
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
         let r = controller.tracking(&r);
         if let Some(obs) = observer.as_deref_mut() {
-            obs.select(controller.support(), &r);
+            let switched = obs.select(controller.support(), &r);
             if let Some(x) = controller.anchor() {
-                obs.anchor(&x, &r_observed);
+                // Relative to the reference the filter was corrected with, or, just switched,
+                // to the one the new filter starts from.
+                obs.anchor(&x, if switched { &r } else { &r_observed });
             }
             obs.predict(&cmd.u);
         }

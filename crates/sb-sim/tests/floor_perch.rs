@@ -135,7 +135,7 @@ fn the_edge_normal_friction_law() {
 /// σ_S = 8 robot on the transfer's plant at α* = 164°, the approach's floor law
 /// (`transfer::floor_controller`), 10 s at rest from the perch 5 cm short of the touch, seeds
 /// 1–10: every run completes with α and θ within 0.02 and 0.05 rad of the perch (measured
-/// 0.0033 and 0.0033) and the belt rolls less than 2 cm (2.9 mm). The edge model's filter in
+/// 0.0033 both: the chassis joint stays stuck, α − θ constant) and the belt rolls less than 2 cm (2.9 mm). The edge model's filter in
 /// its place (designed at the edge perch of the same α) lets the robot fall in all ten.
 #[test]
 fn the_floor_perchs_filter_holds_the_perch_with_the_modelled_sensors() {
