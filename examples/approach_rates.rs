@@ -73,7 +73,7 @@ fn main() -> Result<(), String> {
         // The sprocket's chatter while driving: RMS of the step-to-step change of φ̇ from 0.5 s to the hand-over.
         let (mut sum, mut n) = (0.0, 0);
         let upto = handed
-            .map_or(run.trace.qd.len(), |t| ((t + 0.0) / 0.01) as usize)
+            .map_or(run.trace.qd.len(), |t| (t / 0.01) as usize)
             .min(run.trace.qd.len());
         for k in 51..upto {
             let d = run.trace.qd[k][1] - run.trace.qd[k - 1][1];

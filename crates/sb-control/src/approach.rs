@@ -81,7 +81,8 @@ pub struct Approach<T: Real, F, N, D> {
     /// Consecutive steps rolling at the pace, and whether that has happened (the test armed).
     rolling: u32,
     armed: bool,
-    last: Option<Reference<T>>,
+    /// The drive's reference of the last step (of τ = 0 before the first).
+    last: Reference<T>,
     /// Time of the hand-over since the start \[s\].
     handed_at: Option<T>,
 }
@@ -92,7 +93,7 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, 
     pub fn new(floor: F, next: N, mut drive: D, settings: ApproachSettings<T>) -> Self {
         // Tracked from the start: the state estimator's first correction is relative to it (a
         // filter's deviation taken from another reference would jump at the first step).
-        let first = drive(T::zero());
+        let last = drive(T::zero());
         Self {
             floor,
             next,
@@ -103,7 +104,7 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, 
             stopped: 0,
             rolling: 0,
             armed: false,
-            last: Some(first),
+            last,
             handed_at: None,
         }
     }
@@ -165,18 +166,14 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
             self.phase = ApproachPhase::Safe(ApproachAbort::Timeout);
             return Command::safe();
         }
-        self.last = Some(r);
+        self.last = r;
         self.tau += st.h;
         self.floor.step(estimate, &r)
     }
 
     /// The drive's reference while driving, the next law's after.
     fn tracking(&self, reference: &Reference<T>) -> Reference<T> {
-        match (self.phase, self.last) {
-            (ApproachPhase::Handed, _) => self.next.tracking(reference),
-            (_, Some(r)) => r,
-            (_, None) => *reference,
-        }
+        if self.phase == ApproachPhase::Handed { self.next.tracking(reference) } else { self.last }
     }
 
     fn anchor(&mut self) -> Option<State<T>> {

@@ -106,11 +106,15 @@ impl FloorPerch {
     /// ẋ = (φ̇, α̇, θ̇, φ̈, α̈, θ̈) of the floating plant perched on the idler, joints free.
     #[must_use]
     pub fn rates(&self, x: &State<f64>, u: &Input<f64>) -> Option<State<f64>> {
-        let p = self.plant.params();
-        let h = self.plant.terrain.floor?;
-        let (z, zd) = floor_state(p, h, x);
-        let e = self.plant.evaluate(&perched_contacts(free_joints()), &z, &zd, u)?;
+        let (_, _, e) = self.evaluate(x, u)?;
         Some(State::new(x[3], x[4], x[5], e.zdd[3], e.zdd[2], e.zdd[4]))
+    }
+
+    /// The floating state of `x` perched here and the plant's evaluation there under `u`.
+    fn evaluate(&self, x: &State<f64>, u: &Input<f64>) -> Option<(FbCoords<f64>, FbCoords<f64>, super::plant::FbEvaluation)> {
+        let (z, zd) = floor_state(self.plant.params(), self.plant.terrain.floor?, x);
+        let e = self.plant.evaluate(&perched_contacts(free_joints()), &z, &zd, u)?;
+        Some((z, zd, e))
     }
 
     /// |z̈| at rest at the equilibrium with u*: 0 when it is one (rounding, ~1e-13).
@@ -161,11 +165,7 @@ impl FloorPerch {
         d: &Input<f64>,
     ) -> Option<nalgebra::Vector2<f64>> {
         let p = self.plant.params();
-        let (z, zd) = floor_state(p, self.plant.terrain.floor?, x);
-        let u = u + sb_control::observer_design::friction_per_command(p) * d;
-        let e = self
-            .plant
-            .evaluate(&perched_contacts(free_joints()), &z, &zd, &u)?;
+        let (z, zd, e) = self.evaluate(x, &(u + sb_control::observer_design::friction_per_command(p) * d))?;
         Some(super::hybrid::chassis_acceleration(p, &z, &zd, &e.zdd))
     }
 

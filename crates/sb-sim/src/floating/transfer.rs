@@ -367,13 +367,21 @@ pub fn fly_approach(
     }
     let p = *plant.params();
     // The transfer designed at the touch's α and at its neighbours (`sb_control::nearest`): the
-    // floor perch's estimate of α at the hand-over picks one.
-    let (_, perch, mut observer) = transfer_law(plant, pose, settings, after, sensing)?;
+    // floor perch's estimate of α at the hand-over picks one. The middle one is the touch's own
+    // (its loop reference and Kalman filter are the flight's).
+    let (mut perch, mut observer) = (Reference::from(pose.edge), None);
     let mut keys = [0.0; FAMILY];
     let mut laws = Vec::with_capacity(FAMILY);
     for (k, key) in keys.iter_mut().enumerate() {
-        *key = pose.alpha + (k as f64 - (FAMILY / 2) as f64) * FAMILY_STEP;
-        laws.push(transfer_law(plant, &pose.at(&p, *key)?, settings, after, crate::closed_loop::Sensing::Ideal)?.0);
+        if k == FAMILY / 2 {
+            *key = pose.alpha;
+            let (law, r, o) = transfer_law(plant, pose, settings, after, sensing)?;
+            (perch, observer) = (r, o);
+            laws.push(law);
+        } else {
+            *key = pose.alpha + (k as f64 - (FAMILY / 2) as f64) * FAMILY_STEP;
+            laws.push(transfer_law(plant, &pose.at(&p, *key)?, settings, after, crate::closed_loop::Sensing::Ideal)?.0);
+        }
     }
     let laws: [_; FAMILY] = laws.try_into().map_err(|_| "transfer family size".to_string())?;
     let transfer = sb_control::nearest::Nearest::new(laws, keys, 1, FAMILY / 2);
