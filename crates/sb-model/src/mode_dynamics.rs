@@ -187,10 +187,19 @@ impl<T: Real> MassAndBias<T> {
     #[must_use]
     #[inline]
     pub fn with(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>) -> Self {
-        let (w, alpha, theta) = (q[0], q[2], q[3]);
+        let (sa, ca) = q[2].sin_cos_model();
+        let (st, ct) = q[3].sin_cos_model();
+        Self::with_trig(k, q, qd, [sa, ca, st, ct])
+    }
+
+    /// [`MassAndBias::with`] from [sin α, cos α, sin θ, cos θ] already known (the simulator
+    /// gets them from a nearby point, [`crate::trig::sin_cos_near`]).
+    #[must_use]
+    #[inline]
+    pub fn with_trig(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>, trig: [T; 4]) -> Self {
+        let w = q[0];
         let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
-        let (sa, ca) = alpha.sin_cos_model();
-        let (st, ct) = theta.sin_cos_model();
+        let [sa, ca, st, ct] = trig;
         // sin/cos(α − θ)
         let sd = sa * ct - ca * st;
         let cd = ca * ct + sa * st;

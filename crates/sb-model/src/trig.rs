@@ -68,6 +68,30 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
     }
 }
 
+/// Largest |x − x₀| [`sin_cos_near`] takes \[rad\]: there the Taylor remainders below are under
+/// 10⁻¹⁹, far below an ulp of the result.
+pub const NEAR: f64 = 1.0 / 32.0;
+
+/// (sin x, cos x) from those of a nearby angle x₀ (`s0`, `c0` = sin x₀, cos x₀): the sum
+/// formulas with sin δ and cos δ of δ = x − x₀ by their Taylor series (to δ⁷ and δ⁸; the
+/// remainders δ⁹/9! and δ¹⁰/10! are below 10⁻¹⁹ for |δ| ≤ [`NEAR`]). `None` when |δ| > `NEAR`
+/// or is not finite. With (s0, c0) within 1 ulp, the result is within 3 ulp of the true values
+/// (tested), at a quarter of [`sin_cos_f64`]'s cost: the simulator's stages lie within a step of
+/// the step's start, whose sin/cos it has.
+#[must_use]
+#[inline]
+pub fn sin_cos_near(x: f64, x0: f64, s0: f64, c0: f64) -> Option<(f64, f64)> {
+    let d = x - x0;
+    if !(d.abs() <= NEAR) {
+        return None;
+    }
+    let z = d * d;
+    // sin δ = δ(1 − z/6 + z²/120 − z³/5040), cos δ − 1 = −z/2 + z²/24 − z³/720 + z⁴/40320.
+    let sd = d + d * z * (-1.0 / 6.0 + z * (1.0 / 120.0 - z * (1.0 / 5040.0)));
+    let cm1 = z * (-0.5 + z * (1.0 / 24.0 + z * (-1.0 / 720.0 + z * (1.0 / 40320.0))));
+    Some((s0 + (s0 * cm1 + c0 * sd), c0 + (c0 * cm1 - s0 * sd)))
+}
+
 fn library_sin_cos(x: f64) -> (f64, f64) {
     <f64 as nalgebra::ComplexField>::sin_cos(x)
 }
@@ -129,6 +153,27 @@ mod tests {
             }
         }
         assert!(worst_s <= 1.0 && worst_c <= 1.0, "worst {worst_s} {worst_c} ulp");
+    }
+
+    #[test]
+    fn from_a_nearby_angle_within_three_ulp() {
+        use super::{NEAR, sin_cos_near};
+        let mut worst = 0.0f64;
+        for i in -2000..=2000 {
+            let x0 = i as f64 * 3.1e-3 + 1.0e-7 * ((i % 11) as f64);
+            let (s0, c0) = sin_cos_f64(x0);
+            for j in -49..=49 {
+                let x = x0 + NEAR * j as f64 / 50.0;
+                let (s, c) = sin_cos_near(x, x0, s0, c0).expect("within NEAR");
+                // Against the library, absolute error in ulps of 1 where the value is small.
+                let u = |got: f64, want: f64| (got - want).abs() / (f64::EPSILON * want.abs().max(0.5));
+                worst = worst.max(u(s, x.sin())).max(u(c, x.cos()));
+            }
+        }
+        assert!(worst <= 3.0, "worst {worst} ulp");
+        assert_eq!(sin_cos_near(1.0 + 1.01 * NEAR, 1.0, 1.0f64.sin(), 1.0f64.cos()), None);
+        assert_eq!(sin_cos_near(f64::NAN, 1.0, 1.0f64.sin(), 1.0f64.cos()), None);
+        assert_eq!(sin_cos_near(1.0, f64::NAN, 0.0, 1.0), None);
     }
 
     #[test]

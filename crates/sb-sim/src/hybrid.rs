@@ -115,7 +115,7 @@ impl<'a> Hybrid<'a> {
             count += 1;
         }
         while self.t < t_stop {
-            let mut sys = Segment { plant, contacts: self.contacts, u: *u, cache: &self.cache };
+            let mut sys = Segment::new(plant, self.contacts, *u, &self.cache);
             let mode = self.contacts.mode;
             let outcome = match sampler.as_mut() {
                 None => {

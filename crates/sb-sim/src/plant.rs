@@ -18,6 +18,11 @@
 //!   (|λ| > static bound), it keeps sliding the other way instead.
 //! - Both transitions are zero crossings of [`Segment`]'s event functions, located by the
 //!   integrator's root finder (not by sampling).
+//!
+//! **Cost.** [`Segment`] evaluates the right-hand side at a step's inner stages with sin/cos of
+//! α and θ from those at the step's start ([`TrigAnchor`], `sb_model::trig::sin_cos_near`: within
+//! 3 ulp, a quarter of a full sin/cos); the nodes (a call's start, each step's end) evaluate them
+//! in full and go through the one-entry [`EvalCache`] the event functions share.
 
 use core::cell::RefCell;
 
@@ -25,7 +30,8 @@ use nalgebra::SVector;
 use sb_model::constraints::{Mode, impact};
 use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
 use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mechanical_energy, mode_dynamics};
-use sb_model::{Coords, Input, Params, kinetic_energy};
+use sb_model::trig::sin_cos_near;
+use sb_model::{Coords, Input, Params, Real, kinetic_energy};
 
 use crate::integrator::{EventFunctions, Ode};
 
@@ -86,6 +92,8 @@ pub struct Evaluation {
     pub friction_loss: f64,
     /// Back-EMF dissipation (≥ 0) \[W\].
     pub emf_loss: f64,
+    /// [sin α, cos α, sin θ, cos θ] the evaluation was made with.
+    pub trig: [f64; 4],
 }
 
 /// The plant: parameters and the hybrid dynamics in any contact state.
@@ -147,10 +155,29 @@ impl Plant {
         u: &Input<f64>,
         forces: bool,
     ) -> Option<Evaluation> {
+        let (sa, ca) = q[2].sin_cos_model();
+        let (st, ct) = q[3].sin_cos_model();
+        self.evaluate_trig(c, q, qd, u, forces, [sa, ca, st, ct])
+    }
+
+    /// [`Plant::evaluate_with`] with sin/cos of α and θ taken from those of a nearby `anchor`
+    /// ([`sb_model::trig::sin_cos_near`], within 3 ulp; the angles' own where they are not near).
+    #[must_use]
+    #[inline]
+    pub fn evaluate_near(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>, forces: bool, anchor: &TrigAnchor) -> Option<Evaluation> {
+        let [a0, sa0, ca0, t0, st0, ct0] = anchor.0;
+        let (sa, ca) = sin_cos_near(q[2], a0, sa0, ca0).unwrap_or_else(|| q[2].sin_cos_model());
+        let (st, ct) = sin_cos_near(q[3], t0, st0, ct0).unwrap_or_else(|| q[3].sin_cos_model());
+        self.evaluate_trig(c, q, qd, u, forces, [sa, ca, st, ct])
+    }
+
+    /// The evaluation from [sin α, cos α, sin θ, cos θ].
+    #[inline]
+    fn evaluate_trig(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>, forces: bool, trig: [f64; 4]) -> Option<Evaluation> {
         let p = &self.params;
         // One sin/cos pair per angle for M, F and the friction bound (sb-model's mode_dynamics;
         // the reference projected_dynamics_from gives the same to rounding).
-        let mb = MassAndBias::with(&self.constants, q, qd);
+        let mb = MassAndBias::with_trig(&self.constants, q, qd, trig);
         // B σ u and −B Z(q̇) (eqs 4–5): B = [0 0; −1 0; 0 −1; 1 1].
         let (tau_s, tau_t) = (p.sigma_s() * u[0], p.sigma_t() * u[1]);
         let emf_s = -p.zeta_s() * (qd[3] - qd[1]);
@@ -179,6 +206,7 @@ impl Plant {
             input_power: dot(&drive),
             friction_loss: -dot(&friction),
             emf_loss: -dot(&emf),
+            trig,
         })
     }
 
@@ -210,7 +238,11 @@ impl Plant {
     fn events_from(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, e: Option<&Evaluation>) -> [f64; 2] {
         let (lt, lc) = e.map_or((0.0, 0.0), |e| (e.tread_force, e.chassis_force));
         let tread = if c.mode.tread_stiction() {
-            self.tread_static_bound(q[2]) - lt.abs()
+            // The bound from the evaluation's sin α where there is one (the same to 1 ulp).
+            let bound = e.map_or_else(|| self.tread_static_bound(q[2]), |e| {
+                tread_friction_bound_from_sin(&self.params, e.trig[0], sb_model::friction::tread_static_mu(&self.params))
+            });
+            bound - lt.abs()
         } else {
             c.tread_slip * (qd[1] - qd[2])
         };
@@ -369,6 +401,26 @@ pub struct Segment<'a> {
     pub u: Input<f64>,
     /// The last evaluation, shared by the right-hand side and the event functions.
     pub cache: &'a EvalCache,
+    /// The angles and their sin/cos at the last node, the stages' starting point for theirs.
+    pub anchor: TrigAnchor,
+}
+
+/// [α, sin α, cos α, θ, sin θ, cos θ] at a point: what [`Plant::evaluate_near`] takes the
+/// sin/cos of nearby angles from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrigAnchor(pub [f64; 6]);
+
+impl TrigAnchor {
+    /// No anchor yet: every angle is evaluated on its own.
+    pub const NONE: Self = Self([f64::NAN; 6]);
+}
+
+impl<'a> Segment<'a> {
+    /// A segment with contacts `c` and the command `u` held.
+    #[must_use]
+    pub fn new(plant: &'a Plant, contacts: Contacts, u: Input<f64>, cache: &'a EvalCache) -> Self {
+        Self { plant, contacts, u, cache, anchor: TrigAnchor::NONE }
+    }
 }
 
 impl Segment<'_> {
@@ -391,14 +443,19 @@ impl Ode<DIM> for Segment<'_> {
     /// An inner stage: q̈ only, no constraint forces.
     fn rhs(&mut self, _t: f64, y: &Y) -> Y {
         let (q, qd) = split(y);
-        Self::derivative(&qd, self.plant.evaluate_with(&self.contacts, &q, &qd, &self.u, false))
+        Self::derivative(&qd, self.plant.evaluate_near(&self.contacts, &q, &qd, &self.u, false, &self.anchor))
     }
 
     /// A node, where the event functions are read next: the evaluation (constraint forces
     /// included) is kept in the cache for them.
     fn rhs_at_node(&mut self, _t: f64, y: &Y) -> Y {
         let (q, qd) = split(y);
-        Self::derivative(&qd, self.plant.evaluate_cached(self.cache, &self.contacts, &q, &qd, &self.u))
+        let e = self.plant.evaluate_cached(self.cache, &self.contacts, &q, &qd, &self.u);
+        if let Some(e) = &e {
+            let [sa, ca, st, ct] = e.trig;
+            self.anchor = TrigAnchor([q[2], sa, ca, q[3], st, ct]);
+        }
+        Self::derivative(&qd, e)
     }
 }
 

@@ -78,7 +78,7 @@ fn stick_events_are_located_to_a_nanosecond() {
         let tol = Tolerances { rtol, atol: rtol * 1e-3, ..Tolerances::default() };
         let mut integ = Integrator::new(tol).unwrap();
         let cache = sb_sim::plant::EvalCache::default();
-        let mut sys = Segment { plant: &plant, contacts, u, cache: &cache };
+        let mut sys = Segment::new(&plant, contacts, u, &cache);
         let mut ev = sys;
         match integ.integrate_until(&mut sys, 0.0, &join(&q, &qd), 2.0, &mut ev).unwrap() {
             Outcome::Event(hit) => (hit.t, hit.index, hit.y),
@@ -142,4 +142,48 @@ fn the_evaluation_cache_returns_exactly_a_fresh_evaluation() {
     // The event functions through the cache are the uncached ones.
     let g = plant.contact_events_cached(&cache, &base, &q, &qd, &u);
     assert_eq!(g.map(f64::to_bits), plant.contact_events(&base, &q, &qd, &u).map(f64::to_bits));
+}
+
+/// The inner stages' evaluation with sin/cos from a nearby anchor (`Plant::evaluate_near`,
+/// `sb_model::trig::sin_cos_near`) is the full evaluation's to rounding in every mode: q̈ and
+/// the constraint forces within 1e-12 relative over random states with the anchor up to
+/// `NEAR` away; an anchor farther away (or none) gives the full evaluation bit for bit.
+#[test]
+fn the_stages_sin_cos_from_the_step_start_agree_with_a_full_evaluation() {
+    use sb_model::trig::{NEAR, sin_cos_near};
+    use sb_sim::plant::TrigAnchor;
+    let p = Params::<f64>::switchblade();
+    let plant = Plant::new(p);
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst = 0.0f64;
+    for mode in [Mode::NoSlip, Mode::Tread, Mode::Chassis, Mode::TreadChassis] {
+        let contacts = Contacts { mode, tread_slip: 1.0, chassis_slip: -1.0, impact_loss: 0.0 };
+        for _ in 0..2000 {
+            let q = Coords::new(0.25 * uniform(), 10.0 * uniform() - 5.0, 1.5 + 1.5 * uniform(), 2.0 * uniform() - 1.0);
+            let qd = Coords::from_fn(|_, _| 4.0 * uniform() - 2.0);
+            let u = sb_model::Input::new(2.0 * uniform() - 1.0, 2.0 * uniform() - 1.0);
+            let (a0, t0) = (q[2] + NEAR * (2.0 * uniform() - 1.0) * 0.999, q[3] + NEAR * (2.0 * uniform() - 1.0) * 0.999);
+            let (sa, ca) = a0.sin_cos();
+            let (st, ct) = t0.sin_cos();
+            let anchor = TrigAnchor([a0, sa, ca, t0, st, ct]);
+            assert!(sin_cos_near(q[2], a0, sa, ca).is_some());
+            let near = plant.evaluate_near(&contacts, &q, &qd, &u, true, &anchor).unwrap();
+            let full = plant.evaluate_with(&contacts, &q, &qd, &u, true).unwrap();
+            let scale = full.qdd.amax().max(1.0);
+            worst = worst.max((near.qdd - full.qdd).amax() / scale);
+            worst = worst.max((near.tread_force - full.tread_force).abs() / full.tread_force.abs().max(1.0));
+            worst = worst.max((near.chassis_force - full.chassis_force).abs() / full.chassis_force.abs().max(1.0));
+            let far = TrigAnchor([q[2] + 2.0 * NEAR, sa, ca, q[3] - 2.0 * NEAR, st, ct]);
+            assert_eq!(plant.evaluate_near(&contacts, &q, &qd, &u, true, &far), Some(full));
+            assert_eq!(plant.evaluate_near(&contacts, &q, &qd, &u, true, &TrigAnchor::NONE), Some(full));
+        }
+    }
+    println!("worst relative difference {worst:.2e}");
+    assert!(worst < 1e-12, "worst relative difference {worst:e}");
 }
