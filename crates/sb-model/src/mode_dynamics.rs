@@ -103,9 +103,17 @@ impl<T: Real> SymMass<T> {
 #[must_use]
 #[inline]
 pub fn mechanical_energy<T: Real>(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>) -> T {
-    let (w, alpha, theta) = (q[0], q[2], q[3]);
-    let (sa, ca) = alpha.sin_cos_model();
-    let (st, ct) = theta.sin_cos_model();
+    let (sa, ca) = q[2].sin_cos_model();
+    let (st, ct) = q[3].sin_cos_model();
+    mechanical_energy_trig(k, q, qd, [sa, ca, st, ct])
+}
+
+/// [`mechanical_energy`] from [sin α, cos α, sin θ, cos θ] already known.
+#[must_use]
+#[inline]
+pub fn mechanical_energy_trig<T: Real>(k: &ModelConstants<T>, q: &Coords<T>, qd: &Coords<T>, trig: [T; 4]) -> T {
+    let w = q[0];
+    let [sa, ca, st, ct] = trig;
     let mass = SymMass::with(k, w, sa * ct - ca * st, ca * ct + sa * st);
     let v = [qd[0], qd[1], qd[2], qd[3]];
     let mv = mass.mul(&v);

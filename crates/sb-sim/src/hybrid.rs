@@ -308,7 +308,7 @@ impl Flown for Hybrid<'_> {
 
     fn energy(&self) -> f64 {
         let (q, qd) = Hybrid::state(self);
-        self.plant.energy(&q, &qd)
+        self.plant.energy_cached(&self.cache, &q, &qd)
     }
 
     fn work(&self) -> [f64; 3] {

@@ -29,7 +29,7 @@ use core::cell::RefCell;
 use nalgebra::SVector;
 use sb_model::constraints::{Mode, impact};
 use sb_model::friction::{tread_friction_bound, tread_friction_bound_from_sin};
-use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mechanical_energy, mode_dynamics};
+use sb_model::mode_dynamics::{MassAndBias, ModelConstants, mechanical_energy, mechanical_energy_trig, mode_dynamics};
 use sb_model::trig::sin_cos_near;
 use sb_model::{Coords, Input, Params, Real, kinetic_energy};
 
@@ -217,6 +217,19 @@ impl Plant {
         mechanical_energy(&self.constants, q, qd)
     }
 
+    /// [`Plant::energy`] with sin/cos of α and θ from the evaluation stored in `cache` when it
+    /// was made at exactly these coordinates (a control instant is the last step's end, whose
+    /// evaluation the cache holds), else in full.
+    #[must_use]
+    pub fn energy_cached(&self, cache: &EvalCache, q: &Coords<f64>, qd: &Coords<f64>) -> f64 {
+        let entry = cache.last.borrow();
+        let same = entry.valid && (0..4).all(|i| entry.state[i].to_bits() == q[i].to_bits());
+        match entry.value {
+            Some(e) if same => mechanical_energy_trig(&self.constants, q, qd, e.trig),
+            _ => mechanical_energy(&self.constants, q, qd),
+        }
+    }
+
     /// Event functions of the contacts: [tread, chassis]. Stuck: static bound − |λ| (breakaway at
     /// 0). Sliding: s · relative rate (sticking at 0).
     #[must_use]
@@ -256,14 +269,22 @@ impl Plant {
 
     /// [`Plant::evaluate`] (constraint forces included), or the last result stored in `cache`
     /// if it was for exactly these contacts, coordinates, rates and command (compared bit for
-    /// bit, so the result is the one a fresh call returns).
+    /// bit: the result is the one the stored call returned, a fresh [`Plant::evaluate`]'s or,
+    /// if the integrator made it, [`Plant::evaluate_near`]'s, within 3 ulp of its sin/cos).
     #[must_use]
     pub fn evaluate_cached(&self, cache: &EvalCache, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> Option<Evaluation> {
+        self.evaluate_cached_near(cache, c, q, qd, u, &TrigAnchor::NONE)
+    }
+
+    /// [`Plant::evaluate_cached`] with sin/cos from `anchor` on a miss ([`Plant::evaluate_near`]):
+    /// the integrator's nodes after a call's first, each a step from the one before.
+    #[must_use]
+    pub fn evaluate_cached_near(&self, cache: &EvalCache, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>, anchor: &TrigAnchor) -> Option<Evaluation> {
         let mut entry = cache.last.borrow_mut();
         if entry.holds(c, q, qd, u) {
             return entry.value;
         }
-        let e = self.evaluate(c, q, qd, u);
+        let e = self.evaluate_near(c, q, qd, u, true, anchor);
         entry.valid = true;
         entry.mode = c.mode.index();
         entry.slips = [c.tread_slip, c.chassis_slip];
@@ -385,6 +406,8 @@ impl CacheEntry {
 /// point its last stage was just evaluated at, and a control period starts where the contacts
 /// are settled ([`Plant::settle`]), at the point of its first stage. Sharing those saves about
 /// 3.3 of the 12 evaluations a control period made (issue 13); the results are bit-identical.
+/// The energy at a control instant ([`Plant::energy_cached`]) takes its sin/cos from the entry
+/// too.
 #[derive(Clone, Debug, Default)]
 pub struct EvalCache {
     last: RefCell<CacheEntry>,
@@ -450,7 +473,9 @@ impl Ode<DIM> for Segment<'_> {
     /// included) is kept in the cache for them.
     fn rhs_at_node(&mut self, _t: f64, y: &Y) -> Y {
         let (q, qd) = split(y);
-        let e = self.plant.evaluate_cached(self.cache, &self.contacts, &q, &qd, &self.u);
+        // A call's first node in full (the anchor is unset), each later one from the node a
+        // step before it: a chain of at most a control period's steps.
+        let e = self.plant.evaluate_cached_near(self.cache, &self.contacts, &q, &qd, &self.u, &self.anchor);
         if let Some(e) = &e {
             let [sa, ca, st, ct] = e.trig;
             self.anchor = TrigAnchor([q[2], sa, ca, q[3], st, ct]);

@@ -187,3 +187,23 @@ fn the_stages_sin_cos_from_the_step_start_agree_with_a_full_evaluation() {
     println!("worst relative difference {worst:.2e}");
     assert!(worst < 1e-12, "worst relative difference {worst:e}");
 }
+
+/// The energy logged at a control instant takes its sin/cos from the cached evaluation of that
+/// point (`Plant::energy_cached`): equal to the full `Plant::energy` to 1e-14 relative there,
+/// and exactly the full one when the cache holds another point.
+#[test]
+fn the_cached_energy_is_the_full_one() {
+    let p = Params::<f64>::switchblade();
+    let plant = Plant::new(p);
+    let e = horizontal_equilibrium(&p).unwrap();
+    let cache = sb_sim::plant::EvalCache::default();
+    let contacts = Contacts { mode: Mode::Chassis, tread_slip: 1.0, chassis_slip: 0.0, impact_loss: 0.0 };
+    let (q, qd) = (e.coords() + Coords::new(0.01, 0.2, 0.05, -0.1), Coords::new(0.02, 0.4, -0.3, 0.5));
+    let full = plant.energy(&q, &qd);
+    assert_eq!(plant.energy_cached(&cache, &q, &qd).to_bits(), full.to_bits(), "an empty cache");
+    let _ = plant.evaluate_cached(&cache, &contacts, &q, &qd, &e.u);
+    let cached = plant.energy_cached(&cache, &q, &qd);
+    assert!((cached - full).abs() <= 1e-14 * full.abs().max(1.0), "{cached} against {full}");
+    let other = q + Coords::new(0.0, 0.0, 1e-3, 0.0);
+    assert_eq!(plant.energy_cached(&cache, &other, &qd).to_bits(), plant.energy(&other, &qd).to_bits());
+}
