@@ -74,6 +74,23 @@ impl Default for EncoderImperfections {
 /// advance; such angles (or a non-finite one) produce no edges.
 const LIMIT: f64 = 4_503_599_627_370_496.0;
 
+/// ⌊x⌋ for |x| < 2⁵² (every use below is behind that bound, `LIMIT`): by the truncating
+/// conversion, one instruction on x86-64 where `f64::floor` is a library call without SSE4.1.
+/// The same value as `x.floor()` but for the sign of a zero (−0 → +0), which only ever meets
+/// comparisons and sums here.
+#[inline]
+fn floor_small(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
+}
+
+/// ⌈x⌉ for |x| < 2⁵², as [`floor_small`] (the sign of a zero aside; the caller checks the bound).
+#[inline]
+fn ceil_small(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t < x { t + 1.0 } else { t }
+}
+
 /// Generates edges from angle samples, see the module doc.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EdgeGenerator {
@@ -154,7 +171,7 @@ impl EdgeGenerator {
         if !(u.abs() < LIMIT) {
             return (f64::NAN, f64::NAN);
         }
-        let n = u.floor();
+        let n = floor_small(u);
         let (mut lo, mut hi) = (n, n + 1.0);
         for &(offset, _, _) in &self.boundaries {
             let b = n + offset;
@@ -214,14 +231,17 @@ impl EdgeGenerator {
         if !(u1.abs() < LIMIT && u0.abs() < LIMIT) || u1 == u0 {
             return;
         }
-        let stamp = |b: f64| (time_of(b) * self.clock_hz).ceil().max(0.0) as u64;
+        let stamp = |b: f64| {
+            let ticks = time_of(b) * self.clock_hz;
+            (if ticks.abs() < LIMIT { ceil_small(ticks) } else { ticks.ceil() }).max(0.0) as u64
+        };
         let flip = |p: Polarity| match p {
             Polarity::Rising => Polarity::Falling,
             Polarity::Falling => Polarity::Rising,
         };
         if u1 > u0 {
             // Crossing forward: boundary b with u0 < b ≤ u1 (the level function is right-continuous).
-            let mut n = u0.floor();
+            let mut n = floor_small(u0);
             while n <= u1 {
                 for &(offset, channel, polarity) in &self.boundaries {
                     let b = n + offset;
@@ -233,8 +253,9 @@ impl EdgeGenerator {
             }
         } else {
             // Crossing backward: boundary b with u1 < b ≤ u0, in descending order.
-            let mut n = u0.floor();
-            while n >= u1.floor() {
+            let mut n = floor_small(u0);
+            let last = floor_small(u1);
+            while n >= last {
                 for &(offset, channel, polarity) in self.boundaries.iter().rev() {
                     let b = n + offset;
                     if b > u1 && b <= u0 {
@@ -251,6 +272,23 @@ impl EdgeGenerator {
 mod tests {
     extern crate std;
     use std::vec::Vec;
+
+    #[test]
+    fn the_small_floor_and_ceil_are_the_library_s() {
+        let mut x: f64 = -3.0e15;
+        let mut cases: Vec<f64> = Vec::new();
+        while x < 3.0e15 {
+            cases.extend([x, x.next_up(), x.next_down(), -x]);
+            x = if x.abs() < 1e-3 { x + 1.7e-4 } else { x * if x < 0.0 { 0.93 } else { 1.07 } };
+        }
+        cases.extend([0.5, -0.5, 1.0 - f64::EPSILON, -1.0 + f64::EPSILON / 2.0, 4_503_599_627_370_495.5, -4_503_599_627_370_495.5]);
+        for x in cases {
+            assert!(x.abs() < super::LIMIT);
+            // Equal as numbers (a zero's sign aside: −0 and +0 compare equal).
+            assert_eq!(super::floor_small(x), x.floor(), "floor {x:e}");
+            assert_eq!(super::ceil_small(x), x.ceil(), "ceil {x:e}");
+        }
+    }
 
     use super::*;
     use crate::encoder::{Direction, QuadratureDecoder};
