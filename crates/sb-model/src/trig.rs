@@ -75,9 +75,10 @@ pub const NEAR: f64 = 1.0 / 32.0;
 /// (sin x, cos x) from those of a nearby angle x₀ (`s0`, `c0` = sin x₀, cos x₀): the sum
 /// formulas with sin δ and cos δ of δ = x − x₀ by their Taylor series (to δ⁷ and δ⁸; the
 /// remainders δ⁹/9! and δ¹⁰/10! are below 10⁻¹⁹ for |δ| ≤ [`NEAR`]). `None` when |δ| > `NEAR`
-/// or is not finite. With (s0, c0) within 1 ulp, the result is within 3 ulp of the true values
-/// (tested), at a quarter of [`sin_cos_f64`]'s cost: the simulator's stages lie within a step of
-/// the step's start, whose sin/cos it has.
+/// or is not finite. With (s0, c0) within 1 ulp, the result is within 3ε·max(|v|, ½) of the true
+/// value v (tested: an absolute 1.5ε below ½, where an ulp is smaller; the error of (s0, c0)
+/// carries over, so a chain of these adds up), at a quarter of [`sin_cos_f64`]'s cost: the
+/// simulator's stages lie within a step of the step's start, whose sin/cos it has.
 #[must_use]
 #[inline]
 pub fn sin_cos_near(x: f64, x0: f64, s0: f64, c0: f64) -> Option<(f64, f64)> {

@@ -19,10 +19,11 @@
 //! - Both transitions are zero crossings of [`Segment`]'s event functions, located by the
 //!   integrator's root finder (not by sampling).
 //!
-//! **Cost.** [`Segment`] evaluates the right-hand side at a step's inner stages with sin/cos of
-//! α and θ from those at the step's start ([`TrigAnchor`], `sb_model::trig::sin_cos_near`: within
-//! 3 ulp, a quarter of a full sin/cos); the nodes (a call's start, each step's end) evaluate them
-//! in full and go through the one-entry [`EvalCache`] the event functions share.
+//! **Cost.** [`Segment`] evaluates the right-hand side at a step's inner stages and its end with
+//! sin/cos of α and θ from those at the step's start ([`TrigAnchor`],
+//! `sb_model::trig::sin_cos_near`: within 3ε·max(|v|, ½) a hop, a quarter of a full sin/cos; a
+//! call's first node in full unless the cache holds it); the nodes (a call's start, each step's
+//! end) go through the one-entry [`EvalCache`] the event functions share.
 
 use core::cell::RefCell;
 
@@ -130,6 +131,14 @@ impl Plant {
         tread_friction_bound(&self.params, alpha, sb_model::friction::tread_static_mu(&self.params))
     }
 
+    /// [`Plant::tread_static_bound`] from the sin α evaluation `e` was made with (the same to
+    /// 1 ulp): what the event functions and the stick test of [`Plant::transition`] both use, so
+    /// they agree to the bit.
+    #[must_use]
+    pub fn tread_static_bound_of(&self, e: &Evaluation) -> f64 {
+        tread_friction_bound_from_sin(&self.params, e.trig[0], sb_model::friction::tread_static_mu(&self.params))
+    }
+
     /// Static (breakaway) bound of the chassis joint [N·m]: max(c_s, c_T)
     /// ([`sb_model::friction::chassis_static_bound`]).
     #[must_use]
@@ -161,7 +170,8 @@ impl Plant {
     }
 
     /// [`Plant::evaluate_with`] with sin/cos of α and θ taken from those of a nearby `anchor`
-    /// ([`sb_model::trig::sin_cos_near`], within 3 ulp; the angles' own where they are not near).
+    /// ([`sb_model::trig::sin_cos_near`]: within 3ε·max(|v|, ½) of the anchor's, whose own error
+    /// carries over; the angles' own, in full, where they are not near).
     #[must_use]
     #[inline]
     pub fn evaluate_near(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>, forces: bool, anchor: &TrigAnchor) -> Option<Evaluation> {
@@ -251,11 +261,7 @@ impl Plant {
     fn events_from(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, e: Option<&Evaluation>) -> [f64; 2] {
         let (lt, lc) = e.map_or((0.0, 0.0), |e| (e.tread_force, e.chassis_force));
         let tread = if c.mode.tread_stiction() {
-            // The bound from the evaluation's sin α where there is one (the same to 1 ulp).
-            let bound = e.map_or_else(|| self.tread_static_bound(q[2]), |e| {
-                tread_friction_bound_from_sin(&self.params, e.trig[0], sb_model::friction::tread_static_mu(&self.params))
-            });
-            bound - lt.abs()
+            e.map_or_else(|| self.tread_static_bound(q[2]), |e| self.tread_static_bound_of(e)) - lt.abs()
         } else {
             c.tread_slip * (qd[1] - qd[2])
         };
@@ -269,8 +275,8 @@ impl Plant {
 
     /// [`Plant::evaluate`] (constraint forces included), or the last result stored in `cache`
     /// if it was for exactly these contacts, coordinates, rates and command (compared bit for
-    /// bit: the result is the one the stored call returned, a fresh [`Plant::evaluate`]'s or,
-    /// if the integrator made it, [`Plant::evaluate_near`]'s, within 3 ulp of its sin/cos).
+    /// bit: the result is the one the storing call returned, a fresh [`Plant::evaluate`]'s or,
+    /// if the integrator's node made it, [`Plant::evaluate_near`]'s).
     #[must_use]
     pub fn evaluate_cached(&self, cache: &EvalCache, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> Option<Evaluation> {
         self.evaluate_cached_near(cache, c, q, qd, u, &TrigAnchor::NONE)
@@ -328,7 +334,7 @@ impl Plant {
             let candidate = Contacts { mode, ..*c };
             let holds = self.evaluate(&candidate, &q, &qd_after, u).is_some_and(|e| {
                 if tread {
-                    e.tread_force.abs() <= self.tread_static_bound(q[2])
+                    e.tread_force.abs() <= self.tread_static_bound_of(&e)
                 } else {
                     e.chassis_force.abs() <= self.chassis_static_bound()
                 }
@@ -386,8 +392,8 @@ struct CacheEntry {
 
 impl CacheEntry {
     /// Whether the entry was made at exactly this point: bit equality (so −0 ≠ +0 and a NaN
-    /// never matches; the stored result is the one a fresh call returns), accumulated without
-    /// branches.
+    /// never matches; the stored result is the one the storing call returned), accumulated
+    /// without branches.
     #[inline]
     fn holds(&self, c: &Contacts, q: &Coords<f64>, qd: &Coords<f64>, u: &Input<f64>) -> bool {
         let x = |a: f64, b: f64| a.to_bits() ^ b.to_bits();
@@ -405,7 +411,9 @@ impl CacheEntry {
 /// One entry is enough: the integrator reads the event functions at the end of each step, the
 /// point its last stage was just evaluated at, and a control period starts where the contacts
 /// are settled ([`Plant::settle`]), at the point of its first stage. Sharing those saves about
-/// 3.3 of the 12 evaluations a control period made (issue 13); the results are bit-identical.
+/// 3.3 of the 12 evaluations a control period made (issue 13); a hit returns what the storing
+/// call computed (bit-identical to a fresh [`Plant::evaluate`] when that was one, its sin/cos from
+/// an anchor when the integrator's node made it).
 /// The energy at a control instant ([`Plant::energy_cached`]) takes its sin/cos from the entry
 /// too.
 #[derive(Clone, Debug, Default)]
@@ -431,11 +439,26 @@ pub struct Segment<'a> {
 /// [α, sin α, cos α, θ, sin θ, cos θ] at a point: what [`Plant::evaluate_near`] takes the
 /// sin/cos of nearby angles from.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrigAnchor(pub [f64; 6]);
+pub struct TrigAnchor([f64; 6]);
 
 impl TrigAnchor {
     /// No anchor yet: every angle is evaluated on its own.
     pub const NONE: Self = Self([f64::NAN; 6]);
+
+    /// The anchor at angles α, θ \[rad\], their sin/cos in full.
+    #[must_use]
+    pub fn at(alpha: f64, theta: f64) -> Self {
+        let ((sa, ca), (st, ct)) = (alpha.sin_cos_model(), theta.sin_cos_model());
+        Self([alpha, sa, ca, theta, st, ct])
+    }
+
+    /// The anchor at coordinates `q` from the evaluation `e` made there.
+    #[must_use]
+    #[inline]
+    pub fn of(q: &Coords<f64>, e: &Evaluation) -> Self {
+        let [sa, ca, st, ct] = e.trig;
+        Self([q[2], sa, ca, q[3], st, ct])
+    }
 }
 
 impl<'a> Segment<'a> {
@@ -474,11 +497,12 @@ impl Ode<DIM> for Segment<'_> {
     fn rhs_at_node(&mut self, _t: f64, y: &Y) -> Y {
         let (q, qd) = split(y);
         // A call's first node in full (the anchor is unset), each later one from the node a
-        // step before it: a chain of at most a control period's steps.
+        // step before it (a rejected step's end too). The chain continues across calls only
+        // where the first node is a cache hit (the same point, contacts and command as the last
+        // call's end: a command held at saturation): each hop adds at most 3ε·max(|v|, ½).
         let e = self.plant.evaluate_cached_near(self.cache, &self.contacts, &q, &qd, &self.u, &self.anchor);
         if let Some(e) = &e {
-            let [sa, ca, st, ct] = e.trig;
-            self.anchor = TrigAnchor([q[2], sa, ca, q[3], st, ct]);
+            self.anchor = TrigAnchor::of(&q, e);
         }
         Self::derivative(&qd, e)
     }

@@ -161,7 +161,7 @@ fn the_stages_sin_cos_from_the_step_start_agree_with_a_full_evaluation() {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    let mut worst = 0.0f64;
+    let (mut worst, mut differing) = (0.0f64, 0);
     for mode in [Mode::NoSlip, Mode::Tread, Mode::Chassis, Mode::TreadChassis] {
         let contacts = Contacts { mode, tread_slip: 1.0, chassis_slip: -1.0, impact_loss: 0.0 };
         for _ in 0..2000 {
@@ -169,28 +169,31 @@ fn the_stages_sin_cos_from_the_step_start_agree_with_a_full_evaluation() {
             let qd = Coords::from_fn(|_, _| 4.0 * uniform() - 2.0);
             let u = sb_model::Input::new(2.0 * uniform() - 1.0, 2.0 * uniform() - 1.0);
             let (a0, t0) = (q[2] + NEAR * (2.0 * uniform() - 1.0) * 0.999, q[3] + NEAR * (2.0 * uniform() - 1.0) * 0.999);
-            let (sa, ca) = a0.sin_cos();
-            let (st, ct) = t0.sin_cos();
-            let anchor = TrigAnchor([a0, sa, ca, t0, st, ct]);
-            assert!(sin_cos_near(q[2], a0, sa, ca).is_some());
+            let anchor = TrigAnchor::at(a0, t0);
+            let ((sa, ca), (st, ct)) = (a0.sin_cos(), t0.sin_cos());
+            assert!(sin_cos_near(q[2], a0, sa, ca).is_some() && sin_cos_near(q[3], t0, st, ct).is_some());
             let near = plant.evaluate_near(&contacts, &q, &qd, &u, true, &anchor).unwrap();
             let full = plant.evaluate_with(&contacts, &q, &qd, &u, true).unwrap();
+            differing += usize::from(near.trig != full.trig);
             let scale = full.qdd.amax().max(1.0);
             worst = worst.max((near.qdd - full.qdd).amax() / scale);
             worst = worst.max((near.tread_force - full.tread_force).abs() / full.tread_force.abs().max(1.0));
             worst = worst.max((near.chassis_force - full.chassis_force).abs() / full.chassis_force.abs().max(1.0));
-            let far = TrigAnchor([q[2] + 2.0 * NEAR, sa, ca, q[3] - 2.0 * NEAR, st, ct]);
+            let far = TrigAnchor::at(q[2] + 2.0 * NEAR, q[3] - 2.0 * NEAR);
             assert_eq!(plant.evaluate_near(&contacts, &q, &qd, &u, true, &far), Some(full));
             assert_eq!(plant.evaluate_near(&contacts, &q, &qd, &u, true, &TrigAnchor::NONE), Some(full));
         }
     }
-    println!("worst relative difference {worst:.2e}");
+    println!("worst relative difference {worst:.2e}; sin/cos differ from the full ones in {differing} of 8000");
     assert!(worst < 1e-12, "worst relative difference {worst:e}");
+    // The anchored path was taken, not a copy of the full one.
+    assert!(differing > 1000, "{differing}");
 }
 
 /// The energy logged at a control instant takes its sin/cos from the cached evaluation of that
-/// point (`Plant::energy_cached`): equal to the full `Plant::energy` to 1e-14 relative there,
-/// and exactly the full one when the cache holds another point.
+/// point (`Plant::energy_cached`), stored there by an anchored evaluation: equal to the full
+/// `Plant::energy` to 1e-14 relative there, and exactly the full one when the cache is empty or
+/// holds another point.
 #[test]
 fn the_cached_energy_is_the_full_one() {
     let p = Params::<f64>::switchblade();
@@ -201,7 +204,10 @@ fn the_cached_energy_is_the_full_one() {
     let (q, qd) = (e.coords() + Coords::new(0.01, 0.2, 0.05, -0.1), Coords::new(0.02, 0.4, -0.3, 0.5));
     let full = plant.energy(&q, &qd);
     assert_eq!(plant.energy_cached(&cache, &q, &qd).to_bits(), full.to_bits(), "an empty cache");
-    let _ = plant.evaluate_cached(&cache, &contacts, &q, &qd, &e.u);
+    // Stored by an anchored evaluation (as the integrator's nodes make them).
+    let anchor = sb_sim::plant::TrigAnchor::at(q[2] - 0.01, q[3] + 0.01);
+    let stored = plant.evaluate_cached_near(&cache, &contacts, &q, &qd, &e.u, &anchor).unwrap();
+    assert_ne!(stored.trig, plant.evaluate(&contacts, &q, &qd, &e.u).unwrap().trig, "a useless case: the same sin/cos");
     let cached = plant.energy_cached(&cache, &q, &qd);
     assert!((cached - full).abs() <= 1e-14 * full.abs().max(1.0), "{cached} against {full}");
     let other = q + Coords::new(0.0, 0.0, 1e-3, 0.0);

@@ -278,10 +278,11 @@ mod tests {
         let mut x: f64 = -3.0e15;
         let mut cases: Vec<f64> = Vec::new();
         while x < 3.0e15 {
-            cases.extend([x, x.next_up(), x.next_down(), -x]);
+            // x and its neighbours a few ulp away (`next_up` is newer than the crate's MSRV).
+            cases.extend([x, x * (1.0 + f64::EPSILON), x * (1.0 - f64::EPSILON), -x]);
             x = if x.abs() < 1e-3 { x + 1.7e-4 } else { x * if x < 0.0 { 0.93 } else { 1.07 } };
         }
-        cases.extend([0.5, -0.5, 1.0 - f64::EPSILON, -1.0 + f64::EPSILON / 2.0, 4_503_599_627_370_495.5, -4_503_599_627_370_495.5]);
+        cases.extend([0.5, -0.5, 0.0, -0.0, 1.0 - f64::EPSILON, -1.0 + f64::EPSILON / 2.0, 4_503_599_627_370_495.5, -4_503_599_627_370_495.5]);
         for x in cases {
             assert!(x.abs() < super::LIMIT);
             // Equal as numbers (a zero's sign aside: −0 and +0 compare equal).

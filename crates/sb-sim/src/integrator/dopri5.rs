@@ -243,7 +243,8 @@ impl<const N: usize> Dopri5<N> {
     /// [`Dopri5::new`] with tolerances already validated (the [`Integrator`](super::Integrator)
     /// checked its own once, at construction, and starts a stepper every control period).
     /// Inlined, so the stepper is built in its caller's frame, not returned through a copy of
-    /// its ~800 bytes: −1.6 % of a balance run's instructions (issue 13).
+    /// its ~800 bytes: −1.6 % of an ideal-sensor balance run's instructions, −0.8 % with the
+    /// modelled sensors (issue 13).
     #[inline(always)]
     pub(crate) fn start<S: Ode<N>>(
         sys: &mut S,
