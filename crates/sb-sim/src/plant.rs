@@ -232,11 +232,9 @@ impl Plant {
     /// evaluation the cache holds), else in full.
     #[must_use]
     pub fn energy_cached(&self, cache: &EvalCache, q: &Coords<f64>, qd: &Coords<f64>) -> f64 {
-        let entry = cache.last.borrow();
-        let same = entry.valid && (0..4).all(|i| entry.state[i].to_bits() == q[i].to_bits());
-        match entry.value {
-            Some(e) if same => mechanical_energy_trig(&self.constants, q, qd, e.trig),
-            _ => mechanical_energy(&self.constants, q, qd),
+        match cache.last.borrow().trig_at(q) {
+            Some(trig) => mechanical_energy_trig(&self.constants, q, qd, trig),
+            None => mechanical_energy(&self.constants, q, qd),
         }
     }
 
@@ -403,6 +401,15 @@ impl CacheEntry {
         }
         d |= x(self.u[0], u[0]) | x(self.u[1], u[1]) | x(self.slips[0], c.tread_slip) | x(self.slips[1], c.chassis_slip);
         self.valid && d == 0 && self.mode == c.mode.index()
+    }
+
+    /// The stored evaluation's [sin α, cos α, sin θ, cos θ] if it was made at exactly these
+    /// coordinates (bit equality, as [`CacheEntry::holds`]; the rates, contacts and command do
+    /// not enter them).
+    #[inline]
+    fn trig_at(&self, q: &Coords<f64>) -> Option<[f64; 4]> {
+        let d = (0..4).fold(0, |d, i| d | (self.state[i].to_bits() ^ q[i].to_bits()));
+        self.value.filter(|_| self.valid && d == 0).map(|e| e.trig)
     }
 }
 

@@ -168,7 +168,6 @@ fn the_floor_perchs_filter_holds_the_perch_with_the_modelled_sensors() {
     .unwrap();
     let mut tipped = 0;
     for seed in 1..=10 {
-        let mut controller = floor_controller(&f).unwrap();
         let mut observer = floor_observer(&f, 0.01).unwrap();
         let mut wrong = sb_control::Observer::<f64, 1>::new(
             sb_control::ObserverSchedule::constant(&edge, p.g()),
@@ -190,27 +189,21 @@ fn the_floor_perchs_filter_holds_the_perch_with_the_modelled_sensors() {
             settings.tolerances,
         )
         .unwrap();
-        let run = sb_sim::closed_loop::run_flown(
-            h.clone(),
-            &mut controller,
-            Some(&mut observer),
-            &mut |_| Ok(r),
-            &settings,
-            &mut |_| {},
-            None,
-        )
-        .unwrap();
-        let mut controller = floor_controller(&f).unwrap();
-        let with_edge_filter = sb_sim::closed_loop::run_flown(
-            h,
-            &mut controller,
-            Some(&mut wrong),
-            &mut |_| Ok(r),
-            &settings,
-            &mut |_| {},
-            None,
-        )
-        .unwrap();
+        // The same start, the same floor law, with one filter or the other.
+        let fly = |estimator: &mut dyn sb_control::Estimator<f64>| {
+            sb_sim::closed_loop::run_flown(
+                h.clone(),
+                &mut floor_controller(&f).unwrap(),
+                Some(estimator),
+                &mut |_| Ok(r),
+                &settings,
+                &mut |_| {},
+                None,
+            )
+            .unwrap()
+        };
+        let run = fly(&mut observer);
+        let with_edge_filter = fly(&mut wrong);
         if !with_edge_filter.end.completed() {
             tipped += 1;
         } else {
