@@ -13,7 +13,9 @@
 //!   again);
 //! - **the mode's reduced system solved explicitly**: q̈ = S (SᵀMS)⁻¹ SᵀF (eq 12) with the
 //!   k × k system (k = 3, 2, 2, 1 for NS, T, C, TC) solved by its adjugate, not by a general
-//!   factorization; S has the unnormalised columns of [`crate::constraints::basis_columns`];
+//!   factorization; S has the unnormalised columns of [`crate::constraints::basis_columns`],
+//!   and each mode's products by S's zeros and ones are written out of its formulas (the same
+//!   bits as the projection with S as data, which the unit tests keep as the check);
 //! - **constraint forces by dual vectors**: with ρ = M q̈ − F = Aᵀλ (eq 8, A the active rows of
 //!   eqs 9–11), λᵢ = vᵢᵀρ for any vᵢ with A vᵢ = eᵢ. The vectors v₁ = (1, 0, 0, 0) (no-slip),
 //!   v₂ = (−r, 1, 0, 0) (treads) and v₃ = (ρ, 1, 1, 0) (chassis) satisfy that in every mode in
@@ -248,18 +250,12 @@ pub struct ModeDynamics<T: Real> {
 #[must_use]
 #[inline]
 pub fn mode_dynamics<T: Real>(p: &Params<T>, mode: Mode, m: &SymMass<T>, force: &[T; 4], forces: bool) -> Option<ModeDynamics<T>> {
-    let (o, z, r, rho) = (T::one(), T::zero(), p.r(), p.rho());
-    let rr = r + rho;
-    // The columns of crate::constraints::basis_columns, unnormalised.
-    let spin = [-r, o, z, z];
-    let roll = [rr, z, o, z];
-    let chassis = [z, z, z, o];
-    let together = [rho, o, o, z];
+    let (z, r, rho) = (T::zero(), p.r(), p.rho());
     let qdd = match mode {
-        Mode::NoSlip => project3(m, force, &[spin, roll, chassis])?,
-        Mode::Tread => project2(m, force, &[together, chassis])?,
-        Mode::Chassis => project2(m, force, &[spin, [rr, z, o, o]])?,
-        Mode::TreadChassis => project1(m, force, &[rho, o, o, o])?,
+        Mode::NoSlip => no_slip(m, force, -r, r + rho)?,
+        Mode::Tread => tread(m, force, rho)?,
+        Mode::Chassis => chassis(m, force, -r, r + rho)?,
+        Mode::TreadChassis => tread_chassis(m, force, rho)?,
     };
     if !forces {
         return Some(ModeDynamics { qdd, no_slip_force: z, tread_force: z, chassis_force: z });
@@ -281,41 +277,70 @@ fn positive<T: Real>(d: T) -> Option<T> {
     (d > T::zero() && d.is_finite()).then_some(d)
 }
 
+// The modes' projections, eq (12) with S = the unnormalised columns of
+// crate::constraints::basis_columns: spin (−r, 1, 0, 0), roll (R, 0, 1, 0), chassis (0, 0, 0, 1),
+// together (ρ, 1, 1, 0), in C the roll with the chassis (R, 0, 1, 1), in TC (ρ, 1, 1, 1); R = r + ρ.
+// Each is the generic k × k projection (`tests::project1/2/3`, which takes S as data) with the
+// products by S's zeros and ones written out of it: the same operations on the other terms in the
+// same order, so the same bits (x·0 and x + 0 are not free in IEEE arithmetic, and the compiler
+// may not drop them: 9.76 M -> 8.87 M instructions an ideal-sensor balance run, 15.60 M -> 14.64 M
+// with the modelled sensors, issue 13). Tested bit for bit against the generic form in every mode.
+
+/// NS: S = [spin, roll, chassis], k = 3 (`nr` = −r, `rr` = R).
 #[inline]
-fn combine<T: Real, const K: usize>(s: &[[T; 4]; K], v: &[T; K]) -> [T; 4] {
-    let mut out = [T::zero(); 4];
-    for (col, &vj) in s.iter().zip(v) {
-        for i in 0..4 {
-            out[i] += col[i] * vj;
-        }
-    }
-    out
+fn no_slip<T: Real>(m: &SymMass<T>, f: &[T; 4], nr: T, rr: T) -> Option<[T; 4]> {
+    // The rows of M·spin and M·roll that S picks (M·roll's row 1 is 0), M·chassis = M's last
+    // column.
+    let ms0 = [m.m11 * nr, m.m22];
+    let ms1 = [m.m11 * rr + m.m13, m.m13 * rr + m.m33];
+    let (a00, a01, a02) = (nr * ms0[0] + ms0[1], nr * ms1[0], nr * m.m14 + m.m24);
+    let (a11, a12, a22) = (rr * ms1[0] + ms1[1], rr * m.m14 + m.m34, m.m44);
+    let b = [nr * f[0] + f[1], rr * f[0] + f[2], f[3]];
+    let v = solve3_sym([a00, a01, a02, a11, a12, a22], &b)?;
+    Some([nr * v[0] + rr * v[1], v[0], v[1], v[2]])
 }
 
+/// T: S = [together, chassis], k = 2.
 #[inline]
-fn project1<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[T; 4]) -> Option<[T; 4]> {
-    let a = positive(dot(s, &m.mul(s)))?;
-    Some(combine(&[*s], &[dot(s, f) / a]))
-}
-
-#[inline]
-fn project2<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 2]) -> Option<[T; 4]> {
-    let ms1 = m.mul(&s[1]);
-    let a00 = positive(dot(&s[0], &m.mul(&s[0])))?;
-    let a01 = dot(&s[0], &ms1);
-    let a11 = dot(&s[1], &ms1);
-    let (b0, b1) = (dot(&s[0], f), dot(&s[1], f));
+fn tread<T: Real>(m: &SymMass<T>, f: &[T; 4], rho: T) -> Option<[T; 4]> {
+    let ms0 = [m.m11 * rho + m.m13, m.m22, m.m13 * rho + m.m33];
+    let a00 = positive(rho * ms0[0] + ms0[1] + ms0[2])?;
+    let a01 = rho * m.m14 + m.m24 + m.m34;
+    let a11 = m.m44;
+    let (b0, b1) = (rho * f[0] + f[1] + f[2], f[3]);
     let det = positive(a00 * a11 - a01 * a01)?;
-    Some(combine(s, &[(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det]))
+    let (v0, v1) = ((a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det);
+    Some([rho * v0, v0, v0, v1])
 }
 
+/// C: S = [spin, (R, 0, 1, 1)], k = 2 (`nr` = −r, `rr` = R).
 #[inline]
-fn project3<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 3]) -> Option<[T; 4]> {
-    let ms = [m.mul(&s[0]), m.mul(&s[1]), m.mul(&s[2])];
-    let (a00, a01, a02) = (dot(&s[0], &ms[0]), dot(&s[0], &ms[1]), dot(&s[0], &ms[2]));
-    let (a11, a12, a22) = (dot(&s[1], &ms[1]), dot(&s[1], &ms[2]), dot(&s[2], &ms[2]));
-    let b = [dot(&s[0], f), dot(&s[1], f), dot(&s[2], f)];
-    // Adjugate of the symmetric 3×3; Sylvester's criterion for positive definiteness.
+fn chassis<T: Real>(m: &SymMass<T>, f: &[T; 4], nr: T, rr: T) -> Option<[T; 4]> {
+    let ms1 = [m.m11 * rr + m.m13 + m.m14, m.m24, m.m13 * rr + m.m33 + m.m34, m.m14 * rr + m.m34 + m.m44];
+    let ms0 = [m.m11 * nr, m.m22];
+    let a00 = positive(nr * ms0[0] + ms0[1])?;
+    let a01 = nr * ms1[0] + ms1[1];
+    let a11 = rr * ms1[0] + ms1[2] + ms1[3];
+    let (b0, b1) = (nr * f[0] + f[1], rr * f[0] + f[2] + f[3]);
+    let det = positive(a00 * a11 - a01 * a01)?;
+    let (v0, v1) = ((a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det);
+    Some([nr * v0 + rr * v1, v0, v1, v1])
+}
+
+/// TC: S = (ρ, 1, 1, 1), k = 1.
+#[inline]
+fn tread_chassis<T: Real>(m: &SymMass<T>, f: &[T; 4], rho: T) -> Option<[T; 4]> {
+    let ms = [m.m11 * rho + m.m13 + m.m14, m.m22 + m.m24, m.m13 * rho + m.m33 + m.m34, m.m14 * rho + m.m24 + m.m34 + m.m44];
+    let a = positive(rho * ms[0] + ms[1] + ms[2] + ms[3])?;
+    let v = (rho * f[0] + f[1] + f[2] + f[3]) / a;
+    Some([rho * v, v, v, v])
+}
+
+/// The symmetric positive definite 3 × 3 system [a00 a01 a02; · a11 a12; · · a22] v = b by its
+/// adjugate; Sylvester's criterion for positive definiteness (`None` when it fails).
+#[inline]
+fn solve3_sym<T: Real>(a: [T; 6], b: &[T; 3]) -> Option<[T; 3]> {
+    let [a00, a01, a02, a11, a12, a22] = a;
     let c00 = a11 * a22 - a12 * a12;
     let c01 = a02 * a12 - a01 * a22;
     let c02 = a01 * a12 - a02 * a11;
@@ -325,10 +350,111 @@ fn project3<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 3]) -> Option<[T; 
     positive(a00)?;
     positive(c22)?;
     let det = positive(a00 * c00 + a01 * c01 + a02 * c02)?;
-    let v = [
+    Some([
         (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det,
         (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
         (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det,
-    ];
-    Some(combine(s, &v))
+    ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn combine<T: Real, const K: usize>(s: &[[T; 4]; K], v: &[T; K]) -> [T; 4] {
+        let mut out = [T::zero(); 4];
+        for (col, &vj) in s.iter().zip(v) {
+            for i in 0..4 {
+                out[i] += col[i] * vj;
+            }
+        }
+        out
+    }
+
+    fn project1<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[T; 4]) -> Option<[T; 4]> {
+        let a = positive(dot(s, &m.mul(s)))?;
+        Some(combine(&[*s], &[dot(s, f) / a]))
+    }
+
+    fn project2<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 2]) -> Option<[T; 4]> {
+        let ms1 = m.mul(&s[1]);
+        let a00 = positive(dot(&s[0], &m.mul(&s[0])))?;
+        let a01 = dot(&s[0], &ms1);
+        let a11 = dot(&s[1], &ms1);
+        let (b0, b1) = (dot(&s[0], f), dot(&s[1], f));
+        let det = positive(a00 * a11 - a01 * a01)?;
+        Some(combine(s, &[(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det]))
+    }
+
+    fn project3<T: Real>(m: &SymMass<T>, f: &[T; 4], s: &[[T; 4]; 3]) -> Option<[T; 4]> {
+        let ms = [m.mul(&s[0]), m.mul(&s[1]), m.mul(&s[2])];
+        let (a00, a01, a02) = (dot(&s[0], &ms[0]), dot(&s[0], &ms[1]), dot(&s[0], &ms[2]));
+        let (a11, a12, a22) = (dot(&s[1], &ms[1]), dot(&s[1], &ms[2]), dot(&s[2], &ms[2]));
+        let b = [dot(&s[0], f), dot(&s[1], f), dot(&s[2], f)];
+        // Adjugate of the symmetric 3×3; Sylvester's criterion for positive definiteness.
+        let c00 = a11 * a22 - a12 * a12;
+        let c01 = a02 * a12 - a01 * a22;
+        let c02 = a01 * a12 - a02 * a11;
+        let c11 = a00 * a22 - a02 * a02;
+        let c12 = a01 * a02 - a00 * a12;
+        let c22 = a00 * a11 - a01 * a01;
+        positive(a00)?;
+        positive(c22)?;
+        let det = positive(a00 * c00 + a01 * c01 + a02 * c02)?;
+        let v = [
+            (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det,
+            (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
+            (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det,
+        ];
+        Some(combine(s, &v))
+    }
+
+    /// The generic projections, S as data: what the modes' written-out forms must equal.
+    fn generic<T: Real>(p: &Params<T>, mode: Mode, m: &SymMass<T>, f: &[T; 4]) -> Option<[T; 4]> {
+        let (o, z, r, rho) = (T::one(), T::zero(), p.r(), p.rho());
+        let rr = r + rho;
+        let (spin, roll, chassis, together) = ([-r, o, z, z], [rr, z, o, z], [z, z, z, o], [rho, o, o, z]);
+        match mode {
+            Mode::NoSlip => project3(m, f, &[spin, roll, chassis]),
+            Mode::Tread => project2(m, f, &[together, chassis]),
+            Mode::Chassis => project2(m, f, &[spin, [rr, z, o, o]]),
+            Mode::TreadChassis => project1(m, f, &[rho, o, o, o]),
+        }
+    }
+
+    /// A deterministic spread of values in [lo, hi) (a Weyl sequence: no RNG dependency).
+    fn spread(i: u64, k: u64, lo: f64, hi: f64) -> f64 {
+        let x = (i.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k.wrapping_mul(0xBF58_476D_1CE4_E5B9)) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * x
+    }
+
+    #[test]
+    fn written_out_projections_are_the_generic_ones_bit_for_bit() {
+        let p = Params::<f64>::switchblade();
+        let k = ModelConstants::new(&p);
+        let mut compared = 0;
+        for i in 0..20_000u64 {
+            let q = Coords::new(spread(i, 1, -0.05, 0.3), spread(i, 2, -20.0, 20.0), spread(i, 3, 0.2, 2.9), spread(i, 4, -1.0, 4.0));
+            let qd = Coords::new(spread(i, 5, -1.0, 1.0), spread(i, 6, -30.0, 30.0), spread(i, 7, -5.0, 5.0), spread(i, 8, -5.0, 5.0));
+            let f = [spread(i, 9, -20.0, 20.0), spread(i, 10, -2.0, 2.0), spread(i, 11, -5.0, 5.0), spread(i, 12, -5.0, 5.0)];
+            let mb = MassAndBias::with(&k, &q, &qd);
+            for mode in Mode::ALL {
+                let fast = mode_dynamics(&p, mode, &mb.m, &f, false).map(|d| d.qdd);
+                let want = generic(&p, mode, &mb.m, &f);
+                let (fast, want) = (fast.unwrap(), want.unwrap());
+                for j in 0..4 {
+                    assert_eq!(fast[j].to_bits(), want[j].to_bits(), "{} q̈[{j}] at sample {i}: {} vs {}", mode.name(), fast[j], want[j]);
+                }
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 80_000);
+        // A matrix that is not positive definite is refused by both.
+        let mut bad = MassAndBias::with(&k, &Coords::zeros(), &Coords::zeros()).m;
+        bad.m44 = -1.0;
+        for mode in [Mode::NoSlip, Mode::Tread, Mode::Chassis] {
+            assert!(mode_dynamics(&p, mode, &bad, &[1.0; 4], false).is_none(), "{}", mode.name());
+            assert!(generic(&p, mode, &bad, &[1.0; 4]).is_none(), "{}", mode.name());
+        }
+    }
 }
