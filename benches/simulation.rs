@@ -49,11 +49,12 @@ fn bench(c: &mut Criterion) {
         let name = if ideal { "balance 10 s, ideal sensors, design shared" } else { "balance 10 s, sensor models, design shared" };
         g.bench_function(name, |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
     }
-    // The modelled sensors with the edges at the exact crossings of the dense output
-    // (sb_sim::edge_timing) instead of 0.5 ms samples.
-    let s = Scenario { edge_timing: switchblade::sim::edge_timing::EdgeTiming::Exact, ..Scenario::preset(Kind::Balance) };
+    // The modelled sensors with the true angles sampled every 0.5 ms (the default before
+    // 2026-12-15) instead of the edges at the exact crossings of the dense output
+    // (sb_sim::edge_timing).
+    let s = Scenario { edge_timing: Some(switchblade::sim::edge_timing::EdgeTiming::Sampled), ..Scenario::preset(Kind::Balance) };
     simulate(&s).unwrap();
-    g.bench_function("balance 10 s, sensor models, exact edges, design shared", |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
+    g.bench_function("balance 10 s, sensor models, sampled edges, design shared", |b| b.iter(|| black_box(simulate(black_box(&s)).unwrap())));
     // What the floating base's contact solution costs on the same run (issue 16): the same
     // trajectory to 5e-10 rad, from the floating plant held on the edge.
     let s = Scenario { ideal_sensors: true, floating_base: true, ..Scenario::preset(Kind::Balance) };

@@ -3,8 +3,9 @@
 //! `floating`: ideal sensors on the floating-base plant held on the edge, issue 16).
 //! Instruction counts are repeatable where wall time on a shared machine is not; `scripts/bench`
 //! prints them next to criterion's times. Optional: `balance_run MODE N RTOL ATOL` runs N times
-//! at other tolerances and prints the best wall time. `SB_EDGE_TIMING=exact` times the modelled
-//! encoders' edges at the exact crossings (`sb_sim::edge_timing`).
+//! at other tolerances and prints the best wall time. `SB_EDGE_TIMING=sampled` samples the
+//! modelled encoders' angles every 0.5 ms instead of timing their edges at the exact crossings
+//! (the default, `sb_sim::edge_timing`).
 
 use switchblade::sim::scenario::{Kind, Scenario, simulate};
 
@@ -16,8 +17,8 @@ fn main() {
     let mut s = Scenario::preset(Kind::Balance);
     s.ideal_sensors = ideal;
     s.floating_base = floating;
-    if std::env::var("SB_EDGE_TIMING").as_deref() == Ok("exact") {
-        s.edge_timing = switchblade::sim::edge_timing::EdgeTiming::Exact;
+    if std::env::var("SB_EDGE_TIMING").as_deref() == Ok("sampled") {
+        s.edge_timing = Some(switchblade::sim::edge_timing::EdgeTiming::Sampled);
     }
     if let Some(r) = a.get(3).and_then(|s| s.parse().ok()) {
         s.rtol = r;

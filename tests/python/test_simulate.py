@@ -177,19 +177,26 @@ def test_the_paper_climb_needs_the_treads_to_grip_the_edge():
     assert grips["edge_load"]["max_friction_ratio"] > abs(1.0 / np.tan(np.radians(150.0)))
 
 
-def test_exact_edge_timing_from_python(tmp_path):
-    """edge_timing="exact": the modelled encoders' edges where the integrated trajectory crosses
-    each boundary (issue 13). The same balance to within the seeds' spread, recorded in the log's
-    metadata; a bad name is a ValueError, a non-str a TypeError."""
+def test_edge_timing_from_python(tmp_path):
+    """edge_timing: "exact" (the default on the edge model: the modelled encoders' edges where
+    the integrated trajectory crosses each boundary, issue 13) or "sampled" (every 0.5 ms). The
+    same balance to within the seeds' spread, recorded in the log's metadata (the floating base's
+    default is sampled); a bad name is a ValueError, a non-str a TypeError."""
     path = tmp_path / "exact.mcap"
-    exact = sb.simulate("balance", duration=4.0, edge_timing="exact", out=path)
-    sampled = sb.simulate("balance", duration=4.0)
+    exact = sb.simulate("balance", duration=4.0, out=path)
+    assert np.array_equal(exact["x_hat"], sb.simulate("balance", duration=4.0, edge_timing="exact")["x_hat"])
+    sampled_path = tmp_path / "sampled.mcap"
+    sampled = sb.simulate("balance", duration=4.0, edge_timing="sampled", out=sampled_path)
     assert exact["completed"] and sampled["completed"]
     # Different edge times, so a different run, but the same balance quality.
     assert not np.array_equal(exact["x_hat"], sampled["x_hat"])
     e, s = exact["table2"]["rms_tread_error"], sampled["table2"]["rms_tread_error"]
     assert abs(e / s - 1) < 0.1, (e, s)
     assert sb.read_log(path)["metadata"]["switchblade"]["edge_timing"] == "exact"
+    assert sb.read_log(sampled_path)["metadata"]["switchblade"]["edge_timing"] == "sampled"
+    floating_path = tmp_path / "floating.mcap"
+    sb.simulate("balance", duration=0.2, floating_base=True, out=floating_path)
+    assert sb.read_log(floating_path)["metadata"]["switchblade"]["edge_timing"] == "sampled"
     with pytest.raises(ValueError, match="edge timing"):
         sb.simulate("balance", edge_timing="sometimes")
     with pytest.raises(TypeError, match="edge_timing must be a str"):

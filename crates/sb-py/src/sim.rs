@@ -150,7 +150,7 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
             "encoder_errors" => s.encoder_errors = flag(&key, &v)?,
             "edge_timing" => {
                 let name: String = v.extract().map_err(|_| type_error("setting edge_timing must be a str: \"sampled\" or \"exact\""))?;
-                s.edge_timing = sb_sim::edge_timing::EdgeTiming::parse(&name).map_err(value)?;
+                s.edge_timing = Some(sb_sim::edge_timing::EdgeTiming::parse(&name).map_err(value)?);
             }
             "seed" => s.seed = v.extract().map_err(|_| type_error("setting seed must be a non-negative int"))?,
             "rtol" => s.rtol = float(&key, &v)?,
@@ -202,8 +202,9 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// backwards; with its "run" and "settings", a robot the perch calibration measures to differ
 /// from its model flies the plan made again for it), plant_params (a dict {paper name: value}
 /// on top of `params`, or a Params: the simulated robot differs from the designed one),
-/// encoder_errors, edge_timing ("sampled", the default: the true angles every 0.5 ms, linear
-/// between; "exact": where the integrated trajectory crosses each boundary), seed, rtol, atol;
+/// encoder_errors, edge_timing ("exact", the default on the edge model: where the integrated
+/// trajectory crosses each boundary; "sampled", the floating base's: the true angles every
+/// 0.5 ms, linear between), seed, rtol, atol;
 /// `params` a Params (what the controller and the observer are designed with); `out` a path to
 /// write the MCAP log to, written while the run goes (a run killed at any moment leaves every
 /// finished chunk, which `read_log` recovers); `keep_in_memory` (default True): False keeps only

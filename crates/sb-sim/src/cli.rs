@@ -181,8 +181,9 @@ pub struct ScenarioArgs {
     /// 10% duty-cycle and 10 deg phase error on the encoders
     #[arg(long, help_heading = "Sensors")]
     pub encoder_errors: bool,
-    /// Encoder edge timing: sampled (default: the true angles every 0.5 ms, linear between) or
-    /// exact (where the integrated trajectory crosses each boundary)
+    /// Encoder edge timing: exact (default: where the integrated trajectory crosses each
+    /// boundary) or sampled (the true angles every 0.5 ms, linear between; the floating base
+    /// always samples)
     #[arg(long, value_name = "HOW", value_parser = crate::edge_timing::EdgeTiming::parse, help_heading = "Sensors")]
     pub edge_timing: Option<crate::edge_timing::EdgeTiming>,
     /// IMU noise seed
@@ -311,7 +312,7 @@ impl ScenarioArgs {
         }
         s.encoder_errors |= self.encoder_errors;
         if let Some(e) = self.edge_timing {
-            s.edge_timing = e;
+            s.edge_timing = Some(e);
         }
         if let Some(seed) = self.seed {
             s.seed = seed;

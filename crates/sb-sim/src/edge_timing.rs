@@ -1,12 +1,12 @@
 //! When the modelled encoders' edges happen (issue 13): sampled, or exactly.
 //!
-//! [`EdgeTiming::Sampled`] (the default, what every closed-loop figure so far was measured
-//! with) feeds the edge generators the true angles every `SensorSettings::edge_sample_dt`
-//! (0.5 ms) from the integrator's dense output and interpolates linearly between samples: the
-//! timing error is second order in the spacing, a·dt²/8 in angle (a the shaft's angular
-//! acceleration).
+//! [`EdgeTiming::Sampled`] feeds the edge generators the true angles every
+//! `SensorSettings::edge_sample_dt` (0.5 ms) from the integrator's dense output and interpolates
+//! linearly between samples: the timing error is second order in the spacing, a·dt²/8 in angle
+//! (a the shaft's angular acceleration). The floating base (issue 16) always samples.
 //!
-//! [`EdgeTiming::Exact`] times each edge where the dense output itself crosses the boundary:
+//! [`EdgeTiming::Exact`] (the default on the edge model's plant since 2026-12-15: more exact and
+//! cheaper, issue 13) times each edge where the dense output itself crosses the boundary:
 //! on each integrator step the shaft angle is a quartic in θ = (t − t₀)/h ([`ShaftCurve`], from
 //! the Dormand–Prince interpolant), split into monotone pieces at the zeros of its slope (sign
 //! changes on an 8-cell grid over the part of the step kept, refined by bisection; two reversals
@@ -27,9 +27,10 @@ use crate::plant::DIM;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum EdgeTiming {
     /// Samples every `edge_sample_dt`, linear between them.
-    #[default]
     Sampled,
-    /// The crossings of the integrator's dense output.
+    /// The crossings of the integrator's dense output (the default; the floating base samples
+    /// whatever this says).
+    #[default]
     Exact,
 }
 

@@ -124,9 +124,10 @@ pub struct Scenario {
     pub observer: ObserverSettings,
     /// Encoder duty-cycle/phase errors on (10 %/10°) or off.
     pub encoder_errors: bool,
-    /// How the modelled encoders time their edges (default sampled every 0.5 ms;
-    /// [`crate::edge_timing`]).
-    pub edge_timing: crate::edge_timing::EdgeTiming,
+    /// How the modelled encoders time their edges ([`crate::edge_timing`]); `None` (default):
+    /// the plant's own, exact on the edge model, sampled every 0.5 ms on the floating base
+    /// ([`Scenario::edge_timing_used`]).
+    pub edge_timing: Option<crate::edge_timing::EdgeTiming>,
     /// Noise seed.
     pub seed: u64,
     /// Fault injection: the tread-shaft encoder stops giving edges at this time \[s\].
@@ -174,7 +175,7 @@ impl Scenario {
             estimator: EstimatorKind::LikeEdge,
             observer: ObserverSettings::default(),
             encoder_errors: false,
-            edge_timing: crate::edge_timing::EdgeTiming::Sampled,
+            edge_timing: None,
             seed: 1,
             tread_encoder_fails_at: None,
             watchdog_steps: sb_estim::DEFAULT_SILENT_STEPS,
@@ -304,6 +305,14 @@ impl Scenario {
         Ok(Path::from_climb(&climb))
     }
 
+    /// The edge timing the run's modelled encoders use: the one asked for, else the plant's own
+    /// (exact on the edge model, sampled on the floating base).
+    #[must_use]
+    pub fn edge_timing_used(&self) -> crate::edge_timing::EdgeTiming {
+        use crate::edge_timing::EdgeTiming;
+        self.edge_timing.unwrap_or(if self.floating_base { EdgeTiming::Sampled } else { EdgeTiming::Exact })
+    }
+
     /// Checks every setting.
     ///
     /// # Errors
@@ -320,7 +329,7 @@ impl Scenario {
         finite(self.pitch0, "pitch0")?;
         positive(self.phi_gain_scale, "phi gain scale")?;
         positive(self.mu_edge, "mu_edge")?;
-        if self.floating_base && self.edge_timing == crate::edge_timing::EdgeTiming::Exact && !self.ideal_sensors {
+        if self.floating_base && self.edge_timing == Some(crate::edge_timing::EdgeTiming::Exact) && !self.ideal_sensors {
             return Err("exact edge timing is for the edge model's plant: the floating base samples its encoders (edge timing sampled)".into());
         }
         positive(self.rtol, "rtol")?;
@@ -571,7 +580,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
             seed: s.seed,
             state_estimator: s.state_estimator,
             tread_encoder_fails_at: s.tread_encoder_fails_at,
-            edge_timing: s.edge_timing,
+            edge_timing: s.edge_timing_used(),
             ..SensorSettings::default()
         })
     };
@@ -731,8 +740,8 @@ impl Outcome {
         m.insert("ideal_sensors".into(), s.ideal_sensors.to_string());
         m.insert("state_estimator".into(), s.state_estimator.name().into());
         m.insert("estimator".into(), s.estimator.name().into());
-        if s.edge_timing != crate::edge_timing::EdgeTiming::Sampled {
-            m.insert("edge_timing".into(), s.edge_timing.name().into());
+        if !s.ideal_sensors {
+            m.insert("edge_timing".into(), s.edge_timing_used().name().into());
         }
         m.insert("seed".into(), s.seed.to_string());
         insert_params(&mut m, "param.", &s.params);

@@ -34,11 +34,11 @@ pub struct SensorSettings {
     /// Seed of the IMU noise.
     pub seed: u64,
     /// Sampling interval of the true angles for edge generation \[s\] (default 0.5 ms), with
-    /// [`EdgeTiming::Sampled`].
+    /// [`EdgeTiming::Sampled`], and on the floating base.
     pub edge_sample_dt: f64,
-    /// How the edges are timed: sampled every `edge_sample_dt` (default) or at the exact
-    /// crossings of the integrated trajectory ([`crate::edge_timing`]; the edge model's plant:
-    /// the floating base always samples).
+    /// How the edges are timed: at the exact crossings of the integrated trajectory (default) or
+    /// sampled every `edge_sample_dt` ([`crate::edge_timing`]; on the edge model's plant: the
+    /// floating base always samples).
     pub edge_timing: EdgeTiming,
     /// Fusion settings (gear ratios, filter constants).
     pub fusion: FusionConfig<f64>,
@@ -57,7 +57,7 @@ impl Default for SensorSettings {
             imu: ImuModelConfig::default(),
             seed: 1,
             edge_sample_dt: 5e-4,
-            edge_timing: EdgeTiming::Sampled,
+            edge_timing: EdgeTiming::Exact,
             fusion: FusionConfig::default(),
             state_estimator: StateEstimator::default(),
             tread_encoder_fails_at: None,

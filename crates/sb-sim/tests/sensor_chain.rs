@@ -168,7 +168,7 @@ fn the_chain_with_exact_timing_reads_as_a_fine_sampling_does() {
     let base = SensorSettings { imperfections: EncoderImperfections::TEN_PERCENT_TEN_DEGREES, ..SensorSettings::default() };
     let mut exact = SensorChain::new(SensorSettings { edge_timing: EdgeTiming::Exact, ..base }, 0.0, &q0).unwrap();
     let dt = 1e-6;
-    let mut fine = SensorChain::new(SensorSettings { edge_sample_dt: dt, ..base }, 0.0, &q0).unwrap();
+    let mut fine = SensorChain::new(SensorSettings { edge_sample_dt: dt, edge_timing: EdgeTiming::Sampled, ..base }, 0.0, &q0).unwrap();
     assert!(exact.exact() && !fine.exact());
     let mut f = rocking;
     let tol = Tolerances { rtol: 1e-10, atol: 1e-13, ..Tolerances::default() };
