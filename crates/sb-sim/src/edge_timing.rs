@@ -79,6 +79,23 @@ impl ShaftCurve {
         Some(Self { rho: rho.map(|r| gain * r), t_start: dense.t_start(), span })
     }
 
+    /// [`ShaftCurve::new`] for the difference of two coordinates, gain·(q_i − q_j − offset): the
+    /// relative angles the encoders read. The same bits as `new` with c = e_i − e_j (its products
+    /// by 0 and ±1 are exact and its sums of ±0 change nothing), without the general dot
+    /// products (tested).
+    #[must_use]
+    #[inline]
+    pub fn difference(dense: &DenseOutput<DIM>, i: usize, j: usize, gain: f64, offset: f64) -> Option<Self> {
+        let span = dense.span();
+        if span == 0.0 {
+            return None;
+        }
+        let r = dense.coefficients();
+        let mut rho: [f64; 5] = core::array::from_fn(|k| r[k][i] - r[k][j]);
+        rho[0] -= offset;
+        Some(Self { rho: rho.map(|r| gain * r), t_start: dense.t_start(), span })
+    }
+
     /// θ at time t.
     #[must_use]
     pub fn theta(&self, t: f64) -> f64 {
@@ -234,7 +251,15 @@ pub fn feed_exact(generator: &mut EdgeGenerator, curve: &ShaftCurve, lo: f64, hi
     let (turns, n) = curve.reversals(lo, hi);
     let mut from = lo;
     for &to in turns[..n].iter().chain(core::iter::once(&hi)) {
-        let solve = |b: f64| curve.time(curve.solve(b, from, to));
+        // The piece is monotone and its boundaries come in time order: each one's crossing is
+        // searched for after the last one's (the same roots to the solver's 1e-13 in θ, found
+        // from a nearer start).
+        let after = core::cell::Cell::new(from);
+        let solve = |b: f64| {
+            let s = curve.solve(b, after.get(), to);
+            after.set(s);
+            curve.time(s)
+        };
         generator.advance_along(curve.time(to), curve.angle(to), solve, &mut sink);
         from = to;
     }

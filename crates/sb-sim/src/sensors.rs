@@ -315,8 +315,8 @@ impl crate::hybrid::Sampler for SensorChain {
     fn sample_exact(&mut self, dense: &crate::integrator::DenseOutput<{ crate::plant::DIM }>, t_from: f64, t_to: f64) {
         let g = self.settings.fusion.gamma_t;
         let (Some(tread), Some(motor)) = (
-            ShaftCurve::new(dense, &[0.0, 1.0, -1.0, 0.0], 1.0, self.rel0[0]),
-            ShaftCurve::new(dense, &[0.0, 0.0, 1.0, -1.0], g, self.rel0[1]),
+            ShaftCurve::difference(dense, 1, 2, 1.0, self.rel0[0]),
+            ShaftCurve::difference(dense, 2, 3, g, self.rel0[1]),
         ) else {
             return;
         };

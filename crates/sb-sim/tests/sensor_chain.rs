@@ -132,6 +132,10 @@ fn exact_edge_timing_is_the_fine_sampling_limit() {
         let dense = *stepper.step(&mut f).unwrap();
         let t_to = stepper.t();
         let curve = ShaftCurve::new(&dense, &c, 1.0, angle(&y0)).unwrap();
+        // The coordinate-difference constructor the sensor chain uses is this curve, bit for bit.
+        assert_eq!(ShaftCurve::difference(&dense, 1, 2, 1.0, angle(&y0)), Some(curve));
+        let motor = ShaftCurve::new(&dense, &[0.0, 0.0, 1.0, -1.0], 3.7, 0.25).unwrap();
+        assert_eq!(ShaftCurve::difference(&dense, 2, 3, 3.7, 0.25), Some(motor));
         feed_exact(&mut exact, &curve, curve.theta(t_from), curve.theta(t_to), 1e-9, |e| e_exact.push(e));
         for (g, out, dt) in [(&mut coarse, &mut e_coarse, 5e-4), (&mut fine, &mut e_fine, 1e-6)] {
             let mut k = (t_from / dt).floor() + 1.0;

@@ -113,6 +113,14 @@ impl<const N: usize> DenseOutput<N> {
         interpolant_range(&self.functional(c))
     }
 
+    /// The interpolant's coefficient vectors r₁ … r₅: y(θ) = r₁ + θ(r₂ + (1−θ)(r₃ + θ(r₄ +
+    /// (1−θ)r₅))) (on a degenerate segment r₁ = y₀ and the rest unused).
+    #[must_use]
+    #[inline]
+    pub fn coefficients(&self) -> &[SVector<f64, N>; 5] {
+        &self.r
+    }
+
     /// The step's length as the interpolant normalises it, θ = (t − t_start)/span \[s\] (0 on a
     /// degenerate segment).
     #[must_use]
