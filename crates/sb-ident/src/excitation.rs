@@ -301,7 +301,7 @@ pub fn run_supported(p: &Params<f64>, s: &ExciteSettings) -> Result<Run, String>
                     .evaluate(&contact, &q, &qd, &u_prev)
                     .map_or(Coords::zeros(), |e| e.qdd);
                 let a = rig.chassis_acceleration(&q, &qd, &qdd);
-                let sensed = c.measure(t, &q, &qd, (a.x, a.y));
+                let sensed = c.measure(t, &q, &qd, sb_sim::sensors::ChassisMotion::at(q[3], (a.x, a.y)));
                 let (x, r) = (sensed.x, sensed.readings);
                 (x, Some(r))
             }

@@ -94,13 +94,23 @@ pub fn body_velocities<T: Real>(
 /// p̈_C = p̈_S + L_C [θ̈ (cos θ, −sin θ) − θ̇² (sin θ, cos θ)].
 #[must_use]
 pub fn chassis_acceleration<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>, qdd: &Coords<T>) -> Vector2<T> {
-    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (sa, ca) = q[2].sin_cos();
+    let (st, ct) = q[3].sin_cos();
+    chassis_acceleration_trig(p, q, qd, qdd, [sa, ca, st, ct])
+}
+
+/// [`chassis_acceleration`] from [sin α, cos α, sin θ, cos θ] already known (the simulator's
+/// evaluation at that instant has them).
+#[must_use]
+#[inline]
+pub fn chassis_acceleration_trig<T: Real>(p: &Params<T>, q: &Coords<T>, qd: &Coords<T>, qdd: &Coords<T>, trig: [T; 4]) -> Vector2<T> {
+    let w = q[0];
     let (wd, alphad, thetad) = (qd[0], qd[2], qd[3]);
     let (wdd, alphadd, thetadd) = (qdd[0], qdd[2], qdd[3]);
-    let (n, d) = tread_frame(alpha);
+    let [sa, ca, st, ct] = trig;
+    let (n, d) = (Vector2::new(-ca, sa), Vector2::new(sa, ca));
     let big_r = p.r_rho();
     let a_s = d * (big_r * alphadd - wdd + w * alphad * alphad)
         + n * (T::lit(2.0) * wd * alphad - big_r * alphad * alphad + w * alphadd);
-    let (st, ct) = theta.sin_cos();
     a_s + (Vector2::new(ct, -st) * thetadd - Vector2::new(st, ct) * (thetad * thetad)) * p.l_c()
 }

@@ -288,13 +288,13 @@ fn fly<H: Flown>(
         let (x_hat, readings, safe, extra) = match sensors.as_mut() {
             None => (x_true, None, false, None),
             Some(chain) => {
-                let a = hybrid.chassis_acceleration(&u_prev);
+                let motion = hybrid.chassis_motion(&u_prev);
                 // The paper's chain runs only when its x̂ is the estimate.
                 let (m, readings, x_paper) = if observer.is_some() {
-                    let (m, readings) = chain.measure_for_observer(t, &q, &qd, (a.x, a.y));
+                    let (m, readings) = chain.measure_for_observer(t, &q, &qd, motion);
                     (m, readings, None)
                 } else {
-                    let sensed = chain.measure(t, &q, &qd, (a.x, a.y));
+                    let sensed = chain.measure(t, &q, &qd, motion);
                     (sensed.measurement, sensed.readings, Some(sensed.x))
                 };
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];

@@ -11,8 +11,9 @@
 //! the Dormand–Prince interpolant), split into monotone pieces at the zeros of its slope (sign
 //! changes on an 8-cell grid over the part of the step kept, refined by bisection; two reversals
 //! in one cell are not seen, and if the wiggle between them crosses a boundary its two edges
-//! are lost together), each boundary's crossing found by safeguarded Newton to 1e-13 in θ. The
-//! edges are then those of the integrated trajectory to the integrator's own accuracy. A step
+//! are lost together), each boundary's crossing found by safeguarded Newton to
+//! [`SOLVE_TIME_TOL`] in time. The edges are then those of the integrated trajectory to the
+//! integrator's own accuracy. A step
 //! whose curve stays between the generator's boundaries around its last angle (a conservative
 //! bound of the interpolant) costs that bound alone.
 
@@ -22,6 +23,12 @@ use sb_estim::sensor_model::EdgeGenerator;
 use crate::integrator::DenseOutput;
 use crate::integrator::dopri5::interpolant_range;
 use crate::plant::DIM;
+
+/// The crossing times' tolerance \[s\]: 4·10⁻⁵ of the encoders' 25 ns clock tick, so a stamp
+/// moves only for a crossing that close to a tick's edge; the integrated trajectory itself is
+/// good to ~10⁻¹⁰ rad (rtol 10⁻⁸), ~10⁻¹⁰ s at a shaft rate of 1 rad/s. (Was 10⁻¹³ in θ, ~10⁻¹⁵
+/// s: one more Newton iteration an edge, 0.1 M of 13 M instructions a modelled balance run.)
+pub const SOLVE_TIME_TOL: f64 = 1e-12;
 
 /// How the modelled encoders time their edges (module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -141,6 +148,8 @@ impl ShaftCurve {
             return if fa.abs() <= fc.abs() { a } else { c };
         }
         let rising = fc > fa;
+        // To SOLVE_TIME_TOL in time: a fraction of the clock tick far below it.
+        let tol = (SOLVE_TIME_TOL / self.span).max(1e-15);
         let mut s = a + (c - a) * (fa / (fa - fc));
         for _ in 0..40 {
             let f = self.angle(s) - b;
@@ -158,9 +167,9 @@ impl ShaftCurve {
             if !(next > a && next < c) {
                 next = 0.5 * (a + c);
             }
-            let done = (next - s).abs() < 1e-13;
+            let done = (next - s).abs() < tol;
             s = next;
-            if done || c - a < 1e-13 {
+            if done || c - a < tol {
                 break;
             }
         }
@@ -252,7 +261,7 @@ pub fn feed_exact(generator: &mut EdgeGenerator, curve: &ShaftCurve, lo: f64, hi
     let mut from = lo;
     for &to in turns[..n].iter().chain(core::iter::once(&hi)) {
         // The piece is monotone and its boundaries come in time order: each one's crossing is
-        // searched for after the last one's (the same roots to the solver's 1e-13 in θ, found
+        // searched for after the last one's (the same roots to the solver's tolerance, found
         // from a nearer start).
         let after = core::cell::Cell::new(from);
         let solve = |b: f64| {

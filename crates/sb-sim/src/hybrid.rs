@@ -257,6 +257,12 @@ pub trait Flown {
         let qdd = self.acceleration(u).unwrap_or_else(Coords::zeros);
         sb_model::kinematics::chassis_acceleration(self.params(), &q, &qd, &qdd)
     }
+    /// What the IMU model reads of the chassis now under command `u`: its acceleration
+    /// ([`Flown::chassis_acceleration`]) and sin/cos θ. Default: θ's by the library.
+    fn chassis_motion(&self, u: &Input<f64>) -> crate::sensors::ChassisMotion {
+        let a = self.chassis_acceleration(u);
+        crate::sensors::ChassisMotion::at(self.state().0[3], (a.x, a.y))
+    }
     /// Mechanical energy T + V now \[J\].
     fn energy(&self) -> f64;
     /// The work integrals (W_in, W_fric, W_emf) so far \[J\].
@@ -304,6 +310,23 @@ impl Flown for Hybrid<'_> {
 
     fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>> {
         self.evaluation(u).map(|e| e.qdd)
+    }
+
+    /// From the evaluation at this instant (the cache's, the last step's end): its q̈ and the
+    /// sin/cos of α and θ it was made with, so no trigonometry of its own (issue 13; the same
+    /// values as the library's to a few ulp, `sb_model::trig::sin_cos_near`).
+    fn chassis_motion(&self, u: &Input<f64>) -> crate::sensors::ChassisMotion {
+        let (q, qd) = Hybrid::state(self);
+        match self.evaluation(u) {
+            Some(e) => {
+                let a = sb_model::kinematics::chassis_acceleration_trig(self.params(), &q, &qd, &e.qdd, e.trig);
+                crate::sensors::ChassisMotion { accel: (a.x, a.y), sin_theta: e.trig[2], cos_theta: e.trig[3] }
+            }
+            None => {
+                let a = sb_model::kinematics::chassis_acceleration(self.params(), &q, &qd, &Coords::zeros());
+                crate::sensors::ChassisMotion::at(q[3], (a.x, a.y))
+            }
+        }
     }
 
     fn energy(&self) -> f64 {

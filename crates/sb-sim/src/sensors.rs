@@ -227,10 +227,10 @@ impl SensorChain {
     }
 
     /// The control-instant measurement at time t: closes the encoder step, samples the IMU at the
-    /// chassis (true θ, θ̇ and chassis acceleration `accel` [m/s²]), fuses (the paper's chain) and
-    /// forms the observer's measurement.
-    pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> Sensed {
-        let readings = self.read(t, q, qd, accel);
+    /// chassis (true θ̇, and the chassis's acceleration and sin/cos θ in `motion`), fuses (the
+    /// paper's chain) and forms the observer's measurement.
+    pub fn measure(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, motion: ChassisMotion) -> Sensed {
+        let readings = self.read(t, q, qd, motion);
         let SensorReadings { imu, tread_shaft, tread_motor } = readings;
         let fused = self.fusion.update(imu, &tread_shaft, &tread_motor, None);
         let x = if fused.faults.contains(sb_estim::FusionFaults::IMU_NOT_INITIALISED) {
@@ -245,19 +245,19 @@ impl SensorChain {
     /// [`SensorChain::measure`] without the paper's chain: the observer's measurement and the raw
     /// readings, for a loop whose estimate is the Kalman filter's (the fusion's state feeds only
     /// the paper chain's x̂; the measurement needs only its fixed offsets and ratios).
-    pub fn measure_for_observer(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> (Measurement<f64>, SensorReadings) {
-        let readings = self.read(t, q, qd, accel);
+    pub fn measure_for_observer(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, motion: ChassisMotion) -> (Measurement<f64>, SensorReadings) {
+        let readings = self.read(t, q, qd, motion);
         (self.observer_measurement(&readings), readings)
     }
 
     /// Closes the encoder step at t and samples the IMU. (The sample at t repeats the step's last
     /// point, sampled or exact, so it adds no edge; it is there for a plant that fed nothing.)
-    fn read(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, accel: (f64, f64)) -> SensorReadings {
+    fn read(&mut self, t: f64, q: &Coords<f64>, qd: &Coords<f64>, motion: ChassisMotion) -> SensorReadings {
         self.sample(t, q);
         let now = (t * self.tread_est.config().clock_hz() as f64).ceil().max(0.0) as u64;
         let tread_shaft = self.tread_est.update(now);
         let tread_motor = self.motor_est.update(now);
-        let imu: ImuSample<f64> = self.imu.sample(q[3], qd[3], accel);
+        let imu: ImuSample<f64> = self.imu.sample_trig(motion.sin_theta, motion.cos_theta, qd[3], motion.accel);
         SensorReadings { imu, tread_shaft, tread_motor }
     }
 
@@ -284,6 +284,28 @@ impl SensorChain {
 /// Margin added to the integrator's bounds of the shaft angles before the quiet test \[rad\]: it
 /// covers the rounding between the bound and the sampled angles (both ~1e-14 rad).
 pub(crate) const QUIET_MARGIN: f64 = 1e-9;
+
+/// What the IMU model reads of the chassis at an instant, besides θ̇: the acceleration of its
+/// centre of mass in the inertial frame (a_X, a_Y) [m/s²] and sin θ, cos θ, which rotate it (and
+/// gravity) into the sensor's axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChassisMotion {
+    /// (a_X, a_Y) [m/s²].
+    pub accel: (f64, f64),
+    /// sin θ.
+    pub sin_theta: f64,
+    /// cos θ.
+    pub cos_theta: f64,
+}
+
+impl ChassisMotion {
+    /// At chassis angle `theta` \[rad\] (its sin and cos by the library, as
+    /// [`sb_estim::sensor_model::ImuModel::sample`] takes them) with acceleration `accel`.
+    #[must_use]
+    pub fn at(theta: f64, accel: (f64, f64)) -> Self {
+        Self { accel, sin_theta: theta.sin(), cos_theta: theta.cos() }
+    }
+}
 
 impl crate::hybrid::Sampler for SensorChain {
     fn sample(&mut self, t: f64, q: &Coords<f64>) {

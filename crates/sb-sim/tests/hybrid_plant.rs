@@ -213,3 +213,35 @@ fn the_cached_energy_is_the_full_one() {
     let other = q + Coords::new(0.0, 0.0, 1e-3, 0.0);
     assert_eq!(plant.energy_cached(&cache, &other, &qd).to_bits(), plant.energy(&other, &qd).to_bits());
 }
+
+/// What the IMU model reads of the edge model's chassis (`Flown::chassis_motion`) comes from the
+/// evaluation the integrator left at the instant, its q̈ and its sin/cos: the same acceleration
+/// and sin/cos θ as the kinematics' own from the library's trigonometry, to rounding, after a
+/// stretch of integration in a sliding mode (the evaluation's sin/cos then come from the anchor
+/// chain, so they are not the library's bits).
+#[test]
+fn the_chassis_motion_from_the_evaluation_is_the_kinematics() {
+    use sb_sim::hybrid::{Flown, Hybrid};
+    use sb_sim::sensors::ChassisMotion;
+    let p = Params::<f64>::switchblade();
+    let plant = Plant::new(p);
+    let e = horizontal_equilibrium(&p).unwrap();
+    let contacts = Contacts { mode: Mode::NoSlip, tread_slip: 1.0, chassis_slip: 1.0, impact_loss: 0.0 };
+    let (q0, qd0) = (e.coords() + Coords::new(0.01, 0.2, 0.05, -0.1), Coords::new(0.02, 0.4, -0.3, 0.5));
+    let mut h = Hybrid::new(&plant, &q0, &qd0, contacts, Tolerances { rtol: 1e-8, atol: 1e-11, ..Tolerances::default() }).unwrap();
+    let u = e.u + sb_model::Input::new(0.2, -0.1);
+    let mut differed = 0;
+    for k in 1..=20 {
+        h.advance_sampled(&u, 0.01 * f64::from(k), 100, None).unwrap();
+        let (q, qd) = Flown::state(&h);
+        let qdd = Flown::acceleration(&h, &u).unwrap();
+        let a = sb_model::kinematics::chassis_acceleration(&p, &q, &qd, &qdd);
+        let want = ChassisMotion::at(q[3], (a.x, a.y));
+        let got = h.chassis_motion(&u);
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-14 * y.abs().max(1.0);
+        assert!(close(got.accel.0, want.accel.0) && close(got.accel.1, want.accel.1), "t = {}: {:?} against {:?}", 0.01 * f64::from(k), got, want);
+        assert!(close(got.sin_theta, want.sin_theta) && close(got.cos_theta, want.cos_theta), "{got:?} against {want:?}");
+        differed += usize::from(got != want);
+    }
+    assert!(differed > 0, "a useless case: every instant's sin/cos were the library's bits");
+}

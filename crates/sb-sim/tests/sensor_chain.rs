@@ -8,7 +8,7 @@ use sb_model::Coords;
 use sb_sim::hybrid::Sampler;
 use sb_sim::integrator::{Dopri5, Tolerances};
 use sb_sim::plant::DIM;
-use sb_sim::sensors::{SensorChain, SensorSettings};
+use sb_sim::sensors::{ChassisMotion, SensorChain, SensorSettings};
 
 /// The angles of a robot rocking on the edge: φ, α and θ oscillate at different rates (a few
 /// rad/s, so both encoders cross many boundaries in a step and stand still between swings).
@@ -61,8 +61,8 @@ fn a_step_sampled_in_one_call_feeds_the_encoders_as_sampling_point_by_point() {
         if steps % 5 == 0 {
             let (q, qd) = (dense.eval(t_to).fixed_rows::<4>(0).into_owned(), rocking(t_to, &y0).fixed_rows::<4>(1).into_owned());
             let qd = Coords::new(0.0, qd[0], qd[1], qd[2]);
-            let (m_fast, r_fast) = fast.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
-            let (m_plain, r_plain) = plain.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            let (m_fast, r_fast) = fast.measure_for_observer(t_to, &q, &qd, ChassisMotion::at(q[3], (0.0, 0.0)));
+            let (m_plain, r_plain) = plain.measure_for_observer(t_to, &q, &qd, ChassisMotion::at(q[3], (0.0, 0.0)));
             assert_eq!(bits(&r_fast), bits(&r_plain), "readings at t = {t_to}");
             assert_eq!(bits(&m_fast), bits(&m_plain), "measurement at t = {t_to}");
             edges += u64::from(r_fast.tread_shaft.edges + r_fast.tread_motor.edges);
@@ -96,8 +96,8 @@ fn the_observer_measurement_is_the_same_without_the_paper_fusion() {
         let d = rocking(t, &y0);
         let qd = Coords::new(0.0, d[1], d[2], d[3]);
         let accel = (0.3 * t.sin(), 0.1 * t.cos());
-        let sensed = with_fusion.measure(t, &path(t), &qd, accel);
-        let (m, readings) = without.measure_for_observer(t, &path(t), &qd, accel);
+        let sensed = with_fusion.measure(t, &path(t), &qd, ChassisMotion::at(path(t)[3], accel));
+        let (m, readings) = without.measure_for_observer(t, &path(t), &qd, ChassisMotion::at(path(t)[3], accel));
         assert_eq!(bits(&readings), bits(&sensed.readings), "readings at t = {t}");
         assert_eq!(bits(&m), bits(&sensed.measurement), "measurement at t = {t}");
         paper_estimates += usize::from(sensed.x.iter().all(|v| v.is_finite()));
@@ -189,8 +189,8 @@ fn the_chain_with_exact_timing_reads_as_a_fine_sampling_does() {
             let q = dense.eval(t_to).fixed_rows::<4>(0).into_owned();
             let d = rocking(t_to, &y0);
             let qd = Coords::new(0.0, d[1], d[2], d[3]);
-            let (_, a) = exact.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
-            let (_, b) = fine.measure_for_observer(t_to, &q, &qd, (0.0, 0.0));
+            let (_, a) = exact.measure_for_observer(t_to, &q, &qd, ChassisMotion::at(q[3], (0.0, 0.0)));
+            let (_, b) = fine.measure_for_observer(t_to, &q, &qd, ChassisMotion::at(q[3], (0.0, 0.0)));
             for (x, y, i) in [(a.tread_shaft, b.tread_shaft, 0), (a.tread_motor, b.tread_motor, 1)] {
                 assert_eq!((x.counts, x.edges), (y.counts, y.edges), "encoder {i} at t = {t_to}");
                 assert!((x.velocity - y.velocity).abs() <= 1e-3 * y.velocity.abs().max(1e-3), "encoder {i} velocity at t = {t_to}: {} vs {}", x.velocity, y.velocity);

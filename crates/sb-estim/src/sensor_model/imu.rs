@@ -86,9 +86,13 @@ impl ImuModel {
     /// One sample for chassis angle `theta` \[rad\], rate `thetad` [rad/s] and acceleration of the
     /// sensor point `accel` = (a_X, a_Y) in the inertial frame [m/s²].
     pub fn sample<T: Real>(&mut self, theta: f64, thetad: f64, accel: (f64, f64)) -> ImuSample<T> {
+        self.sample_trig(theta.sin(), theta.cos(), thetad, accel)
+    }
+
+    /// [`ImuModel::sample`] from sin θ and cos θ already known (`s`, `co`).
+    pub fn sample_trig<T: Real>(&mut self, s: f64, co: f64, thetad: f64, accel: (f64, f64)) -> ImuSample<T> {
         let c = self.config;
         let (fx, fy) = (accel.0, accel.1 + c.g);
-        let (s, co) = (theta.sin(), theta.cos());
         let gyro = thetad + c.gyro_bias + c.gyro_sigma() * self.rng.normal();
         let accel_x = -co * fx + s * fy + c.accel_sigma() * self.rng.normal();
         let accel_y = s * fx + co * fy + c.accel_sigma() * self.rng.normal();
