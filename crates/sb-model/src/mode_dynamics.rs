@@ -391,21 +391,9 @@ mod tests {
         let (a00, a01, a02) = (dot(&s[0], &ms[0]), dot(&s[0], &ms[1]), dot(&s[0], &ms[2]));
         let (a11, a12, a22) = (dot(&s[1], &ms[1]), dot(&s[1], &ms[2]), dot(&s[2], &ms[2]));
         let b = [dot(&s[0], f), dot(&s[1], f), dot(&s[2], f)];
-        // Adjugate of the symmetric 3×3; Sylvester's criterion for positive definiteness.
-        let c00 = a11 * a22 - a12 * a12;
-        let c01 = a02 * a12 - a01 * a22;
-        let c02 = a01 * a12 - a02 * a11;
-        let c11 = a00 * a22 - a02 * a02;
-        let c12 = a01 * a02 - a00 * a12;
-        let c22 = a00 * a11 - a01 * a01;
-        positive(a00)?;
-        positive(c22)?;
-        let det = positive(a00 * c00 + a01 * c01 + a02 * c02)?;
-        let v = [
-            (c00 * b[0] + c01 * b[1] + c02 * b[2]) / det,
-            (c01 * b[0] + c11 * b[1] + c12 * b[2]) / det,
-            (c02 * b[0] + c12 * b[1] + c22 * b[2]) / det,
-        ];
+        // The 3 × 3 solve is shared (its adjugate is checked against the reference projection in
+        // tests/mode_dynamics.rs); what this form checks is the projection around it.
+        let v = solve3_sym([a00, a01, a02, a11, a12, a22], &b)?;
         Some(combine(s, &v))
     }
 
