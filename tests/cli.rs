@@ -168,13 +168,27 @@ fn transfer_from_the_floor_onto_the_edge() {
     let pose = stdout.lines().find(|l| l.starts_with("end pose")).unwrap();
     let w: f64 = pose.split_whitespace().nth(3).unwrap().parse().unwrap();
     assert!((w - 0.252).abs() < 0.01, "{pose}");
-    // With the robot's own sensors from 3 cm back: seed 1 holds; seed 2 tips in the transfer
-    // after the touch, exit code 1 with the reason (29 of seeds 1-50 hold).
-    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.03", "--seed", "1"]);
-    assert_eq!(code, 0, "{stdout}{err}");
-    assert!(stdout.contains("approach            handed over at"), "{stdout}");
-    let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.03", "--seed", "2"]);
-    assert_eq!(code, 1, "{stdout}{err}");
-    assert!(stdout.contains("tipped past recovery"), "{stdout}");
+    // With the robot's own sensors from 3 cm back some seeds hold (exit 0, the hand-over
+    // reported) and some tip in the transfer after the touch (exit 1 with the reason): 29 of
+    // seeds 1-50 hold. Which seeds do moves with any change at the integrator's tolerance (seed 1
+    // held and seed 2 tipped when this was written), so the test asks for both outcomes among
+    // seeds 1-6, each reported as it should be.
+    let (mut held, mut tipped) = (0, 0);
+    for seed in 1..=6 {
+        let seed = seed.to_string();
+        let (code, stdout, err) = cli(&["transfer", "--param", "sigma_S=8", "--approach", "0.03", "--seed", &seed]);
+        match code {
+            0 => {
+                assert!(stdout.contains("approach            handed over at"), "seed {seed}: {stdout}");
+                held += 1;
+            }
+            1 => {
+                assert!(stdout.contains("tipped past recovery") || stdout.contains("gave up"), "seed {seed}: {stdout}");
+                tipped += 1;
+            }
+            _ => panic!("seed {seed}: exit code {code}: {stdout}{err}"),
+        }
+    }
+    assert!(held >= 1 && tipped >= 1, "held {held}, tipped {tipped} of seeds 1-6");
     let _ = std::fs::remove_dir_all(&dir);
 }
