@@ -282,9 +282,12 @@ fn positive<T: Real>(d: T) -> Option<T> {
 // together (ρ, 1, 1, 0), in C the roll with the chassis (R, 0, 1, 1), in TC (ρ, 1, 1, 1); R = r + ρ.
 // Each is the generic k × k projection (`tests::project1/2/3`, which takes S as data) with the
 // products by S's zeros and ones written out of it: the same operations on the other terms in the
-// same order, so the same bits (x·0 and x + 0 are not free in IEEE arithmetic, and the compiler
-// may not drop them: 9.76 M -> 8.87 M instructions an ideal-sensor balance run, 15.60 M -> 14.64 M
-// with the modelled sensors, issue 13). Tested bit for bit against the generic form in every mode.
+// same order, so the same bits for a finite non-zero result (only the sign of an exactly zero one
+// can differ; x·0 and x + 0 are not free in IEEE arithmetic, and the compiler may not drop them:
+// 9.76 M -> 8.86 M instructions an ideal-sensor balance run, 15.60 M -> 14.64 M with the modelled
+// sensors, issue 13). Tested bit for bit against the generic form in every mode. (In NS, M·roll's
+// first row m₁₁R + m₁₃ is exactly 0, spin and roll being M-orthogonal: `a01` is then −0 where the
+// generic sum gives +0, which no later operation can tell apart.)
 
 /// NS: S = [spin, roll, chassis], k = 3 (`nr` = −r, `rr` = R).
 #[inline]

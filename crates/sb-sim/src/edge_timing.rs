@@ -35,8 +35,8 @@ pub const SOLVE_TIME_TOL: f64 = 1e-12;
 pub enum EdgeTiming {
     /// Samples every `edge_sample_dt`, linear between them.
     Sampled,
-    /// The crossings of the integrator's dense output (the default; the floating base samples
-    /// whatever this says).
+    /// The crossings of the integrator's dense output (the default; the floating base always
+    /// samples, and its scenarios refuse an explicit `Exact` with modelled sensors).
     #[default]
     Exact,
 }

@@ -313,8 +313,9 @@ impl Flown for Hybrid<'_> {
     }
 
     /// From the evaluation at this instant (the cache's, the last step's end): its q̈ and the
-    /// sin/cos of α and θ it was made with, so no trigonometry of its own (issue 13; the same
-    /// values as the library's to a few ulp, `sb_model::trig::sin_cos_near`).
+    /// sin/cos of α and θ it was made with, so no trigonometry of its own (issue 13). Those come
+    /// from the anchor chain (`sb_model::trig::sin_cos_near`), or in full on a cache miss: within a
+    /// few ulp of the library's either way.
     fn chassis_motion(&self, u: &Input<f64>) -> crate::sensors::ChassisMotion {
         let (q, qd) = Hybrid::state(self);
         match self.evaluation(u) {

@@ -107,7 +107,7 @@ fn the_observer_measurement_is_the_same_without_the_paper_fusion() {
 }
 
 /// Edge times of the exact timing (`sb_sim::edge_timing`) against a 1 µs sampled reference on
-/// the same trajectory, and those of the 0.5 ms sampling the loop uses by default: the same
+/// the same trajectory, and those of the 0.5 ms sampling (the loop's default before exact timing): the same
 /// edges, the exact ones on the reference's tick (25 ns) or one off, the 0.5 ms ones further.
 #[test]
 fn exact_edge_timing_is_the_fine_sampling_limit() {
@@ -132,7 +132,8 @@ fn exact_edge_timing_is_the_fine_sampling_limit() {
         let dense = *stepper.step(&mut f).unwrap();
         let t_to = stepper.t();
         let curve = ShaftCurve::new(&dense, &c, 1.0, angle(&y0)).unwrap();
-        // The coordinate-difference constructor the sensor chain uses is this curve, bit for bit.
+        // The coordinate-difference constructor the sensor chain uses is this curve (equal
+        // coefficients, compared with ==).
         assert_eq!(ShaftCurve::difference(&dense, 1, 2, 1.0, angle(&y0)), Some(curve));
         let motor = ShaftCurve::new(&dense, &[0.0, 0.0, 1.0, -1.0], 3.7, 0.25).unwrap();
         assert_eq!(ShaftCurve::difference(&dense, 2, 3, 3.7, 0.25), Some(motor));
