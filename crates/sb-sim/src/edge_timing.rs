@@ -27,7 +27,8 @@ use crate::plant::DIM;
 /// The crossing times' tolerance \[s\]: 4·10⁻⁵ of the encoders' 25 ns clock tick, so a stamp
 /// moves only for a crossing that close to a tick's edge; the integrated trajectory itself is
 /// good to ~10⁻¹⁰ rad (rtol 10⁻⁸), ~10⁻¹⁰ s at a shaft rate of 1 rad/s. (Was 10⁻¹³ in θ, ~10⁻¹⁵
-/// s: one more Newton iteration an edge, 0.1 M of 13 M instructions a modelled balance run.)
+/// s: 0.04 M more of a modelled balance run's 13.1 M instructions, 3,052 crossings at ~3 Newton
+/// iterations each.)
 pub const SOLVE_TIME_TOL: f64 = 1e-12;
 
 /// How the modelled encoders time their edges (module docs).
@@ -77,13 +78,7 @@ impl ShaftCurve {
     /// The curve of gain·(c·q − offset) on `dense`'s step; `None` on a degenerate one.
     #[must_use]
     pub fn new(dense: &DenseOutput<DIM>, c: &[f64; 4], gain: f64, offset: f64) -> Option<Self> {
-        let span = dense.span();
-        if span == 0.0 {
-            return None;
-        }
-        let mut rho = dense.functional(&nalgebra::Vector4::from(*c));
-        rho[0] -= offset;
-        Some(Self { rho: rho.map(|r| gain * r), t_start: dense.t_start(), span })
+        Self::scaled(dense, dense.functional(&nalgebra::Vector4::from(*c)), gain, offset)
     }
 
     /// [`ShaftCurve::new`] for the difference of two coordinates, gain·(q_i − q_j − offset): the
@@ -93,12 +88,17 @@ impl ShaftCurve {
     #[must_use]
     #[inline]
     pub fn difference(dense: &DenseOutput<DIM>, i: usize, j: usize, gain: f64, offset: f64) -> Option<Self> {
+        let r = dense.coefficients();
+        Self::scaled(dense, core::array::from_fn(|k| r[k][i] - r[k][j]), gain, offset)
+    }
+
+    /// The curve gain·(ρ − offset) from a functional's interpolant ρ on `dense`'s step.
+    #[inline]
+    fn scaled(dense: &DenseOutput<DIM>, mut rho: [f64; 5], gain: f64, offset: f64) -> Option<Self> {
         let span = dense.span();
         if span == 0.0 {
             return None;
         }
-        let r = dense.coefficients();
-        let mut rho: [f64; 5] = core::array::from_fn(|k| r[k][i] - r[k][j]);
         rho[0] -= offset;
         Some(Self { rho: rho.map(|r| gain * r), t_start: dense.t_start(), span })
     }
