@@ -26,6 +26,16 @@ of that belt point is g', and that on the edge g = 0, J_n J = 0 and J_t J = -a1 
 (1, r, -(r + rho), 0) of eq 9), and writes the contact at fixed states to the same fixture
 (crates/sb-model/tests/edge_contact.rs compares).
 
+The third part is the whole belt against the edge (sb_model::edge_contact::belt_contact): the
+capsule around the segment from p_S to the idler's axis p_F = p_S + 2 L_T d, radius r, made of
+the lower run (the edge contact above), the upper run and the two end arcs wrapped on the
+sprockets. Each part's gap is its own distance function (a run's line, a sprocket's circle), its
+J_t the slip of the belt's material point (on an arc it moves with the rim, v_c + phi' r perp(u));
+the script checks that each part's normal velocity is g', that the lower run is the edge contact,
+and that at the run's ends the arcs' gap, J_n and J_t equal the run's (the capsule's gap is C^1:
+a contact passes from the run onto an arc without an impact; only the rate terms jump, with the
+curvature), and writes every part at fixed states to the same fixture.
+
 --check regenerates the fixture in memory and exits 1 if the committed file differs.
 """
 
@@ -161,6 +171,101 @@ def edge_contact_check(p, z, zd, c, e_syms):
     return ok
 
 
+def belt_contact(p, z, zd, e_syms):
+    """The whole belt against the edge cylinder: the belt is the capsule around the segment from
+    the drive sprocket's axis p_S to the idler's p_F = p_S + l d (l = 2 L_T), radius r. Its parts:
+    the lower run (the edge model's, `edge_contact` above), the upper run, and the two end arcs
+    wrapped on the sprockets. For each part: the gap, J_n, J_t and their rate terms, from the
+    part's own distance function and the velocity of the belt's material point at the contact
+    (on an arc the belt moves with the sprocket's rim, which turns at phi' like the drive
+    sprocket's: same radius, same belt). Returns {part: dict} (unsimplified: the arcs' square
+    roots make sympy's simplify slow; `belt_check` tests the identities at random points)."""
+    ex, ey = e_syms
+    a, ad, phid = z[2], zd[2], zd[3]
+    l = 2 * p["L_T"]
+    R = p["r"] + p["rho"]
+    d = sp.Matrix([sp.sin(a), sp.cos(a)])
+    n = sp.Matrix([-sp.cos(a), sp.sin(a)])
+    dt = lambda e: sum(sp.diff(e, z[j]) * zd[j] for j in range(5))
+    perp_cw = lambda u: sp.Matrix([u[1], -u[0]])  # omega x (u) for a clockwise-positive angle
+    rate = lambda J: sum(sp.diff((J * zd)[0], z[j]) * zd[j] for j in range(5))
+    e = sp.Matrix([ex, ey])
+    p_s = sp.Matrix([z[0], z[1]])
+    s_sym = sp.Symbol("s")
+    out = {}
+    # The runs: the contact point slides along the assembly; the belt point there moves with the
+    # assembly (its point at c = p_S + w d, w frozen) plus the belt's drive along the run, i.e. at
+    # that point's velocity plus phi' r perp(u), u the unit vector from the run's line to the edge.
+    for name, u in (("lower_run", -n), ("upper_run", n)):
+        gap = u.dot(e - p_s) - R  # distance from the run's line (on u's side) less r + rho
+        w = d.dot(e - p_s)
+        v_c = sp.Matrix([dt(p_s[i] + s_sym * d[i]) for i in range(2)]).subs(s_sym, w)
+        v_point = v_c + ad * p["r"] * perp_cw(u) + (phid - ad) * p["r"] * perp_cw(u)
+        t = sp.Matrix([-u[1], u[0]])
+        v_t = sp.expand(t.dot(v_point))
+        J_n = sp.Matrix([[sp.diff(gap, zi) for zi in z]])
+        J_t = sp.Matrix([[sp.diff(v_t, zdi) for zdi in zd]])
+        out[name] = {"gap": gap, "normal": J_n, "tangent": J_t, "normal_rate": rate(J_n), "tangent_rate": rate(J_t),
+                     "v_t": v_t, "v_n": -u.dot(v_point), "gap_rate": dt(gap)}
+    # The arcs: the belt is wrapped on the sprocket centred at c = p_S + s d (s = l or 0), so the
+    # gap is |e - c| - (r + rho) and the belt point at c + r u moves with the rim: c' + phi' r perp(u).
+    for name, s in (("idler", l), ("drive", 0)):
+        c = p_s + s * d
+        D = sp.sqrt((e - c).dot(e - c))
+        u = (e - c) / D
+        gap = D - R
+        v_c = sp.Matrix([dt(c[0]), dt(c[1])])
+        v_point = v_c + phid * p["r"] * perp_cw(u)
+        t = sp.Matrix([-u[1], u[0]])
+        v_t = t.dot(v_point)
+        J_n = sp.Matrix([[sp.diff(gap, zi) for zi in z]])
+        J_t = sp.Matrix([[sp.diff(v_t, zdi) for zdi in zd]])
+        out[name] = {"gap": gap, "normal": J_n, "tangent": J_t, "normal_rate": rate(J_n), "tangent_rate": rate(J_t),
+                     "v_t": v_t, "v_n": -u.dot(v_point), "gap_rate": dt(gap)}
+    return out
+
+
+def belt_check(p, z, zd, belt, lower_run_contact, e_syms, rng):
+    """At 20 random points (30 digits; an identity of these analytic functions that holds there
+    holds everywhere but on a null set): each part's normal velocity of the belt point is g' and
+    its slip is J_t z'; the lower run is the edge contact above; at the run's ends (w = l and
+    w = 0, the edge on the run's side) the arcs' gap and both rows equal the run's: the capsule's
+    gap is C^1 and the rows are continuous, so a contact passes from the run onto an arc without
+    an impact."""
+    syms = list(z) + list(zd) + list(e_syms)
+    for _ in range(20):
+        vals = {p[k]: sp.Float(v * rng.uniform(0.8, 1.2), 30) for k, v in TABLE_I.items()}
+        vals[p["rho"]] = sp.Float(rng.uniform(0.0, 0.05), 30)
+        vals.update({s: sp.Float(rng.uniform(-1, 1), 30) for s in syms})
+        num = lambda x: sp.N(x.subs(vals), 30)
+        small = lambda x: abs(num(x)) < 1e-20
+        for part, c in belt.items():
+            if not (small(c["v_n"] - c["gap_rate"]) and small(c["v_t"] - (c["tangent"] * zd)[0])):
+                print(f"{part}: g' or J_t z' is not the belt point's", file=sys.stderr)
+                return False
+        lr = belt["lower_run"]
+        for k in ("gap", "normal_rate", "tangent_rate"):
+            if not small(lr[k] - lower_run_contact[k]):
+                return False
+        if not all(small(x) for x in list(lr["normal"] - lower_run_contact["normal"]) + list(lr["tangent"] - lower_run_contact["tangent"])):
+            return False
+        # The edge at the run's ends, r + rho + g0 from the run on the -n side.
+        a = z[2]
+        d = sp.Matrix([sp.sin(a), sp.cos(a)])
+        n = sp.Matrix([-sp.cos(a), sp.sin(a)])
+        g0 = sp.Float(rng.uniform(0.0, 0.05), 30)
+        for arc, s in (("idler", 2 * p["L_T"]), ("drive", 0)):
+            e_at = sp.Matrix([z[0], z[1]]) + s * d - (p["r"] + p["rho"] + g0) * n
+            at = {e_syms[0]: e_at[0].subs(vals), e_syms[1]: e_at[1].subs(vals)}
+            diff = [belt[arc]["gap"] - lr["gap"]] + list(belt[arc]["normal"] - lr["normal"]) + list(belt[arc]["tangent"] - lr["tangent"])
+            vals_at = dict(vals)
+            vals_at.update({k: sp.N(v.subs(vals), 30) for k, v in at.items()})
+            if not all(abs(sp.N(x.subs(vals_at), 30)) < 1e-20 for x in diff):
+                print(f"{arc}: the rows jump at the run's end", file=sys.stderr)
+                return False
+    return True
+
+
 def edge_cases(rng):
     out = []
     for k in range(N_CASES):
@@ -182,6 +287,83 @@ def evaluate_edge(p, z, zd, e_syms, c, case):
     row.update({"normal": [num(x) for x in c["normal"]], "tangent": [num(x) for x in c["tangent"]]})
     row.update({"rho": rho, "edge": ev, "z": zv, "zd": zdv})
     return row
+
+
+BELT_PARTS = ("lower_run", "upper_run", "idler", "drive")
+
+
+def belt_cases(rng):
+    """States with the edge's centre placed so that each part is the nearest: on a run's side
+    between the sprockets, or beyond an end in a random direction of the outer half-plane."""
+    out = []
+    for k in range(2 * len(BELT_PARTS)):
+        part = BELT_PARTS[k % len(BELT_PARTS)]
+        rho = 0.0 if k == 2 * len(BELT_PARTS) - 1 else TABLE_I["rho"]
+        z = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-3, 3), rng.uniform(-9, 9), rng.uniform(-3, 3)]
+        zd = [rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-5, 5), rng.uniform(-30, 30), rng.uniform(-5, 5)]
+        a = z[2]
+        d = np.array([np.sin(a), np.cos(a)])
+        n = np.array([-np.cos(a), np.sin(a)])
+        l = 2 * TABLE_I["L_T"]
+        off = TABLE_I["r"] + rho + rng.uniform(-0.01, 0.05)
+        ps = np.array(z[:2])
+        if part in ("lower_run", "upper_run"):
+            e = ps + rng.uniform(0.02, l - 0.02) * d + (-off if part == "lower_run" else off) * n
+        else:
+            psi = rng.uniform(-1.4, 1.4)  # from the axis' outward direction
+            out_dir = d if part == "idler" else -d
+            u = np.cos(psi) * out_dir + np.sin(psi) * n
+            e = ps + (l if part == "idler" else 0.0) * d + off * u
+        out.append((part, rho, list(e), z, zd))
+    return out
+
+
+def evaluate_belt(p, z, zd, e_syms, belt, case):
+    part, rho, ev, zv, zdv = case
+    vals = {p[k]: sp.Float(v, 30) for k, v in TABLE_I.items()}
+    vals[p["rho"]] = sp.Float(rho, 30)
+    vals.update({s: sp.Float(v, 30) for s, v in zip(list(z) + list(zd) + list(e_syms), zv + zdv + ev)})
+    num = lambda x: float(sp.N(x.subs(vals), 30))
+    c = belt[part]
+    row = {k: num(c[k]) for k in ("gap", "normal_rate", "tangent_rate")}
+    row.update({"normal": [num(x) for x in c["normal"]], "tangent": [num(x) for x in c["tangent"]]})
+    row.update({"part": BELT_PARTS.index(part), "rho": rho, "edge": ev, "z": zv, "zd": zdv})
+    return row
+
+
+def belt_fixture_lines(rows):
+    lines = [
+        "",
+        "// The whole belt (the capsule: lower run, upper run, idler arc, drive-sprocket arc; part 0-3)",
+        "// against the edge cylinder at fixed states: gap, rows and rate terms of the part named",
+        "// (sb_model::edge_contact::belt_contact).",
+        "",
+        "#[derive(Debug, Clone, Copy)]",
+        "pub struct BeltCase {",
+        "    pub part: u8,",
+        "    pub rho: f64,",
+        "    pub edge: [f64; 2],",
+        "    pub z: [f64; 5],",
+        "    pub zd: [f64; 5],",
+        "    pub gap: f64,",
+        "    pub normal: [f64; 5],",
+        "    pub tangent: [f64; 5],",
+        "    pub normal_rate: f64,",
+        "    pub tangent_rate: f64,",
+        "}",
+        "",
+        "#[rustfmt::skip]",
+        "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]",
+        "pub const BELT_CASES: &[BeltCase] = &[",
+    ]
+    for r in rows:
+        lines += ["    BeltCase {", f"        part: {r['part']},", f"        rho: {float(r['rho'])!r},",
+                  f"        edge: {rs(r['edge'])},", f"        z: {rs(r['z'])},", f"        zd: {rs(r['zd'])},",
+                  f"        gap: {r['gap']!r},", f"        normal: {rs(r['normal'])},", f"        tangent: {rs(r['tangent'])},"]
+        lines += [f"        {k}: {r[k]!r}," for k in ("normal_rate", "tangent_rate")]
+        lines.append("    },")
+    lines.append("];")
+    return lines
 
 
 def cases(rng):
@@ -248,7 +430,7 @@ def edge_fixture_lines(rows):
     return lines
 
 
-def fixture_text(rows, edge_rows):
+def fixture_text(rows, edge_rows, belt_rows):
     lines = [
         "// generated by tools/derive_floating_base.py; do not edit",
         "//",
@@ -285,6 +467,7 @@ def fixture_text(rows, edge_rows):
         ]
     lines.append("];")
     lines += edge_fixture_lines(edge_rows)
+    lines += belt_fixture_lines(belt_rows)
     return "\n".join(lines) + "\n"
 
 
@@ -308,16 +491,24 @@ def main() -> int:
     print("edge contact: g' = n.v_belt; on the edge g = 0, J_n J = 0, J_t J = -a1 (symbolic)")
     print("J_n =", contact["normal"], " J_t =", contact["tangent"])
     print("J_n' z' =", contact["normal_rate"], " J_t' z' =", contact["tangent_rate"])
+    belt = belt_contact(p, z, zd, e_syms)
+    if not belt_check(p, z, zd, belt, contact, e_syms, np.random.default_rng(SEED + 1)):
+        print("FAIL: the belt's lower run is not the edge contact, or the capsule's rows jump at the run's ends", file=sys.stderr)
+        return 1
+    print("belt: each part's g' = -u.v_belt, v_t = J_t z'; the lower run is the edge contact; gap, J_n, J_t continuous at both ends (20 points, 30 digits)")
+    for part in BELT_PARTS[2:]:
+        print(f"{part}: J_n' z' =", belt[part]["normal_rate"], " J_t' z' =", belt[part]["tangent_rate"])
     rng = np.random.default_rng(SEED)
     rows = [evaluate(p, z, zd, M, h, T, V, c) for c in cases(rng)]
     edge_rows = [evaluate_edge(p, z, zd, e_syms, contact, c) for c in edge_cases(rng)]
-    text = fixture_text(rows, edge_rows)
+    belt_rows = [evaluate_belt(p, z, zd, e_syms, belt, c) for c in belt_cases(rng)]
+    text = fixture_text(rows, edge_rows, belt_rows)
     if args.check:
         same = FIXTURE.exists() and FIXTURE.read_text() == text
         print("fixture", "current" if same else "differs")
         return 0 if same else 1
     FIXTURE.write_text(text)
-    print(f"wrote {FIXTURE.relative_to(ROOT)} ({len(rows)} model cases, {len(edge_rows)} contact cases)")
+    print(f"wrote {FIXTURE.relative_to(ROOT)} ({len(rows)} model cases, {len(edge_rows)} contact cases, {len(belt_rows)} belt cases)")
     return 0
 
 

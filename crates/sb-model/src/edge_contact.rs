@@ -24,6 +24,29 @@
 //! multiplier is −λ₁. `crates/sb-model/tests/edge_contact.rs` checks the rows and rate terms
 //! against finite differences and the embedding; `tools/derive_floating_base.py` derives them
 //! from the geometry with sympy.
+//!
+//! **The whole belt** ([`belt_contact`], [`BeltPart`]). The run above is an infinite line: the
+//! edge model's (eq 12 has no bound on w). The belt itself is the capsule around the segment from
+//! p_S to the idler's axis p_F = p_S + ℓ d (ℓ = 2 L_T), radius r: the lower run (0 ≤ w ≤ ℓ, the
+//! edge on the −n side; the contact above), the upper run (the same, on the +n side: u = +n, so
+//! the gap, J_n and J̇_n ż change sign and J_t = (−d_x, −d_y, 0, −r, 0), J̇_t ż = +α̇ n·ṗ), and
+//! the two end arcs wrapped on the sprockets (w > ℓ around p_F, w < 0 around p_S). On an arc
+//! centred at c = p_S + s d (s = ℓ or 0), with D = |e − c|, u = (e − c)/D and t = (−u_y, u_x):
+//!
+//! - gap g = D − (r + ρ), J_n = −uᵀ J_c with J_c = ∂c/∂z = [1 0 s cos α 0 0; 0 1 −s sin α 0 0];
+//! - the belt there is wrapped on the sprocket and moves with its rim, which turns at φ̇ (the
+//!   idler has the drive sprocket's radius and belt), so the material point at c + r u moves at
+//!   ċ + φ̇ r (u_y, −u_x) and its slip along t is v_t = t·ċ − r φ̇: J_t = tᵀ J_c − r e_φ;
+//! - J̇_n ż = (t·ċ)²/D + s α̇² (u·d), J̇_t ż = (t·ċ)(u·ċ)/D − s α̇² (t·d) (from u̇ = −t (t·ċ)/D
+//!   and J̇_c ż = −s α̇² d).
+//!
+//! At the run's ends (w = ℓ or 0, the edge on the −n side: u = −n, t = d) the arcs' gap, J_n and
+//! J_t are the run's: the capsule's gap is C¹ and the rows continuous, so a contact passes from
+//! the run onto an arc without an impact; only the rate terms jump (the arc's curvature 1/D
+//! against the line's 0). A floating plant that holds the contact latches the part and makes its
+//! end an event ([`BeltPart::boundary`]). `tools/derive_floating_base.py` derives every part
+//! (sympy: each part's normal velocity of the belt point is ġ, the lower run is [`edge_contact`],
+//! the rows are continuous at both ends); `crates/sb-model/tests/edge_contact.rs` compares.
 
 use crate::floating_base::FbCoords;
 use crate::{Params, Real};
@@ -91,4 +114,97 @@ pub fn edge_contact<T: Real>(p: &Params<T>, edge: (T, T), z: &FbCoords<T>, zd: &
 pub fn edge_coordinates<T: Real>(p: &Params<T>, edge: (T, T), z: &FbCoords<T>, zd: &FbCoords<T>) -> (crate::Coords<T>, crate::Coords<T>) {
     let c = edge_contact(p, edge, z, zd);
     (crate::Coords::new(c.w, z[3], z[2], z[4]), crate::Coords::new(c.w_rate, zd[3], zd[2], zd[4]))
+}
+
+/// The part of the belt's capsule that faces the edge ([`belt_contact`], module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BeltPart {
+    /// The lower run between the sprockets (0 ≤ w ≤ ℓ, the edge on the −n side): the edge
+    /// model's contact, [`edge_contact`].
+    LowerRun,
+    /// The upper run between the sprockets (the edge on the +n side).
+    UpperRun,
+    /// The arc wrapped on the idler (w > ℓ).
+    Idler,
+    /// The arc wrapped on the drive sprocket (w < 0).
+    Drive,
+}
+
+impl BeltPart {
+    /// The part nearest the edge centred at `edge` with the robot at z: an arc beyond the
+    /// run's ends, else the run on the edge's side.
+    #[must_use]
+    pub fn nearest<T: Real>(p: &Params<T>, edge: (T, T), z: &FbCoords<T>) -> Self {
+        let (sa, ca) = z[2].sin_cos();
+        let (px, py) = (z[0] - edge.0, z[1] - edge.1);
+        let w = -(sa * px + ca * py);
+        if w > p.tread_length() {
+            Self::Idler
+        } else if w < T::zero() {
+            Self::Drive
+        } else if -ca * px + sa * py >= T::zero() {
+            Self::LowerRun
+        } else {
+            Self::UpperRun
+        }
+    }
+
+    /// How far the contact position w is inside this part's range \[m\]: min(w, ℓ − w) on a
+    /// run, w − ℓ on the idler's arc, −w on the drive sprocket's. Positive while the part is
+    /// the right one; its crossing of 0 is where the contact moves onto the next part.
+    #[must_use]
+    pub fn boundary<T: Real>(self, p: &Params<T>, w: T) -> T {
+        let l = p.tread_length();
+        match self {
+            Self::LowerRun | Self::UpperRun => w.min(l - w),
+            Self::Idler => w - l,
+            Self::Drive => -w,
+        }
+    }
+}
+
+/// `part` of the belt against the edge cylinder centred at `edge` = (x, y) \[m\], at state
+/// (z, ż) (module docs). For [`BeltPart::LowerRun`] it is [`edge_contact`]; w and ẇ are the
+/// contact position along the run and its rate for every part (beyond the run's ends on the
+/// arcs).
+#[must_use]
+pub fn belt_contact<T: Real>(p: &Params<T>, edge: (T, T), part: BeltPart, z: &FbCoords<T>, zd: &FbCoords<T>) -> EdgeContact<T> {
+    let line = edge_contact(p, edge, z, zd);
+    let s = match part {
+        BeltPart::LowerRun => return line,
+        BeltPart::UpperRun => {
+            let (sa, ca) = z[2].sin_cos();
+            let n_v = -ca * zd[0] + sa * zd[1];
+            return EdgeContact {
+                gap: -line.gap - T::lit(2.0) * p.r_rho(),
+                normal: -line.normal,
+                normal_rate: -line.normal_rate,
+                tangent: FbCoords::new(-sa, -ca, T::zero(), -p.r(), T::zero()),
+                tangent_rate: zd[2] * n_v,
+                ..line
+            };
+        }
+        BeltPart::Idler => p.tread_length(),
+        BeltPart::Drive => T::zero(),
+    };
+    let (sa, ca) = z[2].sin_cos();
+    let ad = zd[2];
+    // The arc's centre c = p_S + s d and its velocity ċ = J_c ż.
+    let (cx, cy) = (z[0] + s * sa, z[1] + s * ca);
+    let (cvx, cvy) = (zd[0] + s * ca * ad, zd[1] - s * sa * ad);
+    let (ex, ey) = (edge.0 - cx, edge.1 - cy);
+    let dist = (ex * ex + ey * ey).sqrt();
+    let (ux, uy) = (ex / dist, ey / dist);
+    let (tx, ty) = (-uy, ux);
+    let (t_c, u_c) = (tx * cvx + ty * cvy, ux * cvx + uy * cvy);
+    let (u_d, t_d) = (ux * sa + uy * ca, tx * sa + ty * ca);
+    let z0 = T::zero();
+    EdgeContact {
+        gap: dist - p.r_rho(),
+        normal: FbCoords::new(-ux, -uy, -s * (ux * ca - uy * sa), z0, z0),
+        tangent: FbCoords::new(tx, ty, s * (tx * ca - ty * sa), -p.r(), z0),
+        normal_rate: t_c * t_c / dist + s * ad * ad * u_d,
+        tangent_rate: t_c * u_c / dist - s * ad * ad * t_d,
+        ..line
+    }
 }

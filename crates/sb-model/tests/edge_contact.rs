@@ -5,12 +5,15 @@
 //! - on the edge embedding the gap is 0, J_n J = 0 and J_t J = −a₁ (eq 9's no-slip row), so the
 //!   edge model's motions are the contact's rolling ones, and w is recovered;
 //! - the belt's slip rate is the material point's velocity along d, computed from the bodies'
-//!   positions (the belt point carried by the assembly plus the belt's drive).
+//!   positions (the belt point carried by the assembly plus the belt's drive);
+//! - the whole belt (`belt_contact`): every part's rows are the derivatives of its gap and
+//!   slip, the nearest part is the one with the smallest gap, and at the run's ends the arcs'
+//!   gap, J_n and J_t are the run's (the capsule's gap is C¹).
 
 use nalgebra::Vector4;
 use proptest::prelude::*;
 use sb_model::Params;
-use sb_model::edge_contact::{edge_contact, edge_coordinates};
+use sb_model::edge_contact::{BeltPart, belt_contact, edge_contact, edge_coordinates};
 use sb_model::floating_base::{FbCoords, edge_embedding};
 
 fn robot(rho: f64) -> Params<f64> {
@@ -87,6 +90,104 @@ proptest! {
     }
 }
 
+const PARTS: [BeltPart; 4] = [BeltPart::LowerRun, BeltPart::UpperRun, BeltPart::Idler, BeltPart::Drive];
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn belt_parts_rows_are_the_derivatives(
+        x in -0.3..0.3f64, y in -0.3..0.3f64, alpha in -3.0..3.0f64, phi in -9.0..9.0f64, theta in -3.0..3.0f64,
+        xd in -2.0..2.0f64, yd in -2.0..2.0f64, alphad in -5.0..5.0f64, phid in -30.0..30.0f64, thetad in -5.0..5.0f64,
+        ex in -0.4..0.4f64, ey in -0.4..0.4f64, rho in 0.0..0.05f64,
+    ) {
+        let p = robot(rho);
+        let edge = (ex, ey);
+        let (z, zd) = state([x, y, alpha, phi, theta, xd, yd, alphad, phid, thetad]);
+        let scale = zd.amax() * zd.amax() + 1.0;
+        for part in PARTS {
+            let c = belt_contact(&p, edge, part, &z, &zd);
+            // An arc's distance is singular at its centre: states near it are skipped.
+            let arc = matches!(part, BeltPart::Idler | BeltPart::Drive);
+            if arc && c.gap + p.r_rho() < 1e-3 {
+                continue;
+            }
+            let eps = 1e-6;
+            for k in 0..5 {
+                let mut dz = FbCoords::zeros();
+                dz[k] = eps;
+                let gp = belt_contact(&p, edge, part, &(z + dz), &zd).gap;
+                let gm = belt_contact(&p, edge, part, &(z - dz), &zd).gap;
+                prop_assert!(((gp - gm) / (2.0 * eps) - c.normal[k]).abs() < 1e-7, "{:?}: dg/dz{}", part, k);
+            }
+            let h = 1e-6;
+            let cp = belt_contact(&p, edge, part, &(z + zd * h), &zd);
+            let cm = belt_contact(&p, edge, part, &(z - zd * h), &zd);
+            let jn_dot = (cp.normal - cm.normal).dot(&zd) / (2.0 * h);
+            let jt_dot = (cp.tangent - cm.tangent).dot(&zd) / (2.0 * h);
+            let curv = if arc { scale / (c.gap + p.r_rho()).min(1.0) } else { scale };
+            prop_assert!((jn_dot - c.normal_rate).abs() < 1e-5 * curv, "{:?}: J̇n ż {} vs {}", part, jn_dot, c.normal_rate);
+            prop_assert!((jt_dot - c.tangent_rate).abs() < 1e-5 * curv, "{:?}: J̇t ż {} vs {}", part, jt_dot, c.tangent_rate);
+            // The slip of the belt's material point from the bodies: on a run the assembly's point
+            // plus the belt's drive; on an arc the rim point of a sprocket turning at φ̇.
+            let (sa, ca) = alpha.sin_cos();
+            let (d, n) = ((sa, ca), (-ca, sa));
+            let along = match part {
+                BeltPart::LowerRun | BeltPart::UpperRun => {
+                    let side = if part == BeltPart::LowerRun { -1.0 } else { 1.0 };
+                    let (ux, uy) = (side * n.0, side * n.1);
+                    let carried = (xd - c.w * alphad * n.0, yd - c.w * alphad * n.1);
+                    let v = (carried.0 + phid * p.r() * uy, carried.1 - phid * p.r() * ux);
+                    -uy * v.0 + ux * v.1
+                }
+                _ => {
+                    let s = if part == BeltPart::Idler { 2.0 * p.l_t() } else { 0.0 };
+                    let (cx, cy) = (x + s * d.0, y + s * d.1);
+                    let (cvx, cvy) = (xd - s * alphad * n.0, yd - s * alphad * n.1);
+                    let dist = ((ex - cx).powi(2) + (ey - cy).powi(2)).sqrt();
+                    let (ux, uy) = ((ex - cx) / dist, (ey - cy) / dist);
+                    let v = (cvx + phid * p.r() * uy, cvy - phid * p.r() * ux);
+                    -uy * v.0 + ux * v.1
+                }
+            };
+            prop_assert!((along - c.slip_rate(&zd)).abs() < 1e-12 * scale * 10.0, "{:?}: slip", part);
+        }
+        // The nearest part is the one whose gap is smallest among those whose range holds w
+        // (the capsule's signed distance), and its boundary function is non-negative.
+        let near = BeltPart::nearest(&p, edge, &z);
+        let cn = belt_contact(&p, edge, near, &z, &zd);
+        prop_assert!(near.boundary(&p, cn.w) >= 0.0);
+        let l = 2.0 * p.l_t();
+        let (px, py) = (x - ex, y - ey);
+        let (sa, ca) = alpha.sin_cos();
+        let t = (-(sa * px + ca * py)).clamp(0.0, l);
+        let (qx, qy) = (px + t * sa, py + t * ca);
+        let dist = (qx * qx + qy * qy).sqrt();
+        prop_assume!(dist > 1e-3);
+        prop_assert!((cn.gap - (dist - p.r_rho())).abs() < 1e-12, "{:?}: gap {} vs capsule {}", near, cn.gap, dist - p.r_rho());
+    }
+
+    #[test]
+    fn arcs_meet_the_run_without_a_jump(
+        x in -0.3..0.3f64, y in -0.3..0.3f64, alpha in -3.0..3.0f64, phi in -9.0..9.0f64, theta in -3.0..3.0f64,
+        xd in -2.0..2.0f64, yd in -2.0..2.0f64, alphad in -5.0..5.0f64, phid in -30.0..30.0f64, thetad in -5.0..5.0f64,
+        off in 0.0..0.05f64, idler in proptest::bool::ANY, rho in 0.0..0.05f64,
+    ) {
+        let p = robot(rho);
+        let (z, zd) = state([x, y, alpha, phi, theta, xd, yd, alphad, phid, thetad]);
+        let (sa, ca) = alpha.sin_cos();
+        let s = if idler { 2.0 * p.l_t() } else { 0.0 };
+        // The edge's centre at the run's end, r + ρ + off below the run (on the −n side).
+        let k = p.r_rho() + off;
+        let edge = (x + s * sa + k * ca, y + s * ca - k * sa);
+        let run = belt_contact(&p, edge, BeltPart::LowerRun, &z, &zd);
+        let arc = belt_contact(&p, edge, if idler { BeltPart::Idler } else { BeltPart::Drive }, &z, &zd);
+        prop_assert!((run.w - s).abs() < 1e-14);
+        prop_assert!((run.gap - arc.gap).abs() < 1e-14 && (run.gap - off).abs() < 1e-14);
+        prop_assert!((run.normal - arc.normal).amax() < 1e-14 && (run.tangent - arc.tangent).amax() < 1e-14);
+    }
+}
+
 #[allow(dead_code)]
 mod fixture {
     include!("../../../tests/fixtures/floating_base_reference.rs");
@@ -106,6 +207,26 @@ fn agrees_with_the_sympy_derivation() {
         assert!(close(got.normal_rate, c.normal_rate) && close(got.tangent_rate, c.tangent_rate), "case {i}: rate terms");
         for k in 0..5 {
             assert!(close(got.normal[k], c.normal[k]) && close(got.tangent[k], c.tangent[k]), "case {i}: rows, column {k}");
+        }
+    }
+}
+
+/// Every part of the belt agrees with the sympy derivation of its own distance function and belt
+/// point to 1e-12 (`tools/derive_floating_base.py`, 30 digits).
+#[test]
+fn belt_agrees_with_the_sympy_derivation() {
+    assert!(fixture::BELT_CASES.len() >= 8);
+    for (i, c) in fixture::BELT_CASES.iter().enumerate() {
+        let p = robot(c.rho);
+        let (z, zd) = (FbCoords::from(c.z), FbCoords::from(c.zd));
+        let part = PARTS[usize::from(c.part)];
+        assert_eq!(BeltPart::nearest(&p, (c.edge[0], c.edge[1]), &z), part, "case {i}: the nearest part");
+        let got = belt_contact(&p, (c.edge[0], c.edge[1]), part, &z, &zd);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        assert!(close(got.gap, c.gap), "case {i} ({part:?}): gap {} vs {}", got.gap, c.gap);
+        assert!(close(got.normal_rate, c.normal_rate) && close(got.tangent_rate, c.tangent_rate), "case {i} ({part:?}): rate terms");
+        for k in 0..5 {
+            assert!(close(got.normal[k], c.normal[k]) && close(got.tangent[k], c.tangent[k]), "case {i} ({part:?}): rows, column {k}");
         }
     }
 }

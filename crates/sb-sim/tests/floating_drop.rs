@@ -24,7 +24,7 @@ fn a_dropped_robot_comes_to_rest_without_penetration() {
     let p = Params::<f64>::switchblade();
     let plant = FloatingPlant::on_floor(p, 0.0);
     let z0 = FbCoords::new(0.0, p.r() + 0.02, core::f64::consts::FRAC_PI_2, 0.0, 95f64.to_radians());
-    let contacts = FbContacts { joints: Contacts::stuck(), touch: [Touch::Open; POINTS] };
+    let contacts = FbContacts::new(Contacts::stuck(), [Touch::Open; POINTS]);
     let tol = Tolerances { rtol: 1e-8, atol: 1e-11, ..Tolerances::default() };
     let mut h = FloatingHybrid::from_state(&plant, &z0, &FbCoords::zeros(), contacts, tol).unwrap();
     let u = Input::zeros();
@@ -85,7 +85,7 @@ fn a_robot_sliding_on_the_floor_stops() {
     let plant = FloatingPlant::on_floor(p, 0.0);
     let z0 = FbCoords::new(0.0, p.r() + 0.001, core::f64::consts::FRAC_PI_2, 0.0, 95f64.to_radians());
     let zd0 = FbCoords::new(1.0, 0.0, 0.0, 0.0, 0.0);
-    let contacts = FbContacts { joints: Contacts::stuck(), touch: [Touch::Open; POINTS] };
+    let contacts = FbContacts::new(Contacts::stuck(), [Touch::Open; POINTS]);
     let tol = Tolerances { rtol: 1e-8, atol: 1e-11, ..Tolerances::default() };
     let mut h = FloatingHybrid::from_state(&plant, &z0, &zd0, contacts, tol).unwrap();
     let u = Input::zeros();

@@ -54,7 +54,7 @@ pub fn floor_state(p: &Params<f64>, h: f64, x: &State<f64>) -> (FbCoords<f64>, F
 pub fn perched_contacts(joints: Contacts) -> FbContacts {
     let mut touch = [Touch::Open; POINTS];
     touch[IDLER] = Touch::Rolling;
-    FbContacts { joints, touch }
+    FbContacts::new(joints, touch)
 }
 
 fn free_joints() -> Contacts {

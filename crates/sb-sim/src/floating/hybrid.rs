@@ -4,7 +4,8 @@
 use sb_model::floating_base::FbCoords;
 use sb_model::{Coords, Input, Params};
 
-use super::plant::{EDGE, FB_DIM, FB_EVENTS, FbContacts, FbY, FloatingPlant, POINTS, Touch, fb_join, fb_split};
+use super::plant::{EDGE, FB_DIM, FB_EVENTS, FbContacts, FbY, FloatingPlant, PART_EVENT, POINTS, Touch, fb_join, fb_split};
+use sb_model::edge_contact::BeltPart;
 use crate::hybrid::{AdvanceError, Sampler};
 use crate::integrator::{Crossing, DenseOutput, EventFunctions, Integrator, Ode, Outcome, Stats, ToleranceError, Tolerances};
 use crate::plant::Contacts;
@@ -97,6 +98,9 @@ pub struct FloatingHybrid<'a> {
     pub events: Vec<EventRecord>,
     /// The stair contacts' changes so far.
     pub touches: Vec<TouchEvent>,
+    /// The closed edge contact's moves from one part of the belt to the next so far: when
+    /// \[s\], onto which part.
+    pub edge_parts: Vec<(f64, BeltPart)>,
     /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
     /// What each stair contact carried so far while closed (read at the end of every
@@ -158,6 +162,7 @@ impl<'a> FloatingHybrid<'a> {
             integrator: Integrator::new(tol)?,
             events: Vec::new(),
             touches: Vec::new(),
+            edge_parts: Vec::new(),
             mode_time: [0.0; 4],
             loads: [ContactLoad::default(); POINTS],
         })
@@ -251,6 +256,9 @@ impl<'a> FloatingHybrid<'a> {
                         let kind = EventKind::between(before.joints.mode, next.joints.mode);
                         plant.settle(&mut self.contacts, &mut self.y, u);
                         self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.joints.mode });
+                    } else if hit.index == PART_EVENT {
+                        self.edge_parts.push((self.t, next.edge_part));
+                        plant.settle(&mut self.contacts, &mut self.y, u);
                     } else {
                         let point = (hit.index - 2) / 2;
                         plant.settle(&mut self.contacts, &mut self.y, u);

@@ -4,9 +4,15 @@
 //!
 //! State y = (z, ż, W_in, W_fric, W_emf) ∈ R¹³: as [`crate::plant`]'s, with z for q.
 //!
-//! **Contacts with the stair** ([`Terrain`], [`POINTS`] of them): the tread's lower run on the
-//! step edge ([`sb_model::edge_contact`]) and, on the floor, the drive sprocket, the idler and
-//! the chassis's passive wheel ([`sb_model::floor_contact`]). Each is [`Touch::Open`],
+//! **Contacts with the stair** ([`Terrain`], [`POINTS`] of them): the tread's belt on the step
+//! edge ([`sb_model::edge_contact::belt_contact`]: the lower run, the upper run or the arc
+//! wrapped on either sprocket, whichever part faces the edge) and, on the floor, the drive
+//! sprocket, the idler and the chassis's passive wheel ([`sb_model::floor_contact`]). While the
+//! edge contact is closed its part is latched ([`FbContacts::edge_part`]) and the part's end is
+//! an event (the last of [`FloatingPlant::events`]): at w = ℓ or 0 the contact passes from the
+//! run onto an arc or back, with continuous rows (no impact), and the integrator steps to that
+//! instant because the rate terms jump there. Open, the edge contact takes the part nearest the
+//! edge at every evaluation (the capsule's gap is C¹). Each is [`Touch::Open`],
 //! [`Touch::Rolling`] (no slip: its normal and tangent rows held) or [`Touch::Sliding`] (its
 //! normal row held, Coulomb friction −μ s λ_n along the tangent). The wheel is free to roll: it
 //! has no tangent row, Rolling means only closed.
@@ -43,7 +49,7 @@
 
 use nalgebra::{Cholesky, Const, SMatrix, SVector};
 use sb_model::Mode;
-use sb_model::edge_contact::{edge_contact, edge_coordinates};
+use sb_model::edge_contact::{BeltPart, belt_contact, edge_contact, edge_coordinates};
 use sb_model::floating_base::{FbCoords, fb_bias, fb_kinetic_energy, fb_mass_matrix, fb_potential_energy};
 use sb_model::floor_contact::{ChassisWheel, RoundPart, face_contact};
 use sb_model::friction::{tread_friction_bound, tread_static_mu};
@@ -62,8 +68,10 @@ pub const POINTS: usize = 4;
 pub const EDGE: usize = 0;
 /// Rows of the constraint system: a normal and a tangent per point, then the two joints.
 const ROWS: usize = 2 * POINTS + 2;
-/// Event functions: the two joints', then two per point.
-pub const FB_EVENTS: usize = 2 + 2 * POINTS;
+/// Event functions: the two joints', two per point, then the closed edge contact's part end.
+pub const FB_EVENTS: usize = 3 + 2 * POINTS;
+/// Index of the event of the edge contact's part end ([`BeltPart::boundary`]).
+pub const PART_EVENT: usize = 2 + 2 * POINTS;
 
 /// Split y into (z, ż).
 #[must_use]
@@ -183,15 +191,24 @@ pub struct FbContacts {
     pub joints: Contacts,
     /// The stair contacts, indexed as [`POINTS`].
     pub touch: [Touch; POINTS],
+    /// The belt's part that holds the edge contact while it is closed (latched; the part end
+    /// is an event). Refreshed to the nearest part while the contact is open.
+    pub edge_part: BeltPart,
 }
 
 impl FbContacts {
+    /// The joints' and stair's contact states, the edge on the lower run.
+    #[must_use]
+    pub fn new(joints: Contacts, touch: [Touch; POINTS]) -> Self {
+        Self { joints, touch, edge_part: BeltPart::LowerRun }
+    }
+
     /// On the edge, rolling, nothing else touching: the edge model's situation.
     #[must_use]
     pub fn on_edge(joints: Contacts) -> Self {
         let mut touch = [Touch::Open; POINTS];
         touch[EDGE] = Touch::Rolling;
-        Self { joints, touch }
+        Self::new(joints, touch)
     }
 }
 
@@ -282,11 +299,31 @@ impl FloatingPlant {
         edge_contact(&self.params, self.edge_centre(), z, zd)
     }
 
-    /// Stair contact `i` at (z, ż), `None` when the terrain does not offer it.
+    /// Stair contact `i` at (z, ż), `None` when the terrain does not offer it; the edge's on the
+    /// belt's part nearest it.
     #[must_use]
     pub fn point(&self, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
+        self.point_on(i, self.terrain.edge.map(|e| BeltPart::nearest(&self.params, e, z)), z, zd)
+    }
+
+    /// The belt's part that holds the edge contact in contact state `c`: the latched one while
+    /// the contact is closed, else the nearest.
+    #[must_use]
+    pub fn edge_part(&self, c: &FbContacts, z: &FbCoords<f64>) -> BeltPart {
+        match self.terrain.edge {
+            Some(e) if !c.touch[EDGE].closed() => BeltPart::nearest(&self.params, e, z),
+            _ => c.edge_part,
+        }
+    }
+
+    /// Stair contact `i` in contact state `c` (the edge's on [`FloatingPlant::edge_part`]).
+    fn point_in(&self, c: &FbContacts, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
+        self.point_on(i, (i == EDGE).then(|| self.edge_part(c, z)), z, zd)
+    }
+
+    fn point_on(&self, i: usize, part: Option<BeltPart>, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
         if i == EDGE {
-            let c = edge_contact(&self.params, self.terrain.edge?, z, zd);
+            let c = belt_contact(&self.params, self.terrain.edge?, part?, z, zd);
             return Some(PointRows {
                 gap: c.gap,
                 normal: (c.normal, c.normal_rate),
@@ -355,7 +392,7 @@ impl FloatingPlant {
             if !touch.closed() {
                 continue;
             }
-            let Some(pt) = self.point(i, z, zd) else { continue };
+            let Some(pt) = self.point_in(c, i, z, zd) else { continue };
             let (jn, jn_rate) = pt.normal;
             let vn = jn.dot(zd);
             let rhs_n = -jn_rate - 2.0 * om * vn - om * om * pt.gap;
@@ -488,7 +525,7 @@ impl FloatingPlant {
             let (n, t) = (lambda[2 * i], lambda[2 * i + 1]);
             *pt = match c.touch[i] {
                 Touch::Sliding(s) => {
-                    let Some(rows) = self.point(i, z, zd) else { continue };
+                    let Some(rows) = self.point_in(c, i, z, zd) else { continue };
                     let ft = -rows.mu * s * n;
                     if let Some((jt, _)) = rows.tangent {
                         sliding_loss -= ft * jt.dot(zd);
@@ -529,7 +566,7 @@ impl FloatingPlant {
         g[0] = if j.mode.tread_stiction() { self.tread_static_bound(z[2], ln) - lt.abs() } else { j.tread_slip * (zd[3] - zd[2]) };
         g[1] = if j.mode.chassis_stiction() { self.chassis_static_bound() - lc.abs() } else { j.chassis_slip * (zd[2] - zd[4]) };
         for i in 0..POINTS {
-            let Some(pt) = self.point(i, z, zd) else { continue };
+            let Some(pt) = self.point_in(c, i, z, zd) else { continue };
             let (n, t) = e.map_or((0.0, 0.0), |e| e.points[i]);
             let (a, b) = match c.touch[i] {
                 // Offset by the touch tolerance: a contact let go at a gap of −1e-14 (the
@@ -541,6 +578,9 @@ impl FloatingPlant {
             };
             g[2 + 2 * i] = a;
             g[3 + 2 * i] = b;
+        }
+        if let (Some(edge), true) = (self.terrain.edge, c.touch[EDGE].closed()) {
+            g[PART_EVENT] = c.edge_part.boundary(&self.params, belt_contact(&self.params, edge, c.edge_part, z, zd).w);
         }
         g
     }
@@ -556,7 +596,7 @@ impl FloatingPlant {
         let mut impulses = [(0.0, 0.0); POINTS];
         for (i, imp) in impulses.iter_mut().enumerate() {
             *imp = (-mu[2 * i], -mu[2 * i + 1]);
-            if let (Touch::Sliding(s), Some(pt)) = (c.touch[i], self.point(i, z, zd)) {
+            if let (Touch::Sliding(s), Some(pt)) = (c.touch[i], self.point_in(c, i, z, zd)) {
                 imp.1 = -pt.mu * s * imp.0;
             }
         }
@@ -567,9 +607,10 @@ impl FloatingPlant {
     /// only open; touching at rest, closed (rolling, sliding either way) or open; touching and
     /// slipping, sliding that way or open; touching and closing in (before its impact: `impact`
     /// true), closed or open.
-    fn options(&self, i: usize, current: Touch, z: &FbCoords<f64>, zd: &FbCoords<f64>, impact: bool) -> [Option<Touch>; 4] {
+    fn options(&self, c: &FbContacts, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>, impact: bool) -> [Option<Touch>; 4] {
         let none = [None; 4];
-        let Some(pt) = self.point(i, z, zd) else { return [Some(current), None, None, None] };
+        let current = c.touch[i];
+        let Some(pt) = self.point_in(c, i, z, zd) else { return [Some(current), None, None, None] };
         let vn = pt.normal.0.dot(zd);
         if pt.gap > TOUCH_TOLERANCE || vn > REST_RATE || (vn < -REST_RATE && !impact) {
             return [Some(Touch::Open), None, None, None];
@@ -622,11 +663,11 @@ impl FloatingPlant {
     /// way it slides, and a touching open one does not accelerate into the stair. `None` when no
     /// combination is (then the caller keeps what it has).
     fn resolve(&self, c: &FbContacts, proposed: Option<&FbContacts>, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> Option<FbContacts> {
-        let options: [[Option<Touch>; 4]; POINTS] = core::array::from_fn(|i| self.options(i, c.touch[i], z, zd, false));
+        let options: [[Option<Touch>; 4]; POINTS] = core::array::from_fn(|i| self.options(c, i, z, zd, false));
         let check = |cand: &FbContacts| -> Option<()> {
             let e = self.evaluate(cand, z, zd, u)?;
             for i in 0..POINTS {
-                let Some(pt) = self.point(i, z, zd) else { continue };
+                let Some(pt) = self.point_in(cand, i, z, zd) else { continue };
                 let (n, t) = e.points[i];
                 let accel = |row: &(FbCoords<f64>, f64)| row.0.dot(&e.zdd) + row.1;
                 let ok = match cand.touch[i] {
@@ -655,7 +696,7 @@ impl FloatingPlant {
     fn touch_down(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> (FbContacts, FbCoords<f64>) {
         let options: [[Option<Touch>; 4]; POINTS] = core::array::from_fn(|i| {
             // An impact's sliding option slides the way the contact was slipping (o[1]).
-            let o = self.options(i, c.touch[i], z, zd, true);
+            let o = self.options(c, i, z, zd, true);
             if o[3].is_some() { [o[0], o[1], o[3], None] } else { o }
         });
         let t0 = fb_kinetic_energy(&self.params, z, zd);
@@ -665,7 +706,7 @@ impl FloatingPlant {
                 return None;
             }
             for (i, &(pn, pt_)) in imp.iter().enumerate() {
-                let Some(pt) = self.point(i, z, zd) else { continue };
+                let Some(pt) = self.point_in(cand, i, z, zd) else { continue };
                 let ok = match cand.touch[i] {
                     Touch::Rolling => pn >= -SLACK && pt.tangent.is_none_or(|_| pt_.abs() <= pt.mu * pn + SLACK),
                     Touch::Sliding(_) => pn >= -SLACK,
@@ -691,10 +732,25 @@ impl FloatingPlant {
     #[must_use]
     pub fn transition(&self, c: &FbContacts, index: usize, y: &FbY, u: &Input<f64>) -> (FbContacts, FbY) {
         let (z, zd) = fb_split(y);
+        let c = &self.refreshed(c, &z);
         let mut next = *c;
         let mut y_next = *y;
         if index < 2 {
             return self.joint_transition(c, index, y, u);
+        }
+        if index == PART_EVENT {
+            // The contact moves onto the next part of the belt, its rows continuous: no impact.
+            let l = self.params.tread_length();
+            let w = self.terrain.edge.map_or(0.0, |e| belt_contact(&self.params, e, c.edge_part, &z, &zd).w);
+            next.edge_part = match c.edge_part {
+                BeltPart::LowerRun | BeltPart::UpperRun if w > 0.5 * l => BeltPart::Idler,
+                BeltPart::LowerRun | BeltPart::UpperRun => BeltPart::Drive,
+                BeltPart::Idler | BeltPart::Drive => {
+                    let n_p = self.terrain.edge.map_or(1.0, |e| edge_contact(&self.params, e, &z, &zd).gap + self.params.r_rho());
+                    if n_p >= 0.0 { BeltPart::LowerRun } else { BeltPart::UpperRun }
+                }
+            };
+            return (next, y_next);
         }
         let i = (index - 2) / 2;
         let first = (index - 2).is_multiple_of(2);
@@ -732,6 +788,13 @@ impl FloatingPlant {
             next.joints.impact_loss = c.joints.impact_loss;
         }
         (next, y_next)
+    }
+
+    /// `c` with the open edge contact's part refreshed to the nearest.
+    fn refreshed(&self, c: &FbContacts, z: &FbCoords<f64>) -> FbContacts {
+        let mut c = *c;
+        c.edge_part = self.edge_part(&c, z);
+        c
     }
 
     /// The joints' events as [`crate::plant::Plant::transition`]: breakaway, or sticking with
@@ -788,6 +851,7 @@ impl FloatingPlant {
         let mut changes = 0;
         while changes < FB_EVENTS {
             let (z, zd) = fb_split(y);
+            *c = self.refreshed(c, &z);
             let g = self.events(c, &z, &zd, u);
             let joints = [c.joints.mode.tread_stiction(), c.joints.mode.chassis_stiction()];
             // A free joint with no slip direction yet (held still by the stair contacts: the
@@ -819,7 +883,7 @@ impl FloatingPlant {
             }
             // The stair: a contact touching and closing in lands; then the consistent states.
             let landing = (0..POINTS).any(|i| {
-                c.touch[i] == Touch::Open && self.point(i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
+                c.touch[i] == Touch::Open && self.point_in(c, i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
             });
             let (nc, nzd) = if landing { self.touch_down(c, &z, &zd) } else { (*c, zd) };
             let nc = self.resolve(&nc, Some(&nc), &z, &nzd, u).unwrap_or(nc);

@@ -43,7 +43,7 @@ pub fn two_contacts(joints: Contacts) -> FbContacts {
     let mut touch = [Touch::Open; POINTS];
     touch[EDGE] = Touch::Rolling;
     touch[IDLER] = Touch::Rolling;
-    FbContacts { joints, touch }
+    FbContacts::new(joints, touch)
 }
 
 /// The statics on two contacts at chassis angle θ.
