@@ -1,6 +1,10 @@
-//! The belt's whole capsule on the floating base (issue 16): the edge contact passes from the
-//! lower run onto the idler's arc (`sb_model::edge_contact::belt_contact`, the part's end an
-//! event of the floating plant).
+//! The belt's whole capsule and the step's top face on the floating base (issue 16): the edge
+//! contact passes from the lower run onto the idler's arc (`sb_model::edge_contact::belt_contact`,
+//! the part's end an event of the floating plant), and a sprocket passes between its arc on the
+//! edge cylinder and the top face (`Terrain::top_face`, the face's end and the arc's top events),
+//! each without an impact: the rows are continuous there.
+//!
+//! Rolling off the run:
 //!
 //! The Table I robot made rigid (both joints stuck, their stiction bounds out of reach, so the
 //! belt cannot move on its sprockets and the motors neither work nor dissipate), on the edge
@@ -18,9 +22,17 @@
 //! |ΔE| ≤ 7.5e-12 J; the rates move by 2.1e-3 over the 0.1 ms sample that holds the change.
 //! Leaving out the arc's s α̇² u·d in J̇_n ż puts the idler's centre off r + ρ; leaving out
 //! −s α̇² t·d in J̇_t ż costs 0.14 J (both checked by mutation).
+//!
+//! Over the edge's top, the same rigid robot standing on its idler (tread vertical, chassis up),
+//! rolling at ~0.14 m/s: from the arc 2° right of the cylinder's top onto the face (hand-over at
+//! 19.9 ms), and from the face 3 mm short of its end onto the arc (22.2 ms): in each one event
+//! hands the idler over (the edge let go, the face taken, or the reverse, at the same instant),
+//! the closed contacts' |g| ≤ 4e-15 m, |ΔE| ≤ 6.4e-14 J, the rates move ≤ 1.3e-4 a 0.1 ms sample
+//! (the test allows 1e-9 J and 1e-3; latching the wrong part at the face's end fails it).
 
 use sb_model::Params;
 use sb_model::edge_contact::BeltPart;
+use sb_model::floating_base::FbCoords;
 use sb_model::{Coords, Input};
 use sb_sim::floating::plant::EDGE;
 use sb_sim::floating::{FbContacts, FloatingHybrid, FloatingPlant, Touch};
@@ -80,4 +92,108 @@ fn the_contact_rolls_off_the_run_onto_the_idler_without_an_impact() {
     assert!(worst_gap < 1e-9, "gap {worst_gap:e} m");
     assert!(worst_energy < 1e-9, "energy {worst_energy:e} J");
     assert!(jump_at_part.is_some_and(|j| j < 1e-2), "rates jumped by {jump_at_part:?} at the part change");
+}
+
+/// The rigid robot standing on its idler (tread vertical, chassis up) on the step's top face or
+/// on the idler's arc over the edge cylinder, rolling at `speed` \[m/s\] along x, its rates
+/// projected onto the contact (`FloatingPlant::impact`).
+fn standing_on_idler(plant: &FloatingPlant, idler_centre: (f64, f64), speed: f64, contacts: FbContacts) -> (FbCoords<f64>, FbCoords<f64>) {
+    let l = plant.params().tread_length();
+    let z = FbCoords::new(idler_centre.0, idler_centre.1 + l, core::f64::consts::PI, 0.0, 0.0);
+    // A guess rolling the idler along x (ω = −v/r, clockwise positive), then projected.
+    let w = -speed / plant.params().r();
+    let guess = FbCoords::new(speed - l * w, 0.0, w, w, w);
+    let (zd, _) = plant.impact(&contacts, &z, &guess).unwrap();
+    (z, zd)
+}
+
+/// Runs the rigid robot for `ms` milliseconds with u = 0 and returns the worst gap of the closed
+/// stair contacts, the worst energy change and the largest change of the rates over one 0.1 ms
+/// sample.
+fn roll(plant: &FloatingPlant, z: FbCoords<f64>, zd: FbCoords<f64>, contacts: FbContacts, ms: usize) -> (FloatingHybrid<'_>, f64, f64, f64) {
+    let tol = Tolerances { rtol: 1e-10, atol: 1e-12, ..Tolerances::default() };
+    let mut h = FloatingHybrid::from_state(plant, &z, &zd, contacts, tol).unwrap();
+    let e0 = plant.energy(&z, &zd);
+    let (mut gap, mut energy, mut jump) = (0.0f64, 0.0f64, 0.0f64);
+    let mut prev = zd;
+    for k in 1..=10 * ms {
+        h.advance_sampled(&Input::zeros(), k as f64 * 1e-4, 20, None).unwrap();
+        let (z, zd) = h.floating_state();
+        for i in (0..sb_sim::floating::POINTS).filter(|&i| h.contacts.touch[i].closed()) {
+            let pt = if i == EDGE {
+                sb_model::edge_contact::belt_contact(plant.params(), plant.terrain.edge.unwrap(), h.contacts.edge_part, &z, &zd).gap
+            } else {
+                plant.point(i, &z, &zd).unwrap().gap
+            };
+            gap = gap.max(pt.abs());
+        }
+        energy = energy.max((plant.energy(&z, &zd) - e0).abs());
+        jump = jump.max((zd - prev).amax());
+        prev = zd;
+    }
+    (h, gap, energy, jump)
+}
+
+fn rigid_on_a_step() -> FloatingPlant {
+    let mut b = Params::<f64>::builder();
+    b.mu_s = 1e4;
+    b.c_s = 1e4;
+    let mut plant = FloatingPlant::new(b.build().unwrap());
+    plant.model.mu_edge = 1e6;
+    plant.model.mu_floor = 1e6;
+    plant.terrain.top_face = true;
+    plant.terrain.floor = Some(plant.params().rho() - 0.178);
+    plant
+}
+
+/// The idler on its arc just right of the edge cylinder's top, rolling left (−x): its contact
+/// reaches the top and the idler goes on on the top face, the edge contact let go at the same
+/// instant, with no impact; it then rolls on the face.
+#[test]
+fn the_idler_rolls_over_the_edge_onto_the_top_face() {
+    let plant = rigid_on_a_step();
+    let p = *plant.params();
+    let beta = 2f64.to_radians();
+    let centre = (p.r_rho() * beta.sin(), p.r_rho() * beta.cos());
+    let mut c = FbContacts::new(Contacts::stuck(), [Touch::Open; sb_sim::floating::POINTS]);
+    c.touch[EDGE] = Touch::Rolling;
+    c.edge_part = BeltPart::Idler;
+    let (z, zd) = standing_on_idler(&plant, centre, -0.3, c);
+    let (h, gap, energy, jump) = roll(&plant, z, zd, c, 30);
+    println!("touches {:?}, parts {:?}; worst |gap| {gap:.2e} m, |ΔE| {energy:.2e} J, rate change a sample {jump:.2e}", h.touches, h.edge_parts);
+    let idler_on = h.touches.iter().find(|e| e.point == 2).expect("the idler lands on the face");
+    let edge_off = h.touches.iter().find(|e| e.point == EDGE).expect("the edge lets go");
+    assert_eq!((idler_on.from, idler_on.to, edge_off.from, edge_off.to), (Touch::Open, Touch::Rolling, Touch::Rolling, Touch::Open));
+    assert!((idler_on.t - edge_off.t).abs() < 1e-15 && idler_on.t > 1e-3, "hand-over at {} and {}", idler_on.t, edge_off.t);
+    assert_eq!(h.touches.len(), 2, "{:?}", h.touches);
+    assert_eq!(h.contacts.touch, [Touch::Open, Touch::Open, Touch::Rolling, Touch::Open]);
+    let (z_end, _) = h.floating_state();
+    let x_idler = z_end[0] + p.tread_length() * z_end[2].sin();
+    println!("the idler's lowest point at x = {x_idler:.5} m at the end");
+    assert!(x_idler < -5e-4, "the idler rolled onto the face: x = {x_idler} m");
+    assert!(gap < 1e-9 && energy < 1e-9, "gap {gap:e} m, energy {energy:e} J");
+    assert!(jump < 1e-3, "the rates jumped by {jump:e} in a sample");
+}
+
+/// The reverse: the idler on the top face 3 mm short of its end, rolling right (+x), goes on on
+/// its arc over the edge cylinder at the face's end, with no impact.
+#[test]
+fn the_idler_rolls_off_the_top_face_onto_the_edge() {
+    let plant = rigid_on_a_step();
+    let p = *plant.params();
+    let centre = (-0.003, p.rho() + p.r());
+    let mut c = FbContacts::new(Contacts::stuck(), [Touch::Open; sb_sim::floating::POINTS]);
+    c.touch[2] = Touch::Rolling;
+    let (z, zd) = standing_on_idler(&plant, centre, 0.3, c);
+    let (h, gap, energy, jump) = roll(&plant, z, zd, c, 30);
+    println!("touches {:?}, parts {:?}; worst |gap| {gap:.2e} m, |ΔE| {energy:.2e} J, rate change a sample {jump:.2e}", h.touches, h.edge_parts);
+    let idler_off = h.touches.iter().find(|e| e.point == 2).expect("the idler leaves the face");
+    let edge_on = h.touches.iter().find(|e| e.point == EDGE).expect("the edge takes it");
+    assert_eq!((idler_off.from, idler_off.to, edge_on.from, edge_on.to), (Touch::Rolling, Touch::Open, Touch::Open, Touch::Rolling));
+    assert!((idler_off.t - edge_on.t).abs() < 1e-15 && idler_off.t > 1e-3);
+    assert_eq!((h.contacts.touch[EDGE], h.contacts.edge_part), (Touch::Rolling, BeltPart::Idler));
+    assert_eq!(h.edge_parts, [(edge_on.t, BeltPart::Idler)]);
+    assert_eq!(h.touches.len(), 2, "{:?}", h.touches);
+    assert!(gap < 1e-9 && energy < 1e-9, "gap {gap:e} m, energy {energy:e} J");
+    assert!(jump < 1e-3, "the rates jumped by {jump:e} in a sample");
 }

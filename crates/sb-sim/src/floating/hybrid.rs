@@ -256,9 +256,15 @@ impl<'a> FloatingHybrid<'a> {
                         let kind = EventKind::between(before.joints.mode, next.joints.mode);
                         plant.settle(&mut self.contacts, &mut self.y, u);
                         self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.joints.mode });
-                    } else if hit.index == PART_EVENT {
-                        self.edge_parts.push((self.t, next.edge_part));
+                    } else if hit.index >= PART_EVENT {
+                        // A part change or a hand-over between the edge and the top face.
+                        if next.edge_part != before.edge_part || (next.touch[EDGE].closed() && !before.touch[EDGE].closed()) {
+                            self.edge_parts.push((self.t, next.edge_part));
+                        }
                         plant.settle(&mut self.contacts, &mut self.y, u);
+                        for point in (0..POINTS).filter(|&i| before.touch[i] != self.contacts.touch[i]) {
+                            self.touches.push(TouchEvent { t: self.t, point, from: before.touch[point], to: self.contacts.touch[point] });
+                        }
                     } else {
                         let point = (hit.index - 2) / 2;
                         plant.settle(&mut self.contacts, &mut self.y, u);

@@ -68,10 +68,15 @@ pub const POINTS: usize = 4;
 pub const EDGE: usize = 0;
 /// Rows of the constraint system: a normal and a tangent per point, then the two joints.
 const ROWS: usize = 2 * POINTS + 2;
-/// Event functions: the two joints', two per point, then the closed edge contact's part end.
-pub const FB_EVENTS: usize = 3 + 2 * POINTS;
-/// Index of the event of the edge contact's part end ([`BeltPart::boundary`]).
+/// Event functions: the two joints', two per point, the closed edge contact's part end, then
+/// the end of the top face under each closed round part (drive sprocket, idler, wheel).
+pub const FB_EVENTS: usize = 6 + 2 * POINTS;
+/// Index of the event of the edge contact's part end ([`BeltPart::boundary`]), or, on an arc
+/// with a top face ([`Terrain::top_face`]), of the arc's contact reaching the cylinder's top.
 pub const PART_EVENT: usize = 2 + 2 * POINTS;
+/// Index of the first of the three face-end events: round part `i` (1 to 3) closed on the top
+/// face reaches its end at the edge cylinder's top (`FACE_END_EVENT + i − 1`).
+pub const FACE_END_EVENT: usize = 3 + 2 * POINTS;
 
 /// Split y into (z, ż).
 #[must_use]
@@ -107,6 +112,9 @@ pub const REGULARIZATION: f64 = 1e-12;
 /// stabilization), 1e-3 rad/s.
 pub const SLIP_ONSET: f64 = 1e-3;
 
+/// The round parts of stair contacts 1, 2, 3.
+const ROUND_PARTS: [RoundPart; 3] = [RoundPart::DriveSprocket, RoundPart::Idler, RoundPart::Wheel];
+
 /// Rows of the tread and chassis stiction constraints in z: φ̇ − α̇ and α̇ − θ̇.
 const TREAD_ROW: [f64; 5] = [0.0, 0.0, -1.0, 1.0, 0.0];
 const CHASSIS_ROW: [f64; 5] = [0.0, 0.0, 1.0, 0.0, -1.0];
@@ -118,6 +126,12 @@ pub struct Terrain {
     pub edge: Option<(f64, f64)>,
     /// Height of the floor \[m\].
     pub floor: Option<f64>,
+    /// The step's top face: the horizontal face tangent to the edge cylinder's top (height
+    /// e_y + ρ) from the cylinder's top back (x ≤ e_x), the step being on the −x side. Its end
+    /// meets the cylinder with a common tangent, so a sprocket rolls from the face onto the
+    /// belt's arc on the edge (or back) with continuous rows: an event, no impact. Only with an
+    /// edge.
+    pub top_face: bool,
 }
 
 /// The normal force N of the treads' Coulomb friction, μ N r (eq 2).
@@ -274,13 +288,13 @@ impl FloatingPlant {
     /// A plant on the edge at the origin (the edge model's frame), no floor.
     #[must_use]
     pub fn new(params: Params<f64>) -> Self {
-        Self { params, terrain: Terrain { edge: Some((0.0, 0.0)), floor: None }, model: ContactModel::default() }
+        Self { params, terrain: Terrain { edge: Some((0.0, 0.0)), floor: None, top_face: false }, model: ContactModel::default() }
     }
 
     /// A plant over the floor at height `floor` \[m\], no edge.
     #[must_use]
     pub fn on_floor(params: Params<f64>, floor: f64) -> Self {
-        Self { params, terrain: Terrain { edge: None, floor: Some(floor) }, model: ContactModel::default() }
+        Self { params, terrain: Terrain { edge: None, floor: Some(floor), top_face: false }, model: ContactModel::default() }
     }
 
     /// Robot parameters.
@@ -303,7 +317,7 @@ impl FloatingPlant {
     /// belt's part nearest it.
     #[must_use]
     pub fn point(&self, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
-        self.point_on(i, self.terrain.edge.map(|e| BeltPart::nearest(&self.params, e, z)), z, zd)
+        self.point_on(i, self.terrain.edge.map(|e| BeltPart::nearest(&self.params, e, z)), false, z, zd)
     }
 
     /// The belt's part that holds the edge contact in contact state `c`: the latched one while
@@ -318,10 +332,32 @@ impl FloatingPlant {
 
     /// Stair contact `i` in contact state `c` (the edge's on [`FloatingPlant::edge_part`]).
     fn point_in(&self, c: &FbContacts, i: usize, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
-        self.point_on(i, (i == EDGE).then(|| self.edge_part(c, z)), z, zd)
+        self.point_on(i, (i == EDGE).then(|| self.edge_part(c, z)), c.touch[i].closed(), z, zd)
     }
 
-    fn point_on(&self, i: usize, part: Option<BeltPart>, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
+    /// The top face's end (the edge cylinder's top) (x, height) \[m\], when the terrain has one.
+    #[must_use]
+    pub fn top_face_end(&self) -> Option<(f64, f64)> {
+        let e = self.terrain.edge.filter(|_| self.terrain.top_face)?;
+        Some((e.0, e.1 + self.params.rho()))
+    }
+
+    /// Height of the face round part `part` touches or would touch \[m\]: with a top face, an
+    /// open part takes the face under its lowest point (the top face for x ≤ its end, else the
+    /// floor), a closed one the face it is on (the one of the smaller |gap|: a step's stages may
+    /// carry it a little past the face's end before the event). The floor alone otherwise.
+    fn face_height(&self, part: RoundPart, closed: bool, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<f64> {
+        let Some((x_end, top)) = self.top_face_end() else { return self.terrain.floor };
+        let c = face_contact(&self.params, &self.model.wheel, part, 0.0, z, zd);
+        match (closed, self.terrain.floor) {
+            (true, Some(floor)) => Some(if (c.gap - top).abs() <= (c.gap - floor).abs() { top } else { floor }),
+            (true, None) => Some(top),
+            (false, floor) if c.x > x_end => floor,
+            (false, _) => Some(top),
+        }
+    }
+
+    fn point_on(&self, i: usize, part: Option<BeltPart>, closed: bool, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<PointRows> {
         if i == EDGE {
             let c = belt_contact(&self.params, self.terrain.edge?, part?, z, zd);
             return Some(PointRows {
@@ -331,8 +367,8 @@ impl FloatingPlant {
                 mu: self.model.mu_edge,
             });
         }
-        let part = [RoundPart::DriveSprocket, RoundPart::Idler, RoundPart::Wheel][i - 1];
-        let c = face_contact(&self.params, &self.model.wheel, part, self.terrain.floor?, z, zd);
+        let part = ROUND_PARTS[i - 1];
+        let c = face_contact(&self.params, &self.model.wheel, part, self.face_height(part, closed, z, zd)?, z, zd);
         Some(PointRows { gap: c.gap, normal: (c.normal, c.normal_rate), tangent: c.tangent, mu: self.model.mu_floor })
     }
 
@@ -580,9 +616,51 @@ impl FloatingPlant {
             g[3 + 2 * i] = b;
         }
         if let (Some(edge), true) = (self.terrain.edge, c.touch[EDGE].closed()) {
-            g[PART_EVENT] = c.edge_part.boundary(&self.params, belt_contact(&self.params, edge, c.edge_part, z, zd).w);
+            let part_end = c.edge_part.boundary(&self.params, belt_contact(&self.params, edge, c.edge_part, z, zd).w);
+            g[PART_EVENT] = match self.arc_over_top(c.edge_part, z) {
+                Some(right_of_top) => part_end.min(right_of_top),
+                None => part_end,
+            };
+        }
+        if let Some((x_end, top)) = self.top_face_end() {
+            for i in 1..POINTS {
+                if c.touch[i].closed() && self.face_height(ROUND_PARTS[i - 1], true, z, zd) == Some(top) {
+                    g[FACE_END_EVENT + i - 1] = x_end - face_contact(&self.params, &self.model.wheel, ROUND_PARTS[i - 1], top, z, zd).x;
+                }
+            }
         }
         g
+    }
+
+    /// Whether a sprocket closed on the top face has the edge cylinder ahead as its own arc's
+    /// nearest part: it touches the cylinder's top tangentially as it nears the face's end (the
+    /// edge's gap falls under [`TOUCH_TOLERANCE`] within ~12 µm of it), which is no landing: the
+    /// face-end event hands it over.
+    fn rolling_to_the_face_end(&self, c: &FbContacts, z: &FbCoords<f64>) -> bool {
+        let Some(e) = self.terrain.edge.filter(|_| self.terrain.top_face) else { return false };
+        let part = BeltPart::nearest(&self.params, e, z);
+        let i = match part {
+            BeltPart::Drive => 1,
+            BeltPart::Idler => 2,
+            BeltPart::LowerRun | BeltPart::UpperRun => return false,
+        };
+        c.touch[i].closed()
+    }
+
+    /// For the edge contact on a sprocket's arc with a top face, how far right of the edge's
+    /// centre the sprocket's centre is \[m\] (the arc's contact reaches the cylinder's top, and
+    /// the sprocket the top face, where it crosses 0 from above). `None` on a run, without a
+    /// top face, or with the sprocket below the edge's centre.
+    fn arc_over_top(&self, part: BeltPart, z: &FbCoords<f64>) -> Option<f64> {
+        let e = self.terrain.edge.filter(|_| self.terrain.top_face)?;
+        let s = match part {
+            BeltPart::Idler => self.params.tread_length(),
+            BeltPart::Drive => 0.0,
+            BeltPart::LowerRun | BeltPart::UpperRun => return None,
+        };
+        let (sa, ca) = z[2].sin_cos();
+        let (cx, cy) = (z[0] + s * sa, z[1] + s * ca);
+        (cy > e.1).then_some(cx - e.0)
     }
 
     /// A plastic impact into contact state `c`: ż projected onto the held rows,
@@ -738,6 +816,29 @@ impl FloatingPlant {
         if index < 2 {
             return self.joint_transition(c, index, y, u);
         }
+        let part_end = |c: &FbContacts| {
+            self.terrain.edge.map_or(f64::INFINITY, |e| c.edge_part.boundary(&self.params, belt_contact(&self.params, e, c.edge_part, &z, &zd).w))
+        };
+        if index == PART_EVENT && self.arc_over_top(c.edge_part, &z).is_some_and(|d| d < part_end(c)) {
+            // The arc's contact reached the cylinder's top: the sprocket goes on on the top face,
+            // in the same state (its face rows are the arc's there: no impact).
+            let i = if c.edge_part == BeltPart::Idler { 2 } else { 1 };
+            next.touch[i] = c.touch[EDGE];
+            next.touch[EDGE] = Touch::Open;
+            return (next, y_next);
+        }
+        if (FACE_END_EVENT..FACE_END_EVENT + 3).contains(&index) {
+            // A round part on the top face reached its end: a sprocket goes on on the belt's arc
+            // over the edge cylinder, in the same state (the arc's rows are the face's there: no
+            // impact); the chassis wheel leaves the face (its roll over the edge is not modelled).
+            let i = index - FACE_END_EVENT + 1;
+            next.touch[i] = Touch::Open;
+            if i < 3 && !c.touch[EDGE].closed() {
+                next.touch[EDGE] = c.touch[i];
+                next.edge_part = if i == 2 { BeltPart::Idler } else { BeltPart::Drive };
+            }
+            return (next, y_next);
+        }
         if index == PART_EVENT {
             // The contact moves onto the next part of the belt, its rows continuous: no impact.
             let l = self.params.tread_length();
@@ -883,7 +984,7 @@ impl FloatingPlant {
             }
             // The stair: a contact touching and closing in lands; then the consistent states.
             let landing = (0..POINTS).any(|i| {
-                c.touch[i] == Touch::Open && self.point_in(c, i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
+                c.touch[i] == Touch::Open && !(i == EDGE && self.rolling_to_the_face_end(c, &z)) && self.point_in(c, i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
             });
             let (nc, nzd) = if landing { self.touch_down(c, &z, &zd) } else { (*c, zd) };
             let nc = self.resolve(&nc, Some(&nc), &z, &nzd, u).unwrap_or(nc);
