@@ -15,6 +15,18 @@
 //! the floating plant (z̈ = 0, two torques for three angles, consistent only at θ*:
 //! [`FloorPerch::residual`]).
 //!
+//! **On the edge's arc** ([`FloorPerch::on_edge_arc`]: the top-face transition's middle
+//! phase). The same balance on the idler where it rolls over the edge cylinder instead of a
+//! face: its centre c = e + R (sin ψ, cos ψ) at angle ψ from the edge's vertical (R = r + ρ,
+//! clockwise positive, toward the riser), the rolling R ψ̇ = r φ̇ (the rim's contact point
+//! still: ċ + φ̇ r (u_y, −u_x) = 0 with u = −(sin ψ, cos ψ)), so ψ = ψ* + (r/R) φ with φ* = 0
+//! ([`arc_state`]). The contact point c + r u is r sin ψ behind the idler's lowest point, so
+//! the centre of mass must stand there: sin θ* = (m (ℓ sin α* − r sin ψ*) − m_T L_T sin α*)
+//! / (m_C L_C), and at rest the stair's force is vertical, m g, its friction tan ψ* times its
+//! normal part (the statics of the step onto the top face: μ_edge ≥ tan ψ). At ψ = 0 it is the
+//! perch on the top face (the face tangent to the cylinder's top); at the run's end
+//! (ψ = α − π/2) the edge model's balance at w = ℓ.
+//!
 //! **Design.** The paper's path (§III-C–E) at that equilibrium: A, B by central differences of
 //! the floating plant in x (Richardson-extrapolated, as `sb_control::linearize`), the integral
 //! states of eq (21), c2d with discretized weights, the discrete LQR, the paper's Bryson
@@ -31,7 +43,8 @@ use sb_control::{Design, DesignError, DesignSettings, ObserverDesign, ObserverSe
 use sb_model::floating_base::FbCoords;
 use sb_model::{Equilibrium, Input, Mode, Params, State};
 
-use super::plant::{FbContacts, FloatingPlant, POINTS, Touch};
+use super::plant::{EDGE, FbContacts, FloatingPlant, POINTS, Touch};
+use sb_model::edge_contact::BeltPart;
 use crate::plant::Contacts;
 
 /// Index of the idler's floor contact.
@@ -47,6 +60,42 @@ pub fn floor_state(p: &Params<f64>, h: f64, x: &State<f64>) -> (FbCoords<f64>, F
     let z = FbCoords::new(r * phi - l * sa, h + r - l * ca, alpha, phi, theta);
     let zd = FbCoords::new(r * phid - l * ca * alphad, l * sa * alphad, alphad, phid, thetad);
     (z, zd)
+}
+
+/// The floating state of reduced state `x` perched on the idler's arc over the edge centred at
+/// `edge`, the idler's centre at angle ψ = `psi` + (r/R) φ from the edge's vertical (module docs).
+#[must_use]
+pub fn arc_state(p: &Params<f64>, edge: (f64, f64), psi: f64, x: &State<f64>) -> (FbCoords<f64>, FbCoords<f64>) {
+    let (phi, alpha, theta) = (x[0], x[1], x[2]);
+    let (phid, alphad, thetad) = (x[3], x[4], x[5]);
+    let (sa, ca) = alpha.sin_cos();
+    let (l, r, big_r) = (p.tread_length(), p.r(), p.r_rho());
+    let (sp, cp) = (psi + r / big_r * phi).sin_cos();
+    let z = FbCoords::new(edge.0 + big_r * sp - l * sa, edge.1 + big_r * cp - l * ca, alpha, phi, theta);
+    let zd = FbCoords::new(r * phid * cp - l * ca * alphad, -r * phid * sp + l * sa * alphad, alphad, phid, thetad);
+    (z, zd)
+}
+
+/// What the idler is perched on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Support {
+    /// The floor (the plant's terrain's).
+    Floor,
+    /// The belt's arc on the idler rolling over the edge cylinder, its centre at angle `psi`
+    /// \[rad\] from the edge's vertical at φ = 0 (module docs).
+    EdgeArc {
+        /// ψ* \[rad\].
+        psi: f64,
+    },
+}
+
+/// Perched on the idler's arc over the edge (rolling), joints as given.
+#[must_use]
+pub fn arc_contacts(joints: Contacts) -> FbContacts {
+    let mut c = FbContacts::new(joints, [Touch::Open; POINTS]);
+    c.touch[EDGE] = Touch::Rolling;
+    c.edge_part = BeltPart::Idler;
+    c
 }
 
 /// Perched on the idler, joints free (mode NS, no Coulomb friction: the linearization's).
@@ -68,6 +117,8 @@ pub struct FloorPerch {
     pub plant: FloatingPlant,
     /// x* = (0, α*, θ*, 0, 0, 0) and u*, as an [`Equilibrium`] (its w is 0: no edge).
     pub equilibrium: Equilibrium<f64>,
+    /// What the idler stands on.
+    pub support: Support,
 }
 
 impl FloorPerch {
@@ -79,12 +130,36 @@ impl FloorPerch {
         if plant.terrain.floor.is_none() {
             return Err("perching on the floor needs a floor".into());
         }
+        Self::balance(plant, alpha, Support::Floor)
+    }
+
+    /// The balance at tread angle `alpha` \[rad\] on the idler's arc over `plant`'s edge, the
+    /// idler's centre at `psi` \[rad\] from the edge's vertical (module docs).
+    ///
+    /// # Errors
+    /// No edge, |ψ| ≥ 90°, or no balance at this α (|sin θ*| would exceed 1).
+    pub fn on_edge_arc(plant: FloatingPlant, alpha: f64, psi: f64) -> Result<Self, String> {
+        if plant.terrain.edge.is_none() {
+            return Err("perching on the edge's arc needs an edge".into());
+        }
+        if !(psi.abs() < core::f64::consts::FRAC_PI_2) {
+            return Err(format!("the idler's centre at psi = {:.1} deg is not above the edge", psi.to_degrees()));
+        }
+        Self::balance(plant, alpha, Support::EdgeArc { psi })
+    }
+
+    fn balance(plant: FloatingPlant, alpha: f64, support: Support) -> Result<Self, String> {
         let p = plant.params();
-        let s = (p.m() * p.tread_length() - p.m_t() * p.l_t()) * alpha.sin() / (p.m_c() * p.l_c());
+        let s = match support {
+            Support::Floor => (p.m() * p.tread_length() - p.m_t() * p.l_t()) * alpha.sin() / (p.m_c() * p.l_c()),
+            Support::EdgeArc { psi } => {
+                (p.m() * (p.tread_length() * alpha.sin() - p.r() * psi.sin()) - p.m_t() * p.l_t() * alpha.sin()) / (p.m_c() * p.l_c())
+            }
+        };
         if !(s.abs() < 1.0) {
             return Err(format!("no balance on the idler at alpha* = {:.1} deg: sin theta* would be {s:.3}", alpha.to_degrees()));
         }
-        let mut perch = Self { plant, equilibrium: Equilibrium { phi: 0.0, alpha, theta: s.asin(), w: 0.0, u: Input::zeros() } };
+        let mut perch = Self { plant, equilibrium: Equilibrium { phi: 0.0, alpha, theta: s.asin(), w: 0.0, u: Input::zeros() }, support };
         // u*: z̈'s angular rows are affine in u; zero them in least squares (consistent at θ*).
         let x = perch.equilibrium.state();
         let f0 = perch.rates(&x, &Input::zeros()).ok_or("the floating plant cannot be evaluated there")?;
@@ -110,10 +185,38 @@ impl FloorPerch {
         Some(State::new(x[3], x[4], x[5], e.zdd[3], e.zdd[2], e.zdd[4]))
     }
 
+    /// The floating state of reduced state `x` perched here.
+    #[must_use]
+    pub fn state_of(&self, x: &State<f64>) -> Option<(FbCoords<f64>, FbCoords<f64>)> {
+        let p = self.plant.params();
+        Some(match self.support {
+            Support::Floor => floor_state(p, self.plant.terrain.floor?, x),
+            Support::EdgeArc { psi } => arc_state(p, self.plant.terrain.edge?, psi, x),
+        })
+    }
+
+    /// The stair contacts of this perch with the given joints.
+    #[must_use]
+    pub fn contacts(&self, joints: Contacts) -> FbContacts {
+        match self.support {
+            Support::Floor => perched_contacts(joints),
+            Support::EdgeArc { .. } => arc_contacts(joints),
+        }
+    }
+
+    /// The stair contact that carries the perch ([`IDLER`] or the edge's).
+    #[must_use]
+    pub fn support_point(&self) -> usize {
+        match self.support {
+            Support::Floor => IDLER,
+            Support::EdgeArc { .. } => EDGE,
+        }
+    }
+
     /// The floating state of `x` perched here and the plant's evaluation there under `u`.
     fn evaluate(&self, x: &State<f64>, u: &Input<f64>) -> Option<(FbCoords<f64>, FbCoords<f64>, super::plant::FbEvaluation)> {
-        let (z, zd) = floor_state(self.plant.params(), self.plant.terrain.floor?, x);
-        let e = self.plant.evaluate(&perched_contacts(free_joints()), &z, &zd, u)?;
+        let (z, zd) = self.state_of(x)?;
+        let e = self.plant.evaluate(&self.contacts(free_joints()), &z, &zd, u)?;
         Some((z, zd, e))
     }
 

@@ -1,0 +1,151 @@
+//! Perched on the idler's arc over the edge (`FloorPerch::on_edge_arc`, issue 16): the balance
+//! of the step from the edge onto the top face, the idler rolling over the edge cylinder.
+//! - At the run's end (ψ = α − 90°) it is the edge model's balance at w = ℓ (eq 17's θ* and
+//!   u*, `sb_model::equilibrium_at_w`): the two models' statics agree to 1e-9.
+//! - At ψ = 0 it is the perch on the top face (`FloorPerch::new` on a floor at the cylinder's
+//!   top).
+//! - At rest the stair's force is m g, vertical, its friction tan ψ times its normal part: the
+//!   friction the step onto the top face needs (the table printed).
+//! - The paper's design path at it is stable along the arc, and on the floating plant (ideal
+//!   sensors) it holds the perch at ψ = 25°, α* = 150° from the chassis pitched 0.05 rad for
+//!   10 s, the idler neither slipping nor lifting (friction ≤ 0.61 × normal, tan ψ* = 0.47;
+//!   normal ≥ 44.6 N), but in the chassis joint's stick–slip limit cycle (±0.035 rad in θ,
+//!   period ~5 s; α within 0.006 rad), as the floor perch with the paper's tread law: the
+//!   friction compensation of a perch is not yet designed (issue 16's open work).
+
+use sb_control::DesignSettings;
+use sb_model::Params;
+use sb_model::edge_contact::BeltPart;
+use sb_sim::floating::floor_perch::FloorPerch;
+use sb_sim::floating::plant::EDGE;
+use sb_sim::floating::FloatingPlant;
+use sb_sim::plant::Contacts;
+
+fn edge_plant(p: Params<f64>) -> FloatingPlant {
+    let mut plant = FloatingPlant::new(p);
+    plant.model.mu_edge = 1e6;
+    plant
+}
+
+/// The stair's force on the robot at rest at the perch: its normal and friction parts and its
+/// (x, y) components \[N\].
+fn stair_force(f: &FloorPerch) -> (f64, f64, (f64, f64)) {
+    let e = f.equilibrium;
+    let (z, zd) = f.state_of(&e.state()).unwrap();
+    let mut joints = Contacts::stuck();
+    joints.mode = sb_model::Mode::NoSlip;
+    let ev = f.plant.evaluate(&f.contacts(joints), &z, &zd, &e.u).unwrap();
+    let (n, t) = ev.points[f.support_point()];
+    // The normal row's force direction is ∇g (away from the edge), the tangent's J_t's x, y.
+    let pt = sb_model::edge_contact::belt_contact(f.plant.params(), f.plant.terrain.edge.unwrap(), BeltPart::Idler, &z, &zd);
+    let force = (n * pt.normal[0] + t * pt.tangent[0], n * pt.normal[1] + t * pt.tangent[1]);
+    (n, t, force)
+}
+
+#[test]
+fn at_the_runs_end_it_is_the_edge_models_balance() {
+    let p = Params::<f64>::switchblade();
+    let l = p.tread_length();
+    for alpha_deg in [141.7, 143.0, 146.0] {
+        let alpha = f64::to_radians(alpha_deg);
+        let psi = alpha - core::f64::consts::FRAC_PI_2;
+        let f = FloorPerch::on_edge_arc(edge_plant(p), alpha, psi).unwrap();
+        let edge = sb_model::equilibrium::equilibrium_at_w(&p, l, alpha).unwrap();
+        let e = f.equilibrium;
+        let (n, t, force) = stair_force(&f);
+        println!(
+            "alpha {alpha_deg}: psi {:.2} deg, theta* {:.4} deg (edge model {:.4}), u* ({:.5}, {:.5}) (edge model ({:.5}, {:.5})), residual {:.1e}, friction/normal {:.4} (tan psi {:.4})",
+            psi.to_degrees(), e.theta.to_degrees(), edge.theta.to_degrees(), e.u[0], e.u[1], edge.u[0], edge.u[1], f.residual(), t.abs() / n, psi.tan()
+        );
+        assert!(f.residual() < 1e-9, "z'' at the balance {:e}", f.residual());
+        assert!((e.theta - edge.theta).abs() < 1e-9, "theta* {} vs {}", e.theta, edge.theta);
+        assert!((e.u - edge.u).amax() < 1e-9, "u* {:?} vs {:?}", e.u, edge.u);
+        assert!(((t.abs() / n) - psi.tan()).abs() < 1e-9);
+        assert!(force.0.abs() < 1e-9 * p.m() * p.g() && (force.1 - p.m() * p.g()).abs() < 1e-9 * p.m() * p.g(), "{force:?}");
+    }
+    // No balance where the arcsine's argument passes 1 (the helper's 141.0°: 1.016).
+    assert!(FloorPerch::on_edge_arc(edge_plant(p), 141f64.to_radians(), 51f64.to_radians()).is_err());
+}
+
+#[test]
+fn at_the_cylinders_top_it_is_the_top_face_perch() {
+    let p = Params::<f64>::switchblade();
+    let alpha = 164f64.to_radians();
+    let mut plant = edge_plant(p);
+    plant.terrain.top_face = true;
+    let arc = FloorPerch::on_edge_arc(plant, alpha, 0.0).unwrap();
+    let face = FloorPerch::new(FloatingPlant::on_floor(p, p.rho()), alpha).unwrap();
+    let (a, b) = (arc.equilibrium, face.equilibrium);
+    println!("psi 0: theta* {:.6} vs {:.6} deg, u* {:?} vs {:?}", a.theta.to_degrees(), b.theta.to_degrees(), a.u, b.u);
+    assert!((a.theta - b.theta).abs() < 1e-12 && (a.u - b.u).amax() < 1e-9);
+    let (za, _) = arc.state_of(&a.state()).unwrap();
+    let (zb, _) = face.state_of(&b.state()).unwrap();
+    // The same pose: the idler's centre over the edge's, on the face.
+    assert!((za[1] - zb[1]).abs() < 1e-15 && (za[0] + p.tread_length() * alpha.sin()).abs() < 1e-15);
+    let (n, t, _) = stair_force(&arc);
+    assert!(t.abs() < 1e-9 * n && (n - p.m() * p.g()).abs() < 1e-9 * p.m() * p.g());
+}
+
+/// Along the arc from the run's end (α 141.7°, ψ 51.7°) to the top face (α 164°, ψ 0): the
+/// balance and the friction it needs, and the design's stability.
+#[test]
+fn along_the_arc_the_designs_are_stable() {
+    let p = Params::<f64>::switchblade();
+    println!("| psi (deg) | alpha* (deg) | theta* (deg) | u* | friction/normal | spectral radius |");
+    for k in 0..=4 {
+        let s = f64::from(k) / 4.0;
+        let alpha = f64::to_radians(141.7 + (164.0 - 141.7) * s);
+        let psi = f64::to_radians(51.7 * (1.0 - s));
+        let f = FloorPerch::on_edge_arc(edge_plant(p), alpha, psi).unwrap();
+        let d = f.design(&DesignSettings::default()).unwrap();
+        let (n, t, _) = stair_force(&f);
+        let e = f.equilibrium;
+        println!(
+            "| {:.1} | {:.1} | {:.2} | ({:.3}, {:.3}) | {:.3} | {:.5} |",
+            psi.to_degrees(), alpha.to_degrees(), e.theta.to_degrees(), e.u[0], e.u[1], t.abs() / n, d.spectral_radius
+        );
+        assert!(d.spectral_radius < 1.0 && f.residual() < 1e-9);
+    }
+}
+
+#[test]
+fn the_robot_holds_the_arc_perch_in_closed_loop() {
+    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
+    // The treads' friction with eq (2)'s static normal force, as the floor perch's test flies
+    // (the paper's m g / sin α is a law for the edge pressing the run).
+    let mut b = Params::<f64>::builder();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    let p = b.build().unwrap();
+    let f = FloorPerch::on_edge_arc(edge_plant(p), 150f64.to_radians(), 25f64.to_radians()).unwrap();
+    let d = f.design(&DesignSettings::default()).unwrap();
+    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
+    let r = Reference::from(f.equilibrium);
+    let mut x0 = f.equilibrium.state();
+    x0[2] += 0.05;
+    let (z0, zd0) = f.state_of(&x0).unwrap();
+    // The perch is on the idler's arc, past the run's end by design: the fall check's "left the
+    // tread" (w beyond ℓ + 2 cm, the edge model's fall) does not apply.
+    let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
+    let settings = sb_sim::closed_loop::LoopSettings { duration: 10.0, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
+    let h = sb_sim::floating::FloatingHybrid::from_state(&f.plant, &z0, &zd0, f.contacts(Contacts::stuck()), settings.tolerances).unwrap();
+    let run = sb_sim::closed_loop::run_flown(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap();
+    let e = f.equilibrium;
+    let (mut alpha_err, mut theta_err) = (0.0f64, 0.0f64);
+    for (t, q) in run.trace.t.iter().zip(&run.trace.q).filter(|(t, _)| **t >= 5.0) {
+        let _ = t;
+        alpha_err = alpha_err.max((q[2] - e.alpha).abs());
+        theta_err = theta_err.max((q[3] - e.theta).abs());
+    }
+    let stair = run.stair.unwrap();
+    let load = stair.loads[EDGE];
+    println!(
+        "{}; over 5-10 s |alpha - alpha*| <= {alpha_err:.4}, |theta - theta*| <= {theta_err:.4} rad; edge normal >= {:.2} N, friction <= {:.3} x normal (tan psi* {:.3}); {} stair contact changes, {} joint mode changes; peak u {:?}",
+        run.end, load.min_normal_force, load.max_friction_ratio, 25f64.to_radians().tan(), stair.changes, run.trace.events.len(), run.trace.peak_u()
+    );
+    assert!(run.end.completed(), "{}", run.end);
+    assert!(alpha_err < 0.01 && theta_err < 0.05, "alpha {alpha_err}, theta {theta_err}");
+    assert_eq!(stair.changes, 0, "the idler lifted or slipped");
+    assert_eq!(run.stair.map(|s| s.first_touchdown), Some([None; 4]));
+    assert!(load.min_normal_force > 0.4 * p.m() * p.g() && load.max_friction_ratio < 0.7);
+}
