@@ -162,6 +162,16 @@ impl<T: Real, const N: usize> Controller<T, N> {
         self.xi
     }
 
+    /// Sets ξ (a bumpless hand-over from another law: the ξ that makes this law's command
+    /// continue the other's); non-finite entries leave ξ as it is, and each entry is held to
+    /// the settings' integral limit.
+    pub fn set_integral(&mut self, xi: Vector2<T>) {
+        if xi.iter().all(|v| v.finite()) {
+            let lim = self.settings.integral_limit;
+            self.xi = xi.map(|v| v.max(-lim).min(lim));
+        }
+    }
+
     /// Resets ξ to zero (e.g. on re-engaging after a fault).
     pub fn reset(&mut self) {
         self.xi = Vector2::zeros();

@@ -87,6 +87,27 @@ fn a_fault_keeps_the_integral_and_stops_the_motors() {
     assert_eq!(c.integral(), xi);
 }
 
+/// A set integral state continues another law's command (the bumpless hand-over): the
+/// command at the same x̃ equals K x̄ with the set ξ; it is held to the integral limit, and a
+/// non-finite one is ignored.
+#[test]
+fn a_set_integral_enters_the_command_and_is_bounded() {
+    let (d, r) = horizontal();
+    let mut c = controller::<f64>(d.k_paper(), false);
+    let mut x = r.x;
+    x[1] += 0.002;
+    c.set_integral(Vector2::new(0.003, -0.001));
+    let cmd = c.step(&x, &r);
+    let k = d.k_paper();
+    let want = k.fixed_columns::<6>(0) * (x - r.x) + k.fixed_columns::<2>(6) * Vector2::new(0.003, -0.001) + r.u;
+    assert!((cmd.u - want).amax() < 1e-15, "{:?} vs {want:?}", cmd.u);
+    let lim = c.settings().integral_limit;
+    c.set_integral(Vector2::new(10.0 * lim, -10.0 * lim));
+    assert_eq!(c.integral(), Vector2::new(lim, -lim));
+    c.set_integral(Vector2::new(f64::NAN, 0.0));
+    assert_eq!(c.integral(), Vector2::new(lim, -lim));
+}
+
 #[test]
 fn integral_freezes_while_saturated() {
     let (d, r) = horizontal();

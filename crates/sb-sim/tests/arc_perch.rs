@@ -13,7 +13,8 @@
 //!   period ~5 s; α within 0.006 rad), as the floor perch with the paper's tread law: the
 //!   friction compensation of a perch is not yet designed (issue 16's open work).
 
-use sb_control::DesignSettings;
+use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
+use sb_model::State;
 use sb_model::Params;
 use sb_model::edge_contact::BeltPart;
 use sb_sim::floating::floor_perch::FloorPerch;
@@ -110,7 +111,6 @@ fn along_the_arc_the_designs_are_stable() {
 
 #[test]
 fn the_robot_holds_the_arc_perch_in_closed_loop() {
-    use sb_control::{Controller, ControllerSettings, FrictionCompensator, GainSchedule, Reference};
     // The treads' friction with eq (2)'s static normal force, as the floor perch's test flies
     // (the paper's m g / sin α is a law for the edge pressing the run).
     let mut b = Params::<f64>::builder();
@@ -148,4 +148,160 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
     assert_eq!(stair.changes, 0, "the idler lifted or slipped");
     assert_eq!(run.stair.map(|s| s.first_touchdown), Some([None; 4]));
     assert!(load.min_normal_force > 0.4 * p.m() * p.g() && load.max_friction_ratio < 0.7);
+}
+
+// The step from the edge onto the top face, flown: the Table I robot (eq 2's static normal
+// force) balanced on its idler's arc near the run's end (ψ = 50°, α* = 142.4°) rolls the idler
+// over the edge cylinder onto the step's top face along the arc perches and goes on 3 cm onto
+// the face, on the floating plant with the top face, ideal sensors, the move taking 20, 30, 40
+// or 60 s: all four complete, the idler on the face, 3 law hand-overs each (onto the face, back,
+// onto it again), ending within 0.018 rad (α) and 0.065 rad (θ) of the face perch 5 s after the
+// move, the edge's friction ≤ 1.216 × normal (μ_edge = 2), |u| ≤ 0.79. The law (`StepLaw`):
+// the paper's design at five arc perches, gain-scheduled in φ*, while the estimate's φ is short
+// of the cylinder's top, the face perch's own design past it (5 mrad of hysteresis), each
+// hand-over bumpless (the incoming law's integral state set so that its command continues the
+// outgoing one's: `Controller::set_integral`). Found on the way, on these moves:
+// - the arc's gains at ψ = 0 kept on the face tip the robot forward within 0.5 s (4 of 4): the
+//   idler then rolls on a flat, not on the cylinder's curvature, other dynamics at the same
+//   balance;
+// - gains interpolated in the reference's φ* from the top to 0.02 rad past it (not switched on
+//   the estimate) change while the idler is still on the arc: the command jumps (u₂ −0.19 →
+//   −0.01) and the idler rolls back over the top: 1 of 3 held;
+// - switched on the estimate but not bumpless: all four hold, but the idler rolls back and forth
+//   over the top, 7 to 29 law hand-overs (14 to 58 stair contact changes); they end nearer the
+//   perch (0.005 rad);
+// - the sprocket's friction compensation of the perch tests (a_S = 0.06) drives a tread
+//   stick–slip at the control rate near the top and tips the robot after the hand-over: none.
+
+const PSI0_DEG: f64 = 50.0;
+const ALPHA_FACE_DEG: f64 = 164.0;
+const START: f64 = 2.0;
+const HOLD: f64 = 5.0;
+
+fn params() -> Params<f64> {
+    let mut b = Params::<f64>::builder();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    b.build().unwrap()
+}
+
+fn step_plant(p: Params<f64>) -> FloatingPlant {
+    let mut plant = FloatingPlant::new(p);
+    plant.model.mu_edge = 2.0;
+    plant.terrain.top_face = true;
+    plant.terrain.floor = Some(p.rho() - 0.178);
+    plant
+}
+
+/// α* along the arc: linear in ψ from the start's (142.4°) to the top face's.
+fn alpha_at(psi: f64) -> f64 {
+    let (psi0, a0) = (PSI0_DEG.to_radians(), 142.4f64.to_radians());
+    a0 + (ALPHA_FACE_DEG.to_radians() - a0) * (1.0 - psi / psi0)
+}
+
+/// The arc law until the estimate's φ passes `phi_top` (by `HYSTERESIS`), then the face law;
+/// each hand-over bumpless.
+struct StepLaw {
+    arc: Controller<f64, 5>,
+    face: Controller<f64, 1>,
+    phi_top: f64,
+    on_face: bool,
+    hand_overs: usize,
+}
+
+const HYSTERESIS: f64 = 0.005;
+
+/// ξ for law `to` that continues `from`'s command at (x̃, ξ_from) with their gains at φ*.
+fn continuing(k_from: &nalgebra::SMatrix<f64, 2, 8>, xi_from: &nalgebra::Vector2<f64>, k_to: &nalgebra::SMatrix<f64, 2, 8>, x_tilde: &State<f64>) -> Option<nalgebra::Vector2<f64>> {
+    let u = k_from.fixed_columns::<6>(0) * x_tilde + k_from.fixed_columns::<2>(6) * xi_from;
+    let k_xi = k_to.fixed_columns::<2>(6).into_owned();
+    Some(k_xi.try_inverse()? * (u - k_to.fixed_columns::<6>(0) * x_tilde))
+}
+
+impl sb_control::Law<f64> for StepLaw {
+    fn step(&mut self, estimate: &State<f64>, reference: &Reference<f64>) -> sb_control::Command<f64> {
+        let face = if self.on_face { estimate[0] < self.phi_top + HYSTERESIS } else { estimate[0] < self.phi_top - HYSTERESIS };
+        if face != self.on_face {
+            let x_tilde = estimate - reference.x;
+            let (ka, kf) = (self.arc.schedule().gain_at(reference.x[0]), self.face.schedule().gain_at(reference.x[0]));
+            if face {
+                if let Some(xi) = continuing(&ka, &self.arc.integral(), &kf, &x_tilde) {
+                    self.face.set_integral(xi);
+                }
+            } else if let Some(xi) = continuing(&kf, &self.face.integral(), &ka, &x_tilde) {
+                self.arc.set_integral(xi);
+            }
+            self.on_face = face;
+            self.hand_overs += 1;
+        }
+        if self.on_face { self.face.step(estimate, reference) } else { self.arc.step(estimate, reference) }
+    }
+}
+
+/// Flies the step with the move along the arc taking `move_time` \[s\].
+fn fly_step(move_time: f64) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
+    let p = params();
+    let plant = step_plant(p);
+    let (r, big_r) = (p.r(), p.r_rho());
+    let psi0 = PSI0_DEG.to_radians();
+    let phi_top = -(big_r / r) * psi0;
+    let phi_end = phi_top - 0.03 / r;
+    let perch_at = |phi: f64| -> FloorPerch {
+        let psi = (psi0 + r / big_r * phi).max(0.0);
+        FloorPerch::on_edge_arc(plant, alpha_at(psi), psi).unwrap()
+    };
+    let mut points: Vec<(f64, nalgebra::SMatrix<f64, 2, 8>)> =
+        (0..5).map(|k| (f64::from(k) / 4.0 * phi_top, perch_at(f64::from(k) / 4.0 * phi_top).design(&DesignSettings::default()).unwrap().k_paper())).collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let arc = GainSchedule::<f64, 5> { phi: core::array::from_fn(|i| points[i].0), k: core::array::from_fn(|i| points[i].1) };
+    let face_perch = FloorPerch::new(FloatingPlant::on_floor(p, p.rho()), ALPHA_FACE_DEG.to_radians()).unwrap();
+    let face = GainSchedule::<f64, 1>::constant(face_perch.design(&DesignSettings::default()).unwrap().k_paper());
+    let settings = || ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.0, 0.04).unwrap(), ..ControllerSettings::default() };
+    let mut law = StepLaw { arc: Controller::new(arc, settings()), face: Controller::new(face, settings()), phi_top, on_face: false, hand_overs: 0 };
+    let smooth = |t: f64| {
+        let s = ((t - START) / move_time).clamp(0.0, 1.0);
+        s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+    };
+    let at = |t: f64| {
+        let phi = phi_end * smooth(t);
+        (phi, perch_at(phi).equilibrium)
+    };
+    let mut reference = |t: f64| -> Result<Reference<f64>, String> {
+        let (phi, e) = at(t);
+        let dt = 1e-3;
+        let ((pp, ep), (pm, em)) = (at(t + dt), at(t - dt));
+        let x = State::new(phi, e.alpha, e.theta, (pp - pm) / (2.0 * dt), (ep.alpha - em.alpha) / (2.0 * dt), (ep.theta - em.theta) / (2.0 * dt));
+        Ok(Reference { x, u: e.u })
+    };
+    let start = perch_at(0.0);
+    let (z0, zd0) = start.state_of(&start.equilibrium.state()).unwrap();
+    // On the arc the contact is past the run's end by design: no "left the tread".
+    let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
+    let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
+    let h = sb_sim::floating::FloatingHybrid::from_state(&plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
+    let run = sb_sim::closed_loop::run_flown(h, &mut law, None, &mut reference, &settings, &mut |_| {}, None).unwrap();
+    (run, law.hand_overs, face_perch.equilibrium)
+}
+
+#[test]
+fn the_idler_rolls_over_the_edge_onto_the_top_face_balanced() {
+    for move_time in [20.0, 30.0, 40.0, 60.0] {
+        let (run, hand_overs, face) = fly_step(move_time);
+        let stair = run.stair.unwrap();
+        let last = run.trace.q.last().unwrap();
+        println!(
+            "move {move_time} s: {}; end alpha {:.4} theta {:.4} (face perch {:.4}, {:.4}); idler on the face at {:?} s; edge friction <= {:.3} x normal, normal >= {:.2} N; {} stair contact changes, {hand_overs} law hand-overs; peak u {:?}",
+            run.end, last[2], last[3], face.alpha, face.theta, stair.first_touchdown[2], stair.loads[EDGE].max_friction_ratio, stair.loads[EDGE].min_normal_force, stair.changes, run.trace.peak_u()
+        );
+        assert!(run.end.completed(), "move {move_time} s: {}", run.end);
+        assert!(stair.first_touchdown[2].is_some(), "the idler never reached the top face");
+        // Ends on the face: the sprocket's angle 3 cm of belt past the cylinder's top, give or
+        // take 1 cm, and near the face perch.
+        let p = params();
+        let phi_top = -(p.r_rho() / p.r()) * PSI0_DEG.to_radians();
+        assert!((last[1] - (phi_top - 0.03 / p.r())).abs() < 0.01 / p.r(), "phi {} (the top at {phi_top})", last[1]);
+        assert!((last[2] - face.alpha).abs() < 0.03 && (last[3] - face.theta).abs() < 0.1, "end {last:?}");
+        assert!(stair.loads[EDGE].max_friction_ratio < step_plant(p).model.mu_edge);
+        assert!(run.trace.peak_u().iter().all(|u| u.abs() < 1.0), "saturated: {:?}", run.trace.peak_u());
+        assert!(hand_overs <= 5, "the idler rocked over the top: {hand_overs} hand-overs");
+    }
 }
