@@ -332,30 +332,15 @@ def evaluate_belt(p, z, zd, e_syms, belt, case):
 
 
 def belt_fixture_lines(rows):
-    lines = [
-        "",
-        "// The whole belt (the capsule: lower run, upper run, idler arc, drive-sprocket arc; part 0-3)",
-        "// against the edge cylinder at fixed states: gap, rows and rate terms of the part named",
-        "// (sb_model::edge_contact::belt_contact).",
-        "",
-        "#[derive(Debug, Clone, Copy)]",
-        "pub struct BeltCase {",
-        "    pub part: u8,",
-        "    pub rho: f64,",
-        "    pub edge: [f64; 2],",
-        "    pub z: [f64; 5],",
-        "    pub zd: [f64; 5],",
-        "    pub gap: f64,",
-        "    pub normal: [f64; 5],",
-        "    pub tangent: [f64; 5],",
-        "    pub normal_rate: f64,",
-        "    pub tangent_rate: f64,",
-        "}",
-        "",
-        "#[rustfmt::skip]",
-        "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]",
-        "pub const BELT_CASES: &[BeltCase] = &[",
-    ]
+    lines = struct_lines(
+        ["// The whole belt (the capsule: lower run, upper run, idler arc, drive-sprocket arc; part 0-3)",
+         "// against the edge cylinder at fixed states: gap, rows and rate terms of the part named",
+         "// (sb_model::edge_contact::belt_contact)."],
+        "BeltCase",
+        [("part", "u8"), ("rho", F), ("edge", "[f64; 2]"), ("z", VEC5), ("zd", VEC5), ("gap", F),
+         ("normal", VEC5), ("tangent", VEC5), ("normal_rate", F), ("tangent_rate", F)],
+        "BELT_CASES",
+    )
     for r in rows:
         lines += ["    BeltCase {", f"        part: {r['part']},", f"        rho: {float(r['rho'])!r},",
                   f"        edge: {rs(r['edge'])},", f"        z: {rs(r['z'])},", f"        zd: {rs(r['zd'])},",
@@ -393,32 +378,29 @@ def rs(v):
     return "[" + ", ".join(repr(float(x)) for x in v) + "]"
 
 
+def struct_lines(comment, name, fields, const):
+    """The fixture's struct of `fields` (name, Rust type) and the opening of its const array."""
+    lines = ["", *comment, "", "#[derive(Debug, Clone, Copy)]", f"pub struct {name} {{"]
+    lines += [f"    pub {f}: {t}," for f, t in fields]
+    lines += ["}", "", "#[rustfmt::skip]",
+              "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]",
+              f"pub const {const}: &[{name}] = &["]
+    return lines
+
+
+VEC5, F = "[f64; 5]", "f64"
+
+
 def edge_fixture_lines(rows):
-    lines = [
-        "",
-        "// The straight run on the edge cylinder (centre edge, radius rho) at fixed states: gap, w, w',",
-        "// the normal and rolling rows and their rate terms, from the geometry and the belt point's",
-        "// velocity (sb_model::edge_contact).",
-        "",
-        "#[derive(Debug, Clone, Copy)]",
-        "pub struct EdgeCase {",
-        "    pub rho: f64,",
-        "    pub edge: [f64; 2],",
-        "    pub z: [f64; 5],",
-        "    pub zd: [f64; 5],",
-        "    pub gap: f64,",
-        "    pub w: f64,",
-        "    pub w_rate: f64,",
-        "    pub normal: [f64; 5],",
-        "    pub tangent: [f64; 5],",
-        "    pub normal_rate: f64,",
-        "    pub tangent_rate: f64,",
-        "}",
-        "",
-        "#[rustfmt::skip]",
-        "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]",
-        "pub const EDGE_CASES: &[EdgeCase] = &[",
-    ]
+    lines = struct_lines(
+        ["// The straight run on the edge cylinder (centre edge, radius rho) at fixed states: gap, w, w',",
+         "// the normal and rolling rows and their rate terms, from the geometry and the belt point's",
+         "// velocity (sb_model::edge_contact)."],
+        "EdgeCase",
+        [("rho", F), ("edge", "[f64; 2]"), ("z", VEC5), ("zd", VEC5), ("gap", F), ("w", F), ("w_rate", F),
+         ("normal", VEC5), ("tangent", VEC5), ("normal_rate", F), ("tangent_rate", F)],
+        "EDGE_CASES",
+    )
     for r in rows:
         lines += ["    EdgeCase {", f"        rho: {float(r['rho'])!r},", f"        edge: {rs(r['edge'])},",
                   f"        z: {rs(r['z'])},", f"        zd: {rs(r['zd'])},"]

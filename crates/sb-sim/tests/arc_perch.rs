@@ -111,11 +111,7 @@ fn along_the_arc_the_designs_are_stable() {
 
 #[test]
 fn the_robot_holds_the_arc_perch_in_closed_loop() {
-    // The treads' friction with eq (2)'s static normal force, as the floor perch's test flies
-    // (the paper's m g / sin α is a law for the edge pressing the run).
-    let mut b = Params::<f64>::builder();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    let p = b.build().unwrap();
+    let p = params();
     let f = FloorPerch::on_edge_arc(edge_plant(p), 150f64.to_radians(), 25f64.to_radians()).unwrap();
     let d = f.design(&DesignSettings::default()).unwrap();
     let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
@@ -178,6 +174,8 @@ const ALPHA_FACE_DEG: f64 = 164.0;
 const START: f64 = 2.0;
 const HOLD: f64 = 5.0;
 
+/// The treads' friction with eq (2)'s static normal force, as the floor perch's closed-loop
+/// tests fly (the paper's m g / sin α is a law for the edge pressing the run).
 fn params() -> Params<f64> {
     let mut b = Params::<f64>::builder();
     b.normal_force = sb_model::params::NormalForce::Static;
