@@ -235,10 +235,12 @@ impl sb_control::Law<f64> for StepLaw {
     }
 }
 
-/// Flies the step with the move along the arc taking `move_time` \[s\].
-fn fly_step(move_time: f64) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
+/// Flies the step with the move along the arc taking `move_time` \[s\] on a plant with
+/// parameters `flown` (the law and its references from the nominal robot's model).
+fn fly_step(move_time: f64, flown: Params<f64>) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
     let p = params();
     let plant = step_plant(p);
+    let flown_plant = step_plant(flown);
     let (r, big_r) = (p.r(), p.r_rho());
     let psi0 = PSI0_DEG.to_radians();
     let phi_top = -(big_r / r) * psi0;
@@ -270,12 +272,14 @@ fn fly_step(move_time: f64) -> (sb_sim::closed_loop::Run, usize, sb_model::Equil
         let x = State::new(phi, e.alpha, e.theta, (pp - pm) / (2.0 * dt), (ep.alpha - em.alpha) / (2.0 * dt), (ep.theta - em.theta) / (2.0 * dt));
         Ok(Reference { x, u: e.u })
     };
+    // The nominal balance's angles, on the flown robot's own geometry (its r, ρ, ℓ put the
+    // idler's centre at its own r + ρ from the edge).
     let start = perch_at(0.0);
-    let (z0, zd0) = start.state_of(&start.equilibrium.state()).unwrap();
+    let (z0, zd0) = sb_sim::floating::floor_perch::arc_state(&flown, plant.terrain.edge.unwrap(), psi0, &start.equilibrium.state());
     // On the arc the contact is past the run's end by design: no "left the tread".
     let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
     let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
-    let h = sb_sim::floating::FloatingHybrid::from_state(&plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
+    let h = sb_sim::floating::FloatingHybrid::from_state(&flown_plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
     let run = sb_sim::closed_loop::run_flown(h, &mut law, None, &mut reference, &settings, &mut |_| {}, None).unwrap();
     (run, law.hand_overs, face_perch.equilibrium)
 }
@@ -283,7 +287,7 @@ fn fly_step(move_time: f64) -> (sb_sim::closed_loop::Run, usize, sb_model::Equil
 #[test]
 fn the_idler_rolls_over_the_edge_onto_the_top_face_balanced() {
     for move_time in [20.0, 30.0, 40.0, 60.0] {
-        let (run, hand_overs, face) = fly_step(move_time);
+        let (run, hand_overs, face) = fly_step(move_time, params());
         let stair = run.stair.unwrap();
         let last = run.trace.q.last().unwrap();
         println!(
@@ -303,3 +307,56 @@ fn the_idler_rolls_over_the_edge_onto_the_top_face_balanced() {
         assert!(hand_overs <= 5, "the idler rocked over the top: {hand_overs} hand-overs");
     }
 }
+
+/// Draw `draw` of the design study's `DRAWN` parameters (masses, inertias, L_C, motor and
+/// friction constants) each scaled by a factor uniform in [0.9, 1.1], on [`params`]' law.
+fn drawn(draw: u64) -> Params<f64> {
+    let mut rng = sb_estim::sensor_model::Rng::seed(draw.wrapping_mul(0x9E37_79B9).wrapping_add(12));
+    let mut b = sb_model::ParamsBuilder::default();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    for name in sb_sim::study::DRAWN {
+        let v = b.get(name).unwrap();
+        b.set(name, v * (1.0 + 0.1 * (2.0 * rng.uniform() - 1.0))).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// The same step (30 s) on drawn plants 1–20 (±10 %), the law and its references from the
+/// nominal robot: **4 of 20** step onto the top face (draws 9, 13, 17, 18); the 16 others tip
+/// 0.4–2.0 s after the start, before the move begins, most with u₂ at its limit: the balance on
+/// the arc near the run's end (ψ 50°, θ* 77.7°, the chassis nearly level) does not tolerate the
+/// model errors that the floor perch does (the same draws, the floor perch at 165° with its own
+/// design, 10 s: 20 of 20 hold, checked here too). Starting at ψ 35° instead: 3 of 20; σ_S = 8:
+/// 3 of 20. The step onto the top face is not robust yet (issue 16's open work); this test
+/// guards the rates measured.
+#[test]
+fn the_step_onto_the_top_face_over_drawn_plants() {
+    let mut done = 0;
+    let mut failed = Vec::new();
+    let mut floor_held = 0;
+    for draw in 1..=20u64 {
+        let (run, hand_overs, _) = fly_step(30.0, drawn(draw));
+        let on_face = run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
+        println!("draw {draw}: {}; on the face {on_face}; {hand_overs} hand-overs; peak u {:?}", run.end, run.trace.peak_u());
+        if run.end.completed() && on_face {
+            done += 1;
+        } else {
+            failed.push((draw, run.end.to_string()));
+        }
+        // The floor perch on the same draw.
+        let f = FloorPerch::new(FloatingPlant::on_floor(params(), 0.0), 165f64.to_radians()).unwrap();
+        let d = f.design(&DesignSettings::default()).unwrap();
+        let friction = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+        let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction, ..ControllerSettings::default() });
+        let r = Reference::from(f.equilibrium);
+        let (z0, zd0) = f.state_of(&f.equilibrium.state()).unwrap();
+        let settings = sb_sim::closed_loop::LoopSettings { duration: 10.0, sensing: sb_sim::closed_loop::Sensing::Ideal, ..Default::default() };
+        let flown = FloatingPlant::on_floor(drawn(draw), 0.0);
+        let h = sb_sim::floating::FloatingHybrid::from_state(&flown, &z0, &zd0, f.contacts(Contacts::stuck()), settings.tolerances).unwrap();
+        let floor = sb_sim::closed_loop::run_flown(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap();
+        floor_held += usize::from(floor.end.completed());
+    }
+    println!("{done} of 20 drawn plants step onto the top face (the floor perch: {floor_held} of 20 hold); failed: {failed:?}");
+    assert!(done >= 3 && floor_held >= 19, "{done} of 20 step, {floor_held} of 20 hold on the floor");
+}
+
