@@ -27,7 +27,8 @@
 //!
 //! **The whole belt** ([`belt_contact`], [`BeltPart`]). The run above is an infinite line: the
 //! edge model's (eq 12 has no bound on w). The belt itself is the capsule around the segment from
-//! p_S to the idler's axis p_F = p_S + ℓ d (ℓ = 2 L_T), radius r: the lower run (0 ≤ w ≤ ℓ, the
+//! p_S to the idler's axis p_F = p_S + ℓ d (ℓ = [`Params::tread_length`], 2 L_T for Table I),
+//! radius r: the lower run (0 ≤ w ≤ ℓ, the
 //! edge on the −n side; the contact above), the upper run (the same, on the +n side: u = +n, so
 //! the gap, J_n and J̇_n ż change sign and J_t = (−d_x, −d_y, 0, −r, 0), J̇_t ż = +α̇ n·ṗ), and
 //! the two end arcs wrapped on the sprockets (w > ℓ around p_F, w < 0 around p_S). On an arc

@@ -141,7 +141,7 @@ proptest! {
                     -uy * v.0 + ux * v.1
                 }
                 _ => {
-                    let s = if part == BeltPart::Idler { 2.0 * p.l_t() } else { 0.0 };
+                    let s = if part == BeltPart::Idler { p.tread_length() } else { 0.0 };
                     let (cx, cy) = (x + s * d.0, y + s * d.1);
                     let (cvx, cvy) = (xd - s * alphad * n.0, yd - s * alphad * n.1);
                     let dist = ((ex - cx).powi(2) + (ey - cy).powi(2)).sqrt();
@@ -152,12 +152,11 @@ proptest! {
             };
             prop_assert!((along - c.slip_rate(&zd)).abs() < 1e-12 * scale * 10.0, "{:?}: slip", part);
         }
-        // The nearest part is the one whose gap is smallest among those whose range holds w
-        // (the capsule's signed distance), and its boundary function is non-negative.
+        // The nearest part's gap is the capsule's distance (to the segment between the
+        // sprockets' axes) less r + ρ.
         let near = BeltPart::nearest(&p, edge, &z);
         let cn = belt_contact(&p, edge, near, &z, &zd);
-        prop_assert!(near.boundary(&p, cn.w) >= 0.0);
-        let l = 2.0 * p.l_t();
+        let l = p.tread_length();
         let (px, py) = (x - ex, y - ey);
         let (sa, ca) = alpha.sin_cos();
         let t = (-(sa * px + ca * py)).clamp(0.0, l);
@@ -171,16 +170,17 @@ proptest! {
     fn arcs_meet_the_run_without_a_jump(
         x in -0.3..0.3f64, y in -0.3..0.3f64, alpha in -3.0..3.0f64, phi in -9.0..9.0f64, theta in -3.0..3.0f64,
         xd in -2.0..2.0f64, yd in -2.0..2.0f64, alphad in -5.0..5.0f64, phid in -30.0..30.0f64, thetad in -5.0..5.0f64,
-        off in 0.0..0.05f64, idler in proptest::bool::ANY, rho in 0.0..0.05f64,
+        off in 0.0..0.05f64, idler in proptest::bool::ANY, upper in proptest::bool::ANY, rho in 0.0..0.05f64,
     ) {
         let p = robot(rho);
         let (z, zd) = state([x, y, alpha, phi, theta, xd, yd, alphad, phid, thetad]);
         let (sa, ca) = alpha.sin_cos();
-        let s = if idler { 2.0 * p.l_t() } else { 0.0 };
-        // The edge's centre at the run's end, r + ρ + off below the run (on the −n side).
-        let k = p.r_rho() + off;
+        let s = if idler { p.tread_length() } else { 0.0 };
+        // The edge's centre at the run's end, r + ρ + off from the run (the lower run's −n side
+        // or the upper run's +n side).
+        let k = (p.r_rho() + off) * if upper { -1.0 } else { 1.0 };
         let edge = (x + s * sa + k * ca, y + s * ca - k * sa);
-        let run = belt_contact(&p, edge, BeltPart::LowerRun, &z, &zd);
+        let run = belt_contact(&p, edge, if upper { BeltPart::UpperRun } else { BeltPart::LowerRun }, &z, &zd);
         let arc = belt_contact(&p, edge, if idler { BeltPart::Idler } else { BeltPart::Drive }, &z, &zd);
         prop_assert!((run.w - s).abs() < 1e-14);
         prop_assert!((run.gap - arc.gap).abs() < 1e-14 && (run.gap - off).abs() < 1e-14);

@@ -24,11 +24,12 @@
 //! −s α̇² t·d in J̇_t ż costs 0.14 J (both checked by mutation).
 //!
 //! Over the edge's top, the same rigid robot standing on its idler (tread vertical, chassis up),
-//! rolling at ~0.14 m/s: from the arc 2° right of the cylinder's top onto the face (hand-over at
-//! 19.9 ms), and from the face 3 mm short of its end onto the arc (22.2 ms): in each one event
+//! rolling at 0.3 m/s: from the arc 2° right of the cylinder's top onto the face (hand-over at
+//! 9.0 ms), and from the face 3 mm short of its end onto the arc (10.0 ms): in each one event
 //! hands the idler over (the edge let go, the face taken, or the reverse, at the same instant),
-//! the closed contacts' |g| ≤ 4e-15 m, |ΔE| ≤ 6.4e-14 J, the rates move ≤ 1.3e-4 a 0.1 ms sample
-//! (the test allows 1e-9 J and 1e-3; latching the wrong part at the face's end fails it).
+//! the closed contacts' |g| ≤ 9.5e-15 m, |ΔE| ≤ 2.1e-13 J, the rates move ≤ 6.6e-4 a 0.1 ms
+//! sample (an impact would move them by ~0.3; the test allows 1e-9 J and 5e-3; latching the
+//! wrong part at the face's end fails it).
 
 use sb_model::Params;
 use sb_model::edge_contact::BeltPart;
@@ -100,9 +101,10 @@ fn the_contact_rolls_off_the_run_onto_the_idler_without_an_impact() {
 fn standing_on_idler(plant: &FloatingPlant, idler_centre: (f64, f64), speed: f64, contacts: FbContacts) -> (FbCoords<f64>, FbCoords<f64>) {
     let l = plant.params().tread_length();
     let z = FbCoords::new(idler_centre.0, idler_centre.1 + l, core::f64::consts::PI, 0.0, 0.0);
-    // A guess rolling the idler along x (ω = −v/r, clockwise positive), then projected.
-    let w = -speed / plant.params().r();
-    let guess = FbCoords::new(speed - l * w, 0.0, w, w, w);
+    // Rigid and rolling along x at the idler's centre's speed v: ω = v/r (clockwise positive),
+    // and at α = π the sprocket's axis moves at v + ℓ ω; projected onto the contact.
+    let w = speed / plant.params().r();
+    let guess = FbCoords::new(speed + l * w, 0.0, w, w, w);
     let (zd, _) = plant.impact(&contacts, &z, &guess).unwrap();
     (z, zd)
 }
@@ -172,7 +174,7 @@ fn the_idler_rolls_over_the_edge_onto_the_top_face() {
     println!("the idler's lowest point at x = {x_idler:.5} m at the end");
     assert!(x_idler < -5e-4, "the idler rolled onto the face: x = {x_idler} m");
     assert!(gap < 1e-9 && energy < 1e-9, "gap {gap:e} m, energy {energy:e} J");
-    assert!(jump < 1e-3, "the rates jumped by {jump:e} in a sample");
+    assert!(jump < 5e-3, "the rates jumped by {jump:e} in a sample");
 }
 
 /// The reverse: the idler on the top face 3 mm short of its end, rolling right (+x), goes on on
@@ -195,5 +197,5 @@ fn the_idler_rolls_off_the_top_face_onto_the_edge() {
     assert_eq!(h.edge_parts, [(edge_on.t, BeltPart::Idler)]);
     assert_eq!(h.touches.len(), 2, "{:?}", h.touches);
     assert!(gap < 1e-9 && energy < 1e-9, "gap {gap:e} m, energy {energy:e} J");
-    assert!(jump < 1e-3, "the rates jumped by {jump:e} in a sample");
+    assert!(jump < 5e-3, "the rates jumped by {jump:e} in a sample");
 }

@@ -27,9 +27,11 @@ const MODES: [Mode; 4] = [Mode::NoSlip, Mode::Tread, Mode::Chassis, Mode::TreadC
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
+    /// On the run (0 ≤ w < ℓ = 0.252 m; past its ends the floating base's belt is an arc, where
+    /// eq 12's infinite run is not the robot's: `FloatingHybrid::new` latches the arc there).
     #[test]
     fn each_mode_is_the_edge_models_eq_12(
-        w in 0.0..0.3f64, phi in -20.0..20.0f64, alpha in 0.3..2.8f64, theta in -0.5..3.5f64,
+        w in 0.0..0.25f64, phi in -20.0..20.0f64, alpha in 0.3..2.8f64, theta in -0.5..3.5f64,
         v in prop::array::uniform3(-3.0..3.0f64), u in prop::array::uniform2(-1.0..1.0f64),
         mode in 0..4usize, slips in prop::array::uniform2(prop::bool::ANY),
     ) {

@@ -110,12 +110,14 @@ fn free_joints() -> Contacts {
     Contacts { mode: Mode::NoSlip, tread_slip: 0.0, chassis_slip: 0.0, impact_loss: 0.0 }
 }
 
-/// A balance perched on the floor: the equilibrium and the plant it holds on.
+/// A balance perched on the idler, on the floor or on its arc over the edge: the equilibrium,
+/// the plant it holds on and the support.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloorPerch {
     /// The floating plant (its terrain's floor is the one perched on).
     pub plant: FloatingPlant,
-    /// x* = (0, α*, θ*, 0, 0, 0) and u*, as an [`Equilibrium`] (its w is 0: no edge).
+    /// x* = (0, α*, θ*, 0, 0, 0) and u*, as an [`Equilibrium`] (its w is 0, unused: the
+    /// support, not an edge's run, holds the idler).
     pub equilibrium: Equilibrium<f64>,
     /// What the idler stands on.
     pub support: Support,
@@ -137,13 +139,25 @@ impl FloorPerch {
     /// idler's centre at `psi` \[rad\] from the edge's vertical (module docs).
     ///
     /// # Errors
-    /// No edge, |ψ| ≥ 90°, or no balance at this α (|sin θ*| would exceed 1).
+    /// No edge; |ψ| ≥ 90°; ψ > α − 90° (the edge would touch the lower run, not the arc); ψ < 0
+    /// with a top face (the idler would be on the face); or no balance at this α (|sin θ*|
+    /// would exceed 1).
     pub fn on_edge_arc(plant: FloatingPlant, alpha: f64, psi: f64) -> Result<Self, String> {
         if plant.terrain.edge.is_none() {
             return Err("perching on the edge's arc needs an edge".into());
         }
         if !(psi.abs() < core::f64::consts::FRAC_PI_2) {
             return Err(format!("the idler's centre at psi = {:.1} deg is not above the edge", psi.to_degrees()));
+        }
+        if psi > alpha - core::f64::consts::FRAC_PI_2 + 1e-12 {
+            return Err(format!(
+                "at psi = {:.1} deg the edge touches the lower run, not the idler's arc (psi <= alpha - 90 deg = {:.1} deg)",
+                psi.to_degrees(),
+                alpha.to_degrees() - 90.0
+            ));
+        }
+        if plant.terrain.top_face && psi < 0.0 {
+            return Err(format!("at psi = {:.1} deg the idler is on the top face", psi.to_degrees()));
         }
         Self::balance(plant, alpha, Support::EdgeArc { psi })
     }

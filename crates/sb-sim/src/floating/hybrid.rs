@@ -98,8 +98,9 @@ pub struct FloatingHybrid<'a> {
     pub events: Vec<EventRecord>,
     /// The stair contacts' changes so far.
     pub touches: Vec<TouchEvent>,
-    /// The closed edge contact's moves from one part of the belt to the next so far: when
-    /// \[s\], onto which part.
+    /// The part of the belt the closed edge contact was latched to at each part change or
+    /// hand-over from the top face so far: when \[s\], which part (the hand-overs themselves
+    /// are in `touches`).
     pub edge_parts: Vec<(f64, BeltPart)>,
     /// Time spent in NS, T, C, TC \[s\].
     pub mode_time: [f64; 4],
@@ -154,6 +155,7 @@ impl<'a> FloatingHybrid<'a> {
     /// # Errors
     /// Invalid tolerances.
     pub fn from_state(plant: &'a FloatingPlant, z: &FbCoords<f64>, zd: &FbCoords<f64>, contacts: FbContacts, tol: Tolerances) -> Result<Self, ToleranceError> {
+        let contacts = plant.relatched(&contacts, z, zd);
         Ok(Self {
             plant,
             contacts,
@@ -258,7 +260,7 @@ impl<'a> FloatingHybrid<'a> {
                         self.events.push(EventRecord { t: self.t, kind, mode: self.contacts.joints.mode });
                     } else if hit.index >= PART_EVENT {
                         // A part change or a hand-over between the edge and the top face.
-                        if next.edge_part != before.edge_part || (next.touch[EDGE].closed() && !before.touch[EDGE].closed()) {
+                        if next.touch[EDGE].closed() && (next.edge_part != before.edge_part || !before.touch[EDGE].closed()) {
                             self.edge_parts.push((self.t, next.edge_part));
                         }
                         plant.settle(&mut self.contacts, &mut self.y, u);

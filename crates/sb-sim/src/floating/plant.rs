@@ -41,7 +41,11 @@
 //! - a rolling contact whose friction reaches μ λ_n **slips** (s = −sgn λ_t), a sliding one
 //!   whose slip rate crosses 0 **sticks** if the cone holds it (else slides the other way);
 //! - the joints break away and stick as in the edge model (`crate::plant`), their sticking
-//!   impacts with the stair contacts held.
+//!   impacts with the stair contacts held;
+//! - the closed edge contact reaching its part's end **moves onto the next part** of the belt
+//!   (run ↔ arc), and a sprocket **hands over** between the top face and its arc on the edge
+//!   (at the face's end, or the arc's contact at the cylinder's top), in the same state, no
+//!   impact (the rows are continuous there).
 //!
 //! This is the event-driven scheme with the complementarity conditions checked one contact at
 //! a time (the contacts change one at a time here, apart from a touchdown's impact); a
@@ -61,8 +65,8 @@ use crate::plant::Contacts;
 pub const FB_DIM: usize = 13;
 /// The integrated state (z, ż, W_in, W_fric, W_emf).
 pub type FbY = SVector<f64, FB_DIM>;
-/// Contact points with the stair: 0 the tread's lower run on the edge, 1 the drive sprocket,
-/// 2 the idler and 3 the chassis wheel on the floor.
+/// Contact points with the stair: 0 the tread's belt on the edge, 1 the drive sprocket,
+/// 2 the idler and 3 the chassis wheel on the face under them (the floor or the top face).
 pub const POINTS: usize = 4;
 /// Index of the edge contact.
 pub const EDGE: usize = 0;
@@ -112,6 +116,10 @@ pub const REGULARIZATION: f64 = 1e-12;
 /// stabilization), 1e-3 rad/s.
 pub const SLIP_ONSET: f64 = 1e-3;
 
+/// How far below the top face \[m\] an open round part is taken to be inside the step (against
+/// the riser, not modelled) rather than landing on the face.
+pub const RISER_DEPTH: f64 = 0.01;
+
 /// The round parts of stair contacts 1, 2, 3.
 const ROUND_PARTS: [RoundPart; 3] = [RoundPart::DriveSprocket, RoundPart::Idler, RoundPart::Wheel];
 
@@ -129,8 +137,9 @@ pub struct Terrain {
     /// The step's top face: the horizontal face tangent to the edge cylinder's top (height
     /// e_y + ρ) from the cylinder's top back (x ≤ e_x), the step being on the −x side. Its end
     /// meets the cylinder with a common tangent, so a sprocket rolls from the face onto the
-    /// belt's arc on the edge (or back) with continuous rows: an event, no impact. Only with an
-    /// edge.
+    /// belt's arc on the edge (or back) with continuous rows: an event, no impact (the contact
+    /// keeps its state; its Coulomb coefficient is `mu_floor` on the face, `mu_edge` on the
+    /// edge). Only with an edge.
     pub top_face: bool,
 }
 
@@ -307,7 +316,8 @@ impl FloatingPlant {
         self.terrain.edge.unwrap_or((0.0, 0.0))
     }
 
-    /// The edge contact at (z, ż) (the edge at the origin when the terrain has none).
+    /// The edge model's contact at (z, ż): the lower run as an infinite line
+    /// ([`edge_contact`]; the edge at the origin when the terrain has none).
     #[must_use]
     pub fn contact(&self, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> sb_model::edge_contact::EdgeContact<f64> {
         edge_contact(&self.params, self.edge_centre(), z, zd)
@@ -343,16 +353,18 @@ impl FloatingPlant {
     }
 
     /// Height of the face round part `part` touches or would touch \[m\]: with a top face, an
-    /// open part takes the face under its lowest point (the top face for x ≤ its end, else the
-    /// floor), a closed one the face it is on (the one of the smaller |gap|: a step's stages may
-    /// carry it a little past the face's end before the event). The floor alone otherwise.
+    /// open part takes the face under its lowest point (the top face for x ≤ its end, unless the
+    /// part is more than [`RISER_DEPTH`] below it, inside the step against the riser, which is
+    /// not modelled: then the floor; else the floor), a closed one the face it is on (the one of
+    /// the smaller |gap|: a step's stages may carry it a little past the face's end before the
+    /// event). The floor alone otherwise.
     fn face_height(&self, part: RoundPart, closed: bool, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<f64> {
         let Some((x_end, top)) = self.top_face_end() else { return self.terrain.floor };
         let c = face_contact(&self.params, &self.model.wheel, part, 0.0, z, zd);
         match (closed, self.terrain.floor) {
             (true, Some(floor)) => Some(if (c.gap - top).abs() <= (c.gap - floor).abs() { top } else { floor }),
             (true, None) => Some(top),
-            (false, floor) if c.x > x_end => floor,
+            (false, floor) if c.x > x_end || (floor.is_some() && c.gap < top - RISER_DEPTH) => floor,
             (false, _) => Some(top),
         }
     }
@@ -592,7 +604,11 @@ impl FloatingPlant {
     /// [`crate::plant::Plant::contact_events`], then for each stair contact two: open,
     /// [gap + [`TOUCH_TOLERANCE`], 1];
     /// rolling, [λ_n, μ λ_n − |λ_t|]; sliding, [λ_n, s · slip rate]. A contact the terrain does
-    /// not offer reads [1, 1]. Crossings from + to − are the events.
+    /// not offer reads [1, 1]. Then [`PART_EVENT`]: the closed edge contact's
+    /// [`BeltPart::boundary`] (on a sprocket's arc with a top face, the smaller of it and how
+    /// far right of the edge's centre the sprocket's centre is); and [`FACE_END_EVENT`] + i − 1
+    /// for round part i closed on the top face, its end's x less the part's contact x. Each
+    /// reads 1 where it does not apply. Crossings from + to − are the events.
     #[must_use]
     pub fn events(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>, u: &Input<f64>) -> [f64; FB_EVENTS] {
         let e = self.evaluate(c, z, zd, u);
@@ -632,19 +648,34 @@ impl FloatingPlant {
         g
     }
 
-    /// Whether a sprocket closed on the top face has the edge cylinder ahead as its own arc's
-    /// nearest part: it touches the cylinder's top tangentially as it nears the face's end (the
+    /// Whether a sprocket closed on the top face (not the floor) has the edge cylinder ahead as
+    /// its own arc's nearest part: it touches the cylinder's top tangentially as it nears the face's end (the
     /// edge's gap falls under [`TOUCH_TOLERANCE`] within ~12 µm of it), which is no landing: the
     /// face-end event hands it over.
-    fn rolling_to_the_face_end(&self, c: &FbContacts, z: &FbCoords<f64>) -> bool {
+    fn rolling_to_the_face_end(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> bool {
         let Some(e) = self.terrain.edge.filter(|_| self.terrain.top_face) else { return false };
+        let top = self.top_face_end().map(|(_, h)| h);
         let part = BeltPart::nearest(&self.params, e, z);
         let i = match part {
             BeltPart::Drive => 1,
             BeltPart::Idler => 2,
             BeltPart::LowerRun | BeltPart::UpperRun => return false,
         };
-        c.touch[i].closed()
+        c.touch[i].closed() && self.face_height(ROUND_PARTS[i - 1], true, z, zd) == top
+    }
+
+    /// `c` with a closed edge contact whose latched part's range does not hold the state (a
+    /// contact state built for the lower run at a w past the run's ends) latched to the
+    /// nearest part; otherwise `c`.
+    #[must_use]
+    pub fn relatched(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> FbContacts {
+        let mut c = *c;
+        if let (Some(e), true) = (self.terrain.edge, c.touch[EDGE].closed()) {
+            if c.edge_part.boundary(&self.params, belt_contact(&self.params, e, c.edge_part, z, zd).w) < 0.0 {
+                c.edge_part = BeltPart::nearest(&self.params, e, z);
+            }
+        }
+        c
     }
 
     /// For the edge contact on a sprocket's arc with a top face, how far right of the edge's
@@ -947,7 +978,7 @@ impl FloatingPlant {
     /// a free joint without a slip direction that moves takes it, a stuck joint past its bound
     /// breaks away, a closed contact that would pull opens, a
     /// rolling one past its cone slides, an open one touching ([`TOUCH_TOLERANCE`]) and
-    /// closing touches down. Returns the number of changes (at most 2 + 2 × POINTS).
+    /// closing touches down. Returns the number of changes (at most [`FB_EVENTS`]).
     pub fn settle(&self, c: &mut FbContacts, y: &mut FbY, u: &Input<f64>) -> usize {
         let mut changes = 0;
         while changes < FB_EVENTS {
@@ -984,7 +1015,7 @@ impl FloatingPlant {
             }
             // The stair: a contact touching and closing in lands; then the consistent states.
             let landing = (0..POINTS).any(|i| {
-                c.touch[i] == Touch::Open && !(i == EDGE && self.rolling_to_the_face_end(c, &z)) && self.point_in(c, i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
+                c.touch[i] == Touch::Open && !(i == EDGE && self.rolling_to_the_face_end(c, &z, &zd)) && self.point_in(c, i, &z, &zd).is_some_and(|pt| pt.gap <= TOUCH_TOLERANCE && pt.normal.0.dot(&zd) < -REST_RATE)
             });
             let (nc, nzd) = if landing { self.touch_down(c, &z, &zd) } else { (*c, zd) };
             let nc = self.resolve(&nc, Some(&nc), &z, &nzd, u).unwrap_or(nc);
