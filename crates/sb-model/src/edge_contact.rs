@@ -132,21 +132,43 @@ pub enum BeltPart {
 }
 
 impl BeltPart {
+    /// The contact position w = −d·(p_S − e) \[m\] and the lower run's side n·(p_S − e) \[m\]
+    /// (≥ 0 with the edge on the lower run's side) of the edge centred at `edge`.
+    fn run_coordinates<T: Real>(edge: (T, T), z: &FbCoords<T>) -> (T, T) {
+        let (sa, ca) = z[2].sin_cos();
+        let (px, py) = (z[0] - edge.0, z[1] - edge.1);
+        (-(sa * px + ca * py), -ca * px + sa * py)
+    }
+
+    /// The run on the edge's side.
+    fn run_on_side<T: Real>(n_p: T) -> Self {
+        if n_p >= T::zero() { Self::LowerRun } else { Self::UpperRun }
+    }
+
     /// The part nearest the edge centred at `edge` with the robot at z: an arc beyond the
     /// run's ends, else the run on the edge's side.
     #[must_use]
     pub fn nearest<T: Real>(p: &Params<T>, edge: (T, T), z: &FbCoords<T>) -> Self {
-        let (sa, ca) = z[2].sin_cos();
-        let (px, py) = (z[0] - edge.0, z[1] - edge.1);
-        let w = -(sa * px + ca * py);
+        let (w, n_p) = Self::run_coordinates(edge, z);
         if w > p.tread_length() {
             Self::Idler
         } else if w < T::zero() {
             Self::Drive
-        } else if -ca * px + sa * py >= T::zero() {
-            Self::LowerRun
         } else {
-            Self::UpperRun
+            Self::run_on_side(n_p)
+        }
+    }
+
+    /// The part across this part's end, where a contact on it goes on when its
+    /// [`BeltPart::end_distance`] crosses 0: from a run the arc at the end it reached (the
+    /// idler's past w = ℓ/2, else the drive sprocket's), from an arc the run on the edge's side.
+    #[must_use]
+    pub fn across_end<T: Real>(self, p: &Params<T>, edge: (T, T), z: &FbCoords<T>) -> Self {
+        let (w, n_p) = Self::run_coordinates(edge, z);
+        match self {
+            Self::LowerRun | Self::UpperRun if w > T::lit(0.5) * p.tread_length() => Self::Idler,
+            Self::LowerRun | Self::UpperRun => Self::Drive,
+            Self::Idler | Self::Drive => Self::run_on_side(n_p),
         }
     }
 
@@ -160,6 +182,24 @@ impl BeltPart {
             Self::LowerRun | Self::UpperRun => w.min(l - w),
             Self::Idler => w - l,
             Self::Drive => -w,
+        }
+    }
+
+    /// [`BeltPart::boundary`] at the contact position of the edge centred at `edge` with the
+    /// robot at z.
+    #[must_use]
+    pub fn end_distance<T: Real>(self, p: &Params<T>, edge: (T, T), z: &FbCoords<T>) -> T {
+        self.boundary(p, Self::run_coordinates(edge, z).0)
+    }
+
+    /// Where along the assembly's axis an arc's sprocket centre is \[m\]: ℓ for the idler, 0
+    /// for the drive sprocket; `None` on a run.
+    #[must_use]
+    pub fn arc_offset<T: Real>(self, p: &Params<T>) -> Option<T> {
+        match self {
+            Self::Idler => Some(p.tread_length()),
+            Self::Drive => Some(T::zero()),
+            Self::LowerRun | Self::UpperRun => None,
         }
     }
 }
@@ -185,8 +225,7 @@ pub fn belt_contact<T: Real>(p: &Params<T>, edge: (T, T), part: BeltPart, z: &Fb
                 ..line
             };
         }
-        BeltPart::Idler => p.tread_length(),
-        BeltPart::Drive => T::zero(),
+        BeltPart::Idler | BeltPart::Drive => part.arc_offset(p).unwrap_or_else(T::zero),
     };
     let (sa, ca) = z[2].sin_cos();
     let ad = zd[2];

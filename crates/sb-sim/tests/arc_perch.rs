@@ -115,27 +115,32 @@ fn along_the_arc_the_designs_are_stable() {
     }
 }
 
+/// Flies perch `f`'s balance for 10 s with ideal sensors on `flown` (`f`'s plant or a drawn
+/// one) from reduced state `x0`: the constant gain `k`, the perch tests' friction compensator,
+/// the reference the perch. No "left the tread": an arc perch is past the run's end by design
+/// (w beyond ℓ + 2 cm is the edge model's fall), and the floor has no edge.
+fn fly_perch(f: &FloorPerch, k: nalgebra::SMatrix<f64, 2, 8>, flown: &FloatingPlant, x0: &State<f64>) -> sb_sim::closed_loop::Run {
+    let friction = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
+    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(k), ControllerSettings { friction, ..ControllerSettings::default() });
+    let r = Reference::from(f.equilibrium);
+    let (z0, zd0) = f.state_of(x0).unwrap();
+    let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
+    let settings = sb_sim::closed_loop::LoopSettings { duration: 10.0, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
+    let h = sb_sim::floating::FloatingHybrid::from_state(flown, &z0, &zd0, f.contacts(Contacts::stuck()), settings.tolerances).unwrap();
+    sb_sim::closed_loop::run_flown(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap()
+}
+
 #[test]
 fn the_robot_holds_the_arc_perch_in_closed_loop() {
     let p = params();
     let f = FloorPerch::on_edge_arc(edge_plant(p), 150f64.to_radians(), 25f64.to_radians()).unwrap();
-    let d = f.design(&DesignSettings::default()).unwrap();
-    let compensator = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
-    let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(d.k_paper()), ControllerSettings { friction: compensator, ..ControllerSettings::default() });
-    let r = Reference::from(f.equilibrium);
+    let k = f.design(&DesignSettings::default()).unwrap().k_paper();
     let mut x0 = f.equilibrium.state();
     x0[2] += 0.05;
-    let (z0, zd0) = f.state_of(&x0).unwrap();
-    // The perch is on the idler's arc, past the run's end by design: the fall check's "left the
-    // tread" (w beyond ℓ + 2 cm, the edge model's fall) does not apply.
-    let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
-    let settings = sb_sim::closed_loop::LoopSettings { duration: 10.0, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
-    let h = sb_sim::floating::FloatingHybrid::from_state(&f.plant, &z0, &zd0, f.contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    let run = sb_sim::closed_loop::run_flown(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap();
+    let run = fly_perch(&f, k, &f.plant, &x0);
     let e = f.equilibrium;
     let (mut alpha_err, mut theta_err) = (0.0f64, 0.0f64);
-    for (t, q) in run.trace.t.iter().zip(&run.trace.q).filter(|(t, _)| **t >= 5.0) {
-        let _ = t;
+    for (_, q) in run.trace.t.iter().zip(&run.trace.q).filter(|(t, _)| **t >= 5.0) {
         alpha_err = alpha_err.max((q[2] - e.alpha).abs());
         theta_err = theta_err.max((q[3] - e.theta).abs());
     }
@@ -352,14 +357,7 @@ fn the_step_onto_the_top_face_over_drawn_plants() {
             failed.push((draw, run.end.to_string()));
         }
         // The floor perch on the same draw.
-        let friction = FrictionCompensator::new(0.06, 0.04, 0.0, 0.04).unwrap();
-        let mut controller = Controller::new(GainSchedule::<f64, 1>::constant(floor_k), ControllerSettings { friction, ..ControllerSettings::default() });
-        let r = Reference::from(f.equilibrium);
-        let (z0, zd0) = f.state_of(&f.equilibrium.state()).unwrap();
-        let settings = sb_sim::closed_loop::LoopSettings { duration: 10.0, sensing: sb_sim::closed_loop::Sensing::Ideal, ..Default::default() };
-        let flown = FloatingPlant::on_floor(drawn(draw), 0.0);
-        let h = sb_sim::floating::FloatingHybrid::from_state(&flown, &z0, &zd0, f.contacts(Contacts::stuck()), settings.tolerances).unwrap();
-        let floor = sb_sim::closed_loop::run_flown(h, &mut controller, None, &mut |_| Ok(r), &settings, &mut |_| {}, None).unwrap();
+        let floor = fly_perch(&f, floor_k, &FloatingPlant::on_floor(drawn(draw), 0.0), &f.equilibrium.state());
         floor_held += usize::from(floor.end.completed());
     }
     println!("{done} of 20 drawn plants step onto the top face (the floor perch: {floor_held} of 20 hold); failed: {failed:?}");

@@ -155,7 +155,7 @@ impl<'a> FloatingHybrid<'a> {
     /// # Errors
     /// Invalid tolerances.
     pub fn from_state(plant: &'a FloatingPlant, z: &FbCoords<f64>, zd: &FbCoords<f64>, contacts: FbContacts, tol: Tolerances) -> Result<Self, ToleranceError> {
-        let contacts = plant.relatched(&contacts, z, zd);
+        let contacts = plant.relatched(&contacts, z);
         Ok(Self {
             plant,
             contacts,

@@ -123,6 +123,20 @@ pub const RISER_DEPTH: f64 = 0.01;
 /// The round parts of stair contacts 1, 2, 3.
 const ROUND_PARTS: [RoundPart; 3] = [RoundPart::DriveSprocket, RoundPart::Idler, RoundPart::Wheel];
 
+/// The stair contact of the sprocket whose arc `part` is (1 the drive sprocket, 2 the idler).
+fn sprocket_of_arc(part: BeltPart) -> Option<usize> {
+    match part {
+        BeltPart::Drive => Some(1),
+        BeltPart::Idler => Some(2),
+        BeltPart::LowerRun | BeltPart::UpperRun => None,
+    }
+}
+
+/// The belt's arc on stair contact `i`'s sprocket (`None` for the chassis wheel).
+fn arc_of_sprocket(i: usize) -> Option<BeltPart> {
+    [BeltPart::Drive, BeltPart::Idler].into_iter().find(|&a| sprocket_of_arc(a) == Some(i))
+}
+
 /// Rows of the tread and chassis stiction constraints in z: φ̇ − α̇ and α̇ − θ̇.
 const TREAD_ROW: [f64; 5] = [0.0, 0.0, -1.0, 1.0, 0.0];
 const CHASSIS_ROW: [f64; 5] = [0.0, 0.0, 1.0, 0.0, -1.0];
@@ -632,7 +646,7 @@ impl FloatingPlant {
             g[3 + 2 * i] = b;
         }
         if let (Some(edge), true) = (self.terrain.edge, c.touch[EDGE].closed()) {
-            let part_end = c.edge_part.boundary(&self.params, belt_contact(&self.params, edge, c.edge_part, z, zd).w);
+            let part_end = c.edge_part.end_distance(&self.params, edge, z);
             g[PART_EVENT] = match self.arc_over_top(c.edge_part, z) {
                 Some(right_of_top) => part_end.min(right_of_top),
                 None => part_end,
@@ -655,12 +669,7 @@ impl FloatingPlant {
     fn rolling_to_the_face_end(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> bool {
         let Some(e) = self.terrain.edge.filter(|_| self.terrain.top_face) else { return false };
         let top = self.top_face_end().map(|(_, h)| h);
-        let part = BeltPart::nearest(&self.params, e, z);
-        let i = match part {
-            BeltPart::Drive => 1,
-            BeltPart::Idler => 2,
-            BeltPart::LowerRun | BeltPart::UpperRun => return false,
-        };
+        let Some(i) = sprocket_of_arc(BeltPart::nearest(&self.params, e, z)) else { return false };
         c.touch[i].closed() && self.face_height(ROUND_PARTS[i - 1], true, z, zd) == top
     }
 
@@ -668,10 +677,10 @@ impl FloatingPlant {
     /// contact state built for the lower run at a w past the run's ends) latched to the
     /// nearest part; otherwise `c`.
     #[must_use]
-    pub fn relatched(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> FbContacts {
+    pub fn relatched(&self, c: &FbContacts, z: &FbCoords<f64>) -> FbContacts {
         let mut c = *c;
         if let (Some(e), true) = (self.terrain.edge, c.touch[EDGE].closed()) {
-            if c.edge_part.boundary(&self.params, belt_contact(&self.params, e, c.edge_part, z, zd).w) < 0.0 {
+            if c.edge_part.end_distance(&self.params, e, z) < 0.0 {
                 c.edge_part = BeltPart::nearest(&self.params, e, z);
             }
         }
@@ -684,11 +693,7 @@ impl FloatingPlant {
     /// top face, or with the sprocket below the edge's centre.
     fn arc_over_top(&self, part: BeltPart, z: &FbCoords<f64>) -> Option<f64> {
         let e = self.terrain.edge.filter(|_| self.terrain.top_face)?;
-        let s = match part {
-            BeltPart::Idler => self.params.tread_length(),
-            BeltPart::Drive => 0.0,
-            BeltPart::LowerRun | BeltPart::UpperRun => return None,
-        };
+        let s = part.arc_offset(&self.params)?;
         let (sa, ca) = z[2].sin_cos();
         let (cx, cy) = (z[0] + s * sa, z[1] + s * ca);
         (cy > e.1).then_some(cx - e.0)
@@ -847,13 +852,12 @@ impl FloatingPlant {
         if index < 2 {
             return self.joint_transition(c, index, y, u);
         }
-        let part_end = |c: &FbContacts| {
-            self.terrain.edge.map_or(f64::INFINITY, |e| c.edge_part.boundary(&self.params, belt_contact(&self.params, e, c.edge_part, &z, &zd).w))
-        };
-        if index == PART_EVENT && self.arc_over_top(c.edge_part, &z).is_some_and(|d| d < part_end(c)) {
+        // On an arc with a top face the event is the nearer of the arc's end and its top.
+        let over_top = index == PART_EVENT
+            && self.terrain.edge.is_some_and(|e| self.arc_over_top(c.edge_part, &z).is_some_and(|d| d < c.edge_part.end_distance(&self.params, e, &z)));
+        if let (true, Some(i)) = (over_top, sprocket_of_arc(c.edge_part)) {
             // The arc's contact reached the cylinder's top: the sprocket goes on on the top face,
             // in the same state (its face rows are the arc's there: no impact).
-            let i = if c.edge_part == BeltPart::Idler { 2 } else { 1 };
             next.touch[i] = c.touch[EDGE];
             next.touch[EDGE] = Touch::Open;
             return (next, y_next);
@@ -864,24 +868,17 @@ impl FloatingPlant {
             // impact); the chassis wheel leaves the face (its roll over the edge is not modelled).
             let i = index - FACE_END_EVENT + 1;
             next.touch[i] = Touch::Open;
-            if i < 3 && !c.touch[EDGE].closed() {
+            if let (Some(arc), false) = (arc_of_sprocket(i), c.touch[EDGE].closed()) {
                 next.touch[EDGE] = c.touch[i];
-                next.edge_part = if i == 2 { BeltPart::Idler } else { BeltPart::Drive };
+                next.edge_part = arc;
             }
             return (next, y_next);
         }
         if index == PART_EVENT {
             // The contact moves onto the next part of the belt, its rows continuous: no impact.
-            let l = self.params.tread_length();
-            let w = self.terrain.edge.map_or(0.0, |e| belt_contact(&self.params, e, c.edge_part, &z, &zd).w);
-            next.edge_part = match c.edge_part {
-                BeltPart::LowerRun | BeltPart::UpperRun if w > 0.5 * l => BeltPart::Idler,
-                BeltPart::LowerRun | BeltPart::UpperRun => BeltPart::Drive,
-                BeltPart::Idler | BeltPart::Drive => {
-                    let n_p = self.terrain.edge.map_or(1.0, |e| edge_contact(&self.params, e, &z, &zd).gap + self.params.r_rho());
-                    if n_p >= 0.0 { BeltPart::LowerRun } else { BeltPart::UpperRun }
-                }
-            };
+            if let Some(e) = self.terrain.edge {
+                next.edge_part = c.edge_part.across_end(&self.params, e, &z);
+            }
             return (next, y_next);
         }
         let i = (index - 2) / 2;
