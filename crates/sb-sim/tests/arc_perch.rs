@@ -12,6 +12,11 @@
 //!   normal ≥ 44.6 N), but in the chassis joint's stick–slip limit cycle (±0.034 rad in θ,
 //!   period ~5 s; α within 0.006 rad), as the floor perch with the paper's tread law: the
 //!   friction compensation of a perch is not yet designed (issue 16's open work).
+//! - The step onto the top face, flown (ideal sensors): 4 of 4 move times for the Table I robot,
+//!   20 of 20 drawn plants (±10 %) with the law designed for the robot its two-perch calibration
+//!   measures (4 of 20 with the nominal model's: the arc perch's design does not tolerate a
+//!   wrong chassis moment, shown without flying by the drawn linearizations); with the modelled
+//!   sensors 3 of 10 seeds (not robust yet).
 
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
 use sb_model::State;
@@ -158,12 +163,14 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 }
 
 // The step from the edge onto the top face, flown: the Table I robot (eq 2's static normal
-// force) balanced on its idler's arc near the run's end (ψ = 50°, α* = 142.4°) rolls the idler
+// force) balanced on its idler's arc near the run's end (ψ = 50°, α* = 146°: 4.6° above the
+// lowest α with a balance there, 141.35°, so that drawn robots have one too) rolls the idler
 // over the edge cylinder onto the step's top face along the arc perches and goes on 3 cm onto
 // the face, on the floating plant with the top face, ideal sensors, the move taking 20, 30, 40
-// or 60 s: all four complete, the idler on the face, 3 law hand-overs each (onto the face, back,
-// onto it again), ending within 0.018 rad (α) and 0.065 rad (θ) of the face perch 5 s after the
-// move, the edge's friction ≤ 1.216 × normal (μ_edge = 2), |u| ≤ 0.79. The law (`StepLaw`):
+// or 60 s: all four complete, the idler on the face, 1 (20 s) or 3 law hand-overs (onto the
+// face, back, onto it again), ending within 0.018 rad (α) and 0.067 rad (θ) of the face perch
+// 5 s after the move, the edge's friction ≤ 1.221 × normal (μ_edge = 2), |u| ≤ 0.79. (From
+// α* = 142.4°, the last session's start: the same to within 0.005 in friction.) The law (`StepLaw`):
 // the paper's design at five arc perches, gain-scheduled in φ*, while the estimate's φ is short
 // of the cylinder's top, the face perch's own design past it (5 mrad of hysteresis), each
 // hand-over bumpless (the incoming law's integral state set so that its command continues the
@@ -181,6 +188,7 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 //   stick–slip at the control rate near the top and tips the robot after the hand-over: none.
 
 const PSI0_DEG: f64 = 50.0;
+const ALPHA0_DEG: f64 = 146.0;
 const ALPHA_FACE_DEG: f64 = 164.0;
 const START: f64 = 2.0;
 const HOLD: f64 = 5.0;
@@ -201,9 +209,9 @@ fn step_plant(p: Params<f64>) -> FloatingPlant {
     plant
 }
 
-/// α* along the arc: linear in ψ from the start's (142.4°) to the top face's.
+/// α* along the arc: linear in ψ from the start's (`ALPHA0_DEG`) to the top face's.
 fn alpha_at(psi: f64) -> f64 {
-    let (psi0, a0) = (PSI0_DEG.to_radians(), 142.4f64.to_radians());
+    let (psi0, a0) = (PSI0_DEG.to_radians(), ALPHA0_DEG.to_radians());
     a0 + (ALPHA_FACE_DEG.to_radians() - a0) * (1.0 - psi / psi0)
 }
 
@@ -244,12 +252,17 @@ impl sb_control::Law<f64> for StepLaw {
         }
         if self.on_face { self.face.step(estimate, reference) } else { self.arc.step(estimate, reference) }
     }
+
+    /// The arc's filters (the estimator's edge slot) until the hand-over, the face perch's after.
+    fn support(&self) -> sb_control::estimator::Support {
+        if self.on_face { sb_control::estimator::Support::Floor } else { sb_control::estimator::Support::Edge }
+    }
 }
 
 /// Flies the step with the move along the arc taking `move_time` \[s\] on a plant with
-/// parameters `flown` (the law and its references from the nominal robot's model).
-fn fly_step(move_time: f64, flown: Params<f64>) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
-    let p = params();
+/// parameters `flown`, the law and its references designed for the robot `model`.
+fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_sim::closed_loop::Sensing) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
+    let p = model;
     let plant = step_plant(p);
     let flown_plant = step_plant(flown);
     let (r, big_r) = (p.r(), p.r_rho());
@@ -265,7 +278,13 @@ fn fly_step(move_time: f64, flown: Params<f64>) -> (sb_sim::closed_loop::Run, us
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let arc = GainSchedule::<f64, 5> { phi: core::array::from_fn(|i| points[i].0), k: core::array::from_fn(|i| points[i].1) };
     let face_perch = FloorPerch::new(FloatingPlant::on_floor(p, p.rho()), ALPHA_FACE_DEG.to_radians()).unwrap();
-    let face = GainSchedule::<f64, 1>::constant(face_perch.design(&DesignSettings::default()).unwrap().k_paper());
+    // With the modelled sensors the face perch's design takes the floor perch's R scale
+    // (`FLOOR_R_SCALE`: with the paper's, the modelled sensors and the floor law chatter at
+    // half the control rate); with ideal sensors the paper's (R × 3 there settles slower: 0.2
+    // rad from the face perch in θ 5 s after a 20 s move, and 19 of the 20 drawn plants).
+    let face_r_scale = if matches!(sensing, sb_sim::closed_loop::Sensing::Ideal) { 1.0 } else { sb_sim::floating::transfer::FLOOR_R_SCALE };
+    let face_settings = DesignSettings { r_scale: face_r_scale, ..DesignSettings::default() };
+    let face = GainSchedule::<f64, 1>::constant(face_perch.design(&face_settings).unwrap().k_paper());
     let settings = || ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.0, 0.04).unwrap(), ..ControllerSettings::default() };
     let mut law = StepLaw { arc: Controller::new(arc, settings()), face: Controller::new(face, settings()), phi_top, on_face: false, hand_overs: 0 };
     let smooth = |t: f64| {
@@ -289,16 +308,38 @@ fn fly_step(move_time: f64, flown: Params<f64>) -> (sb_sim::closed_loop::Run, us
     let (z0, zd0) = sb_sim::floating::floor_perch::arc_state(&flown, plant.terrain.edge.unwrap(), psi0, &start.equilibrium.state());
     // On the arc the contact is past the run's end by design: no "left the tread".
     let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
-    let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing: sb_sim::closed_loop::Sensing::Ideal, limits, ..Default::default() };
+    let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing, limits, ..Default::default() };
     let h = sb_sim::floating::FloatingHybrid::from_state(&flown_plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    let run = sb_sim::closed_loop::run_flown(h, &mut law, None, &mut reference, &settings, &mut |_| {}, None).unwrap();
+    // With the modelled sensors, one Kalman filter per support: the arc perches' own
+    // (`FloorPerch::observer_design` at the five design points, scheduled in φ*) and the face
+    // perch's, switched with the law.
+    let mut filters = match sensing {
+        sb_sim::closed_loop::Sensing::Ideal => None,
+        _ => {
+            let h = settings.h;
+            let mut arc_designs: Vec<_> = (0..5)
+                .map(|k| {
+                    let phi = f64::from(k) / 4.0 * phi_top;
+                    let mut d = perch_at(phi).observer_design(h, &sb_control::ObserverSettings::default()).unwrap();
+                    d.equilibrium.phi = phi;
+                    d
+                })
+                .collect();
+            arc_designs.sort_by(|a, b| a.equilibrium.phi.total_cmp(&b.equilibrium.phi));
+            let arc = sb_control::Observer::new(sb_control::ObserverSchedule::from_designs(&<[_; 5]>::try_from(arc_designs).unwrap(), p.g()));
+            let face = sb_sim::floating::transfer::floor_observer(&face_perch, h).unwrap();
+            Some(sb_control::estimator::PerSupport::new(arc, face, sb_control::estimator::Support::Edge))
+        }
+    };
+    let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
+    let run = sb_sim::closed_loop::run_flown(h, &mut law, estimator, &mut reference, &settings, &mut |_| {}, None).unwrap();
     (run, law.hand_overs, face_perch.equilibrium)
 }
 
 #[test]
 fn the_idler_rolls_over_the_edge_onto_the_top_face_balanced() {
     for move_time in [20.0, 30.0, 40.0, 60.0] {
-        let (run, hand_overs, face) = fly_step(move_time, params());
+        let (run, hand_overs, face) = fly_step(move_time, params(), params(), sb_sim::closed_loop::Sensing::Ideal);
         let stair = run.stair.unwrap();
         let last = run.trace.q.last().unwrap();
         println!(
@@ -332,14 +373,27 @@ fn drawn(draw: u64) -> Params<f64> {
     b.build().unwrap()
 }
 
-/// The same step (30 s) on drawn plants 1–20 (±10 %), the law and its references from the
-/// nominal robot: **4 of 20** step onto the top face (draws 9, 13, 17, 18); the 16 others tip
-/// 0.4–2.0 s after the start, before the move begins, most with u₂ at its limit: the balance on
-/// the arc near the run's end (ψ 50°, θ* 77.0°, the chassis nearly level) does not tolerate the
-/// model errors that the floor perch does (the same draws, the floor perch at 165° with its own
-/// design, 10 s: 20 of 20 hold, checked here too). Starting at ψ 35° instead: 3 of 20; σ_S = 8:
-/// 3 of 20. The step onto the top face is not robust yet (issue 16's open work); this test
-/// guards the rates measured.
+/// The robot `flown` as its perch calibration sees it: the nominal model with L_C and L_T moved
+/// to the moments measured at rest on the edge at two perches (α 150°, w 5 and 15 cm; ideal
+/// sensors).
+fn calibrated(flown: Params<f64>) -> Params<f64> {
+    use sb_sim::calibration::{Perch, calibrated_two};
+    let mut b = sb_model::ParamsBuilder::default();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    let alpha = 150f64.to_radians();
+    let perch = |w: f64| Perch { w, alpha, theta: sb_model::equilibrium::equilibrium_at_w(&flown, w, alpha).unwrap().theta };
+    calibrated_two(&b, &params(), perch(0.05), perch(0.15)).unwrap_or_else(params)
+}
+
+/// The same step (30 s) on drawn plants 1–20 (±10 %), the law and its references designed for
+/// the robot as its perch calibration measures it ([`calibrated`]): **20 of 20** step onto the
+/// top face (ideal sensors). With the nominal model's law instead, 4 of 20 (measured, not kept:
+/// the 16 others tip 0.5–2.3 s after the start, before the move; the last session's 4 of 20 from
+/// α* 142.4°, where 7 of the 20 robots have no balance at all);
+/// [`the_perch_calibration_makes_the_arc_designs_robust`] says why. A draw whose calibrated
+/// model had no balance somewhere along the arc would be refused (none is, from α* 146°; from
+/// 142.4° 7 are). The floor perch at 165° with its own design holds the same draws for 10 s
+/// (20 of 20, checked here too).
 #[test]
 fn the_step_onto_the_top_face_over_drawn_plants() {
     let mut done = 0;
@@ -348,7 +402,20 @@ fn the_step_onto_the_top_face_over_drawn_plants() {
     let f = FloorPerch::new(FloatingPlant::on_floor(params(), 0.0), 165f64.to_radians()).unwrap();
     let floor_k = f.design(&DesignSettings::default()).unwrap().k_paper();
     for draw in 1..=20u64 {
-        let (run, hand_overs, _) = fly_step(30.0, drawn(draw));
+        let model = calibrated(drawn(draw));
+        let start_ok = (0..=20).all(|k| {
+            let psi = PSI0_DEG.to_radians() * f64::from(k) / 20.0;
+            FloorPerch::on_edge_arc(step_plant(model), alpha_at(psi), psi).is_ok()
+        });
+        // The floor perch on the same draw.
+        let floor = fly_perch(&f, floor_k, &FloatingPlant::on_floor(drawn(draw), 0.0), &f.equilibrium.state());
+        floor_held += usize::from(floor.end.completed());
+        if !start_ok {
+            println!("draw {draw}: refused, no balance along the arc for the calibrated model");
+            failed.push((draw, "refused".to_string()));
+            continue;
+        }
+        let (run, hand_overs, _) = fly_step(30.0, model, drawn(draw), sb_sim::closed_loop::Sensing::Ideal);
         let on_face = run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
         println!("draw {draw}: {}; on the face {on_face}; {hand_overs} hand-overs; peak u {:?}", run.end, run.trace.peak_u());
         if run.end.completed() && on_face {
@@ -356,11 +423,80 @@ fn the_step_onto_the_top_face_over_drawn_plants() {
         } else {
             failed.push((draw, run.end.to_string()));
         }
-        // The floor perch on the same draw.
-        let floor = fly_perch(&f, floor_k, &FloatingPlant::on_floor(drawn(draw), 0.0), &f.equilibrium.state());
-        floor_held += usize::from(floor.end.completed());
     }
     println!("{done} of 20 drawn plants step onto the top face (the floor perch: {floor_held} of 20 hold); failed: {failed:?}");
-    assert!(done >= 3 && floor_held >= 19, "{done} of 20 step, {floor_held} of 20 hold on the floor");
+    assert!(done >= 19 && floor_held >= 19, "{done} of 20 step, {floor_held} of 20 hold on the floor");
 }
 
+
+/// Why the step needs the perch calibration, without flying: each drawn plant (1–20) linearized
+/// and discretized at its own balance on the arc (the same α*, ψ*; its own θ*), closed with the
+/// gain designed for the nominal model or for the calibrated one ([`calibrated`]), at three
+/// points of the step's path. Measured (discrete spectral radius < 1):
+///
+/// | ψ* | α* | drawn plants with a balance | nominal K stable | calibrated K stable (worst radius) |
+/// |---|---|---|---|---|
+/// | 50° | 146.0° | 20 | 11 | 20 (0.99903) |
+/// | 25° | 155.0° | 20 | 11 | 20 (0.99901) |
+/// | 0° | 164.0° | 20 | 11 | 20 (0.99901) |
+///
+/// The nominal gain fails on the plants whose chassis moment differs: L_C alone ±10 % makes it
+/// unstable (at ψ 25°, α* 153.2°: radius 1.077 at 0.9, 1.014 at 1.1, the robot balancing 12° and
+/// 7° from the model's θ*), while the inertias, motor and friction constants ±10 % leave it at
+/// 0.9990 (measured while diagnosing, not kept). The
+/// floor perch's design holds all twenty (its dynamics change less with θ*). Calibrated from
+/// two perches on the edge (the library's `calibration::calibrated_two`, what a climb's perch
+/// procedure does), the model balances where the robot does and every drawn plant is stable.
+#[test]
+fn the_perch_calibration_makes_the_arc_designs_robust() {
+    use sb_control::riccati::spectral_radius;
+    let settings = DesignSettings::default();
+    let nominal = params();
+    for psi_deg in [50.0f64, 25.0, 0.0] {
+        let psi = psi_deg.to_radians();
+        let alpha = alpha_at(psi);
+        let k_nominal = FloorPerch::on_edge_arc(step_plant(nominal), alpha, psi).unwrap().design(&settings).unwrap().lqr.k;
+        let (mut with_balance, mut nominal_stable, mut calibrated_stable, mut worst) = (0, 0, 0, 0.0f64);
+        for draw in 1..=20 {
+            let flown = drawn(draw);
+            let Ok(own) = FloorPerch::on_edge_arc(step_plant(flown), alpha, psi) else { continue };
+            with_balance += 1;
+            let d = own.design(&settings).unwrap();
+            let radius = |k: &nalgebra::SMatrix<f64, 2, 8>| spectral_radius(&(d.discrete.f - d.discrete.g * k)).unwrap();
+            nominal_stable += usize::from(radius(&k_nominal) < 1.0);
+            let k_calibrated = FloorPerch::on_edge_arc(step_plant(calibrated(flown)), alpha, psi).unwrap().design(&settings).unwrap().lqr.k;
+            let r = radius(&k_calibrated);
+            worst = worst.max(r);
+            calibrated_stable += usize::from(r < 1.0);
+        }
+        println!("| {psi_deg:.0} | {:.1} | {with_balance} | {nominal_stable} | {calibrated_stable} ({worst:.5}) |", alpha.to_degrees());
+        assert_eq!(calibrated_stable, with_balance, "psi {psi_deg}: calibrated designs unstable on drawn plants");
+        assert!(with_balance >= 19 && nominal_stable + 5 <= calibrated_stable, "psi {psi_deg}: {nominal_stable} of {with_balance} stable with the nominal gain");
+    }
+}
+
+/// The step (30 s move) of the Table I robot with the modelled sensors (seeds 1–10, the default
+/// sensor settings, the Kalman filter per support: the arc perches' own filters scheduled in φ*,
+/// the face perch's after the hand-over): **3 of 10 complete** (seeds 1, 3, 4). Of the seven
+/// that fail, three (5, 6, 7) tip on the arc 13–18 s into the move, the chassis joint and the
+/// treads in a stick–slip cycle from the start (the perch at rest holds within ±0.03 rad in θ,
+/// where with ideal sensors it does not move); one (2) passes α = 180° at the cylinder's top;
+/// three (8, 9, 10) reach the face and tip 2–3 s later, the idler rocking over the top (10–15
+/// law hand-overs). Measured and not kept: one filter (the arc's at ψ = 0) on the face too
+/// (no change: the filter switch is not the cause), hysteresis 20, 50, 100 mrad in φ instead of
+/// 5 (2, 1, 0 of 10), R × 3 on the arc perches too (0 of 8), the paper's R on the face (0 of 10).
+/// The step with the robot's own sensors is not yet robust (issue 16): this test guards the rate.
+#[test]
+fn the_step_with_the_modelled_sensors() {
+    let mut done = Vec::new();
+    let mut failed = Vec::new();
+    for seed in 1..=10u64 {
+        let sensing = sb_sim::closed_loop::Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
+        let (run, hand_overs, _) = fly_step(30.0, params(), params(), sensing);
+        let on_face = run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
+        println!("seed {seed}: {}; on the face {on_face} at {:?}; {hand_overs} hand-overs", run.end, run.stair.map(|s| s.first_touchdown[2]));
+        if run.end.completed() && on_face { done.push(seed) } else { failed.push(seed) }
+    }
+    println!("{} of 10 complete: {done:?}; failed {failed:?}", done.len());
+    assert!(done.len() >= 3, "{} of 10 complete", done.len());
+}
