@@ -19,7 +19,7 @@ use crate::augment::integral_output;
 use crate::friction_comp::FrictionCompensator;
 use crate::schedule::GainSchedule;
 use crate::trajectory::Reference;
-use nalgebra::{SVector, Vector2};
+use nalgebra::{SMatrix, SVector, Vector2};
 use sb_model::{Input, Real, State};
 
 /// Runtime settings. `Default` is the paper's (h = 0.01 s, compensator of §IV-D, full gain).
@@ -189,6 +189,16 @@ impl<T: Real, const N: usize> Controller<T, N> {
         &self.schedule
     }
 
+    /// The gain on x̄ = (x̃, ξ) that a step at φ* = `phi` applies: the schedule's, its φ column
+    /// scaled by the settings' `phi_gain_scale`.
+    #[must_use]
+    pub fn gain_at(&self, phi: T) -> SMatrix<T, 2, 8> {
+        let mut k = self.schedule.gain_at(phi);
+        let scaled = k.column(0) * self.settings.phi_gain_scale;
+        k.set_column(0, &scaled);
+        k
+    }
+
     /// One control step (see the module docs). Never allocates, never panics, never returns a
     /// non-finite or out-of-range command.
     pub fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
@@ -202,9 +212,7 @@ impl<T: Real, const N: usize> Controller<T, N> {
             return Command { u: zero, u_feedback: zero, u_friction: zero, faults };
         }
         let x_tilde = estimate - reference.x;
-        let mut k = self.schedule.gain_at(reference.x[0]);
-        let scaled = k.column(0) * self.settings.phi_gain_scale;
-        k.set_column(0, &scaled);
+        let k = self.gain_at(reference.x[0]);
         let mut x_bar = SVector::<T, 8>::zeros();
         x_bar.fixed_rows_mut::<6>(0).copy_from(&x_tilde);
         x_bar.fixed_rows_mut::<2>(6).copy_from(&self.xi);

@@ -50,6 +50,7 @@ pub mod error;
 pub mod estimator;
 pub mod expm;
 pub mod friction_comp;
+pub mod handover;
 pub mod kalman;
 pub mod linearize;
 pub mod margin;

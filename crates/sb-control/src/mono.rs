@@ -72,3 +72,26 @@ pub fn approach_step_f32(a: &mut ApproachF32, x: &State<f32>, r: &Reference<f32>
 pub fn approach_step_f64(a: &mut ApproachF64, x: &State<f64>, r: &Reference<f64>) -> Command<f64> {
     crate::Law::step(a, x, r)
 }
+
+/// The staircase's edge → arc → face hand-overs (issue 16), f32.
+pub type StepChainF32 = crate::handover::HandOver<
+    f32,
+    Controller<f32, 5>,
+    crate::handover::HandOver<f32, Controller<f32, 5>, crate::handover::OnSupport<Controller<f32, 1>>>,
+>;
+/// See [`StepChainF32`].
+pub type StepChainF64 = crate::handover::HandOver<
+    f64,
+    Controller<f64, 5>,
+    crate::handover::HandOver<f64, Controller<f64, 5>, crate::handover::OnSupport<Controller<f64, 1>>>,
+>;
+
+/// [`StepChainF32`]'s step.
+pub fn step_chain_f32(c: &mut StepChainF32, x: &State<f32>, r: &Reference<f32>) -> Command<f32> {
+    crate::Law::step(c, x, r)
+}
+
+/// [`StepChainF64`]'s step.
+pub fn step_chain_f64(c: &mut StepChainF64, x: &State<f64>, r: &Reference<f64>) -> Command<f64> {
+    crate::Law::step(c, x, r)
+}

@@ -18,6 +18,7 @@
 //!   wrong chassis moment, shown without flying by the drawn linearizations); with the modelled
 //!   sensors 3 of 10 seeds (not robust yet).
 
+use sb_control::handover::{Direction, HandOver, OnSupport};
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
 use sb_model::State;
 use sb_model::Params;
@@ -170,7 +171,8 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 // or 60 s: all four complete, the idler on the face, 1 (20 s) or 3 law hand-overs (onto the
 // face, back, onto it again), ending within 0.018 rad (α) and 0.067 rad (θ) of the face perch
 // 5 s after the move, the edge's friction ≤ 1.221 × normal (μ_edge = 2), |u| ≤ 0.79. (From
-// α* = 142.4°, the last session's start: the same to within 0.005 in friction.) The law (`StepLaw`):
+// α* = 142.4°, the last session's start: the same to within 0.005 in friction.) The law
+// (`sb_control::handover::HandOver`, written here first as the test's `StepLaw`):
 // the paper's design at five arc perches, gain-scheduled in φ*, while the estimate's φ is short
 // of the cylinder's top, the face perch's own design past it (5 mrad of hysteresis), each
 // hand-over bumpless (the incoming law's integral state set so that its command continues the
@@ -215,49 +217,8 @@ fn alpha_at(psi: f64) -> f64 {
     a0 + (ALPHA_FACE_DEG.to_radians() - a0) * (1.0 - psi / psi0)
 }
 
-/// The arc law until the estimate's φ passes `phi_top` (by `HYSTERESIS`), then the face law;
-/// each hand-over bumpless.
-struct StepLaw {
-    arc: Controller<f64, 5>,
-    face: Controller<f64, 1>,
-    phi_top: f64,
-    on_face: bool,
-    hand_overs: usize,
-}
-
+/// The hand-over's hysteresis in the estimate's φ \[rad\].
 const HYSTERESIS: f64 = 0.005;
-
-/// ξ for law `to` that continues `from`'s command at (x̃, ξ_from) with their gains at φ*.
-fn continuing(k_from: &nalgebra::SMatrix<f64, 2, 8>, xi_from: &nalgebra::Vector2<f64>, k_to: &nalgebra::SMatrix<f64, 2, 8>, x_tilde: &State<f64>) -> Option<nalgebra::Vector2<f64>> {
-    let u = k_from.fixed_columns::<6>(0) * x_tilde + k_from.fixed_columns::<2>(6) * xi_from;
-    let k_xi = k_to.fixed_columns::<2>(6).into_owned();
-    Some(k_xi.try_inverse()? * (u - k_to.fixed_columns::<6>(0) * x_tilde))
-}
-
-impl sb_control::Law<f64> for StepLaw {
-    fn step(&mut self, estimate: &State<f64>, reference: &Reference<f64>) -> sb_control::Command<f64> {
-        let face = if self.on_face { estimate[0] < self.phi_top + HYSTERESIS } else { estimate[0] < self.phi_top - HYSTERESIS };
-        if face != self.on_face {
-            let x_tilde = estimate - reference.x;
-            let (ka, kf) = (self.arc.schedule().gain_at(reference.x[0]), self.face.schedule().gain_at(reference.x[0]));
-            if face {
-                if let Some(xi) = continuing(&ka, &self.arc.integral(), &kf, &x_tilde) {
-                    self.face.set_integral(xi);
-                }
-            } else if let Some(xi) = continuing(&kf, &self.face.integral(), &ka, &x_tilde) {
-                self.arc.set_integral(xi);
-            }
-            self.on_face = face;
-            self.hand_overs += 1;
-        }
-        if self.on_face { self.face.step(estimate, reference) } else { self.arc.step(estimate, reference) }
-    }
-
-    /// The arc's filters (the estimator's edge slot) until the hand-over, the face perch's after.
-    fn support(&self) -> sb_control::estimator::Support {
-        if self.on_face { sb_control::estimator::Support::Floor } else { sb_control::estimator::Support::Edge }
-    }
-}
 
 /// Flies the step with the move along the arc taking `move_time` \[s\] on a plant with
 /// parameters `flown`, the law and its references designed for the robot `model`.
@@ -286,7 +247,10 @@ fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_
     let face_settings = DesignSettings { r_scale: face_r_scale, ..DesignSettings::default() };
     let face = GainSchedule::<f64, 1>::constant(face_perch.design(&face_settings).unwrap().k_paper());
     let settings = || ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.0, 0.04).unwrap(), ..ControllerSettings::default() };
-    let mut law = StepLaw { arc: Controller::new(arc, settings()), face: Controller::new(face, settings()), phi_top, on_face: false, hand_overs: 0 };
+    // The arc law until the estimate's φ passes the cylinder's top, then the face law
+    // (`sb_control::handover`: bumpless, the face perch's filter with it).
+    let face = OnSupport { law: Controller::new(face, settings()), support: sb_control::Support::Floor };
+    let mut law = HandOver::new(Controller::new(arc, settings()), face, phi_top, HYSTERESIS, Direction::Decreasing).unwrap();
     let smooth = |t: f64| {
         let s = ((t - START) / move_time).clamp(0.0, 1.0);
         s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
@@ -333,7 +297,7 @@ fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_
     };
     let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = sb_sim::closed_loop::run_flown(h, &mut law, estimator, &mut reference, &settings, &mut |_| {}, None).unwrap();
-    (run, law.hand_overs, face_perch.equilibrium)
+    (run, law.hand_overs() as usize, face_perch.equilibrium)
 }
 
 #[test]
