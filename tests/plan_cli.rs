@@ -77,6 +77,19 @@ fn plan_files_keep_their_planner_settings() {
     old.remove("planner");
     let old = switchblade::sim::plan_file::parse(&toml::to_string(&old).unwrap(), sb_model::ParamsBuilder::default()).unwrap();
     assert_eq!((old.settings, old.knots, old.stair), (None, read.knots, read.stair));
+    // A [planner] table from before the end constraint: no constraint.
+    assert_eq!(settings.end_alpha_min, 0.0);
+    let mut older = table.clone();
+    older.get_mut("planner").and_then(toml::Value::as_table_mut).unwrap().remove("end_alpha_min_deg").expect("written");
+    let older = switchblade::sim::plan_file::parse(&toml::to_string(&older).unwrap(), sb_model::ParamsBuilder::default()).unwrap();
+    assert_eq!(older.settings, Some(settings));
+    std::fs::remove_file(&file).unwrap();
+    // Held steep at its end (the staircase's step onto the top face): written and read back.
+    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--end-clearance", "0", "--end-alpha-min", "146", "--out", f]);
+    assert_eq!(code, 0, "{out}{err}");
+    let steep = switchblade::sim::plan_file::parse(&std::fs::read_to_string(&file).unwrap(), sb_model::ParamsBuilder::default()).unwrap();
+    assert!((steep.settings.unwrap().end_alpha_min.to_degrees() - 146.0).abs() < 1e-9);
+    assert!((steep.knots.last().unwrap().1.to_degrees() - 146.0).abs() < 1e-9, "{:?}", steep.knots.last());
     std::fs::remove_file(&file).unwrap();
 }
 

@@ -57,7 +57,8 @@ def test_a_robot_short_of_chassis_moment_flies_its_own_plan():
     calibration measures the robot and the plan is made again for it, and the climb completes."""
     pl = sb.plan(STRONG)
     assert pl["settings"] == {"tilt_reserve": 0.05, "max_chassis_angle_deg": 80.0, "max_slope": 2.0,
-                              "end_clearance": 0.02, "alpha_steps": 161, "w_steps": 45}
+                              "end_clearance": 0.02, "end_alpha_min_deg": 0.0, "alpha_steps": 161,
+                              "w_steps": 45}
     short = {"L_C": 0.92 * STRONG.L_C}
     weak = sb.Params(sigma_S=8.0, **short)
     assert max(abs(sb.sin_theta_star(weak, wi, ai)) for wi, ai in zip(pl["w"], pl["alpha"])) > 1.0
@@ -105,3 +106,21 @@ def test_the_plan_keeps_where_the_treads_can_perch():
     assert np.max(pl["alpha"]) <= np.pi / 2 + np.arctan(1.2) + 1e-12
     r = sb.simulate("climb", plan=pl, ideal_sensors=True, floating_base=True, mu_edge=1.2)
     assert r["completed"] and r["edge_load"]["max_friction_ratio"] <= 1.2
+
+
+def test_the_climb_can_end_steep_for_the_step_onto_the_top_face():
+    """end_alpha_min_deg holds the climb's end to alpha* >= it (issue 16: the step onto the top
+    face starts where the robot balances with the edge at the run's end): free, the sigma_S = 8
+    plan to the run's end ends at 142 deg; held to 146 deg, there, with less margin, and the
+    settings carry it into a re-plan; a NaN is a PlanError (a ValueError)."""
+    free = sb.plan(STRONG, end_clearance=0.0)
+    held = sb.plan(STRONG, end_clearance=0.0, end_alpha_min_deg=146.0)
+    assert np.degrees(free["alpha"][-1]) == pytest.approx(142.0, abs=1e-9)
+    assert np.degrees(held["alpha"][-1]) == pytest.approx(146.0, abs=1e-9)
+    assert held["w"][-1] == pytest.approx(STRONG.tread_length, abs=1e-12)
+    assert 0.4 < held["worst_margin"] < free["worst_margin"]
+    assert held["settings"]["end_alpha_min_deg"] == 146.0
+    r = sb.simulate("climb", params=STRONG, plan=held, ideal_sensors=True)
+    assert r["completed"]
+    with pytest.raises(ValueError):
+        sb.plan(STRONG, end_alpha_min_deg=float("nan"))

@@ -52,6 +52,12 @@ pub struct PlanSettings {
     /// Largest |θ*| \[rad\] (default 80°): the chassis keeps some centre-of-mass shift in
     /// reserve, since at |θ*| = 90° eq (17) has no solution for a slightly different robot.
     pub max_chassis_angle: f64,
+    /// Smallest α* at the climb's end \[rad\] (default 0: any). A climb that goes on over the
+    /// idler's arc onto the step's top face (issue 16) must end where the robot still balances
+    /// with the edge at the run's end: for Table I no balance exists there below α = 141.35°
+    /// (eq 17's arcsine argument reaches 1), and the arc's step starts from 146°
+    /// (`crates/sb-sim/tests/arc_perch.rs`).
+    pub end_alpha_min: f64,
 }
 
 impl Default for PlanSettings {
@@ -65,6 +71,7 @@ impl Default for PlanSettings {
             max_slope: 2.0,
             tilt_reserve: 0.05,
             max_chassis_angle: 80f64.to_radians(),
+            end_alpha_min: 0.0,
         }
     }
 }
@@ -294,7 +301,7 @@ pub fn solve_grid(g: &Grid) -> Option<GridPath> {
 pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Result<Plan, PlanError> {
     let stair = Stair::new(p, stair.rise, stair.run).map_err(PlanError::Stair)?;
     let s = settings;
-    let finite = [s.alpha_min, s.alpha_max, s.end_clearance, s.max_slope, s.tilt_reserve, s.max_chassis_angle];
+    let finite = [s.alpha_min, s.alpha_max, s.end_clearance, s.max_slope, s.tilt_reserve, s.max_chassis_angle, s.end_alpha_min];
     if finite.iter().any(|v| !v.is_finite()) {
         return Err(PlanError::Setting("every setting must be finite"));
     }
@@ -318,6 +325,9 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
     if s.tilt_reserve < 0.0 {
         return Err(PlanError::Setting("tilt_reserve must be non-negative"));
     }
+    if s.end_alpha_min > s.alpha_max {
+        return Err(PlanError::Setting("end_alpha_min must not exceed alpha_max"));
+    }
     let (n, m) = (s.w_steps, s.alpha_steps);
     let (w_lo, w_hi) = (s.end_clearance, len - s.end_clearance);
     let w_at = |i: usize| w_lo + (w_hi - w_lo) * i as f64 / (n - 1) as f64;
@@ -337,7 +347,10 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
     let mut margin = vec![f64::NEG_INFINITY; n * m];
     for i in 0..n {
         for j in 0..m {
-            margin[i * m + j] = worst(node(w_at(i), a_at(j)));
+            // The last column only where the climb may end (end_alpha_min).
+            if i + 1 < n || a_at(j) >= s.end_alpha_min {
+                margin[i * m + j] = worst(node(w_at(i), a_at(j)));
+            }
         }
     }
     let dw = (w_hi - w_lo) / (n - 1) as f64;

@@ -230,7 +230,36 @@ fn bad_stairs_settings_and_unreachable_plans_are_named() {
         PlanSettings { w_steps: 500, ..s },
         PlanSettings { end_clearance: 0.2, ..s },
         PlanSettings { tilt_reserve: f64::NAN, ..s },
+        PlanSettings { end_alpha_min: 176f64.to_radians(), ..s },
+        PlanSettings { end_alpha_min: f64::NAN, ..s },
     ] {
         assert!(matches!(plan(&p, &Stair::residential(), &bad), Err(PlanError::Setting(_))), "{bad:?}");
     }
+}
+
+/// The climb's end held to α* ≥ `end_alpha_min` (issue 16: the step onto the top face starts
+/// where the robot balances at the run's end). σ_S = 8, the run's end (no clearance): free, the
+/// plan ends at 142°; held to 146°, it ends at 146° with the worst margin lower (0.449 → 0.411)
+/// and the same start; below the free end the constraint changes nothing; held too steep
+/// (174°), the plan's verdict is infeasible (worst margin −0.598, the sprocket motor).
+#[test]
+fn the_end_can_be_held_steep() {
+    let mut b = Params::<f64>::builder();
+    b.sigma_s = 8.0;
+    let p = b.build().unwrap();
+    let free = PlanSettings { end_clearance: 0.0, ..PlanSettings::default() };
+    let stair = Stair::residential();
+    let a = plan(&p, &stair, &free).unwrap();
+    let held = plan(&p, &stair, &PlanSettings { end_alpha_min: 146f64.to_radians(), ..free }).unwrap();
+    let below = plan(&p, &stair, &PlanSettings { end_alpha_min: 130f64.to_radians(), ..free }).unwrap();
+    let end = |pl: &sb_control::planner::Plan| pl.path.alpha().last().unwrap().to_degrees();
+    println!("free: ends at {:.2} deg, worst {:.4}; held to 146: {:.2} deg, worst {:.4}; held to 130: {:.2}", end(&a), a.worst_margin, end(&held), held.worst_margin, end(&below));
+    assert!((end(&a) - 142.0).abs() < 1e-9 && (end(&held) - 146.0).abs() < 1e-9);
+    assert!(held.worst_margin < a.worst_margin && held.worst_margin > 0.4);
+    assert_eq!(a.path.w()[0], held.path.w()[0]);
+    assert_eq!(below.path, a.path);
+    // Held to 174°, the best path has no margin left (the sprocket motor): the verdict says so.
+    let steep = plan(&p, &stair, &PlanSettings { end_alpha_min: 174f64.to_radians(), ..free }).unwrap();
+    println!("held to 174: worst {:.4} ({:?})", steep.worst_margin, steep.binding);
+    assert!(!steep.feasible() && steep.worst_margin < 0.0);
 }

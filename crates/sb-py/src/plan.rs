@@ -14,7 +14,8 @@ use crate::params::PyParams;
 /// the end of the tread that maximizes the worst torque margin (feed-forward, tread friction
 /// and stiction at that alpha, a reserve for a tilt `tilt_reserve` [rad]), within eq (17) with
 /// |theta*| <= `max_chassis_angle_deg`, |d alpha*/d w*| <= `max_slope` [rad/m], and
-/// `end_clearance` [m] of tread kept free at each end, and, given `edge_friction` (the treads'
+/// `end_clearance` [m] of tread kept free at each end, alpha* >= `end_alpha_min_deg` at the
+/// climb's end (the step onto the top face starts where the robot balances at the run's end), and, given `edge_friction` (the treads'
 /// Coulomb coefficient on the edge), |alpha* - 90 deg| <= atan(edge_friction), where the treads
 /// can perch at rest (default None: the paper's rolling, no limit); by dynamic programming on a
 /// grid of `w_steps` x `alpha_steps` points.
@@ -29,7 +30,7 @@ use crate::params::PyParams;
 /// Raises PlanError (a ValueError) for an impossible stair (a rise beyond what the tread
 /// spans, a non-positive run), bad settings, or no path (naming why).
 #[pyfunction]
-#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, alpha_steps = 161, w_steps = 45, edge_friction = None))]
+#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, end_alpha_min_deg = 0.0, alpha_steps = 161, w_steps = 45, edge_friction = None))]
 #[allow(clippy::too_many_arguments)]
 fn plan<'py>(
     py: Python<'py>,
@@ -40,6 +41,7 @@ fn plan<'py>(
     max_chassis_angle_deg: f64,
     max_slope: f64,
     end_clearance: f64,
+    end_alpha_min_deg: f64,
     alpha_steps: usize,
     w_steps: usize,
     edge_friction: Option<f64>,
@@ -50,6 +52,7 @@ fn plan<'py>(
         max_chassis_angle: max_chassis_angle_deg.to_radians(),
         max_slope,
         end_clearance,
+        end_alpha_min: end_alpha_min_deg.to_radians(),
         alpha_steps,
         w_steps,
         ..PlanSettings::default()
@@ -77,6 +80,7 @@ fn plan<'py>(
     given.set_item("max_chassis_angle_deg", max_chassis_angle_deg)?;
     given.set_item("max_slope", settings.max_slope)?;
     given.set_item("end_clearance", settings.end_clearance)?;
+    given.set_item("end_alpha_min_deg", end_alpha_min_deg)?;
     given.set_item("alpha_steps", settings.alpha_steps)?;
     given.set_item("w_steps", settings.w_steps)?;
     if let Some(mu) = edge_friction {

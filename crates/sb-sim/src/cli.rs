@@ -380,6 +380,10 @@ pub struct PlanArgs {
     /// Tread kept free at each end (m)
     #[arg(long, value_name = "M", value_parser = number, help_heading = "Planner")]
     pub end_clearance: Option<f64>,
+    /// Smallest alpha* at the climb's end (deg): end where the robot still balances with the
+    /// edge at the run's end, for the step onto the top face (with --end-clearance 0)
+    #[arg(long, value_name = "DEG", value_parser = number, help_heading = "Planner")]
+    pub end_alpha_min: Option<f64>,
     /// Coulomb coefficient of the treads on the edge: keep alpha* where they can perch,
     /// |alpha* - 90 deg| <= atan(MU) (default: the paper's rolling, no limit)
     #[arg(long, value_name = "MU", value_parser = number, help_heading = "Planner")]

@@ -28,6 +28,9 @@ pub fn settings(a: &PlanArgs) -> PlanSettings {
     if let Some(v) = a.end_clearance {
         s.end_clearance = v;
     }
+    if let Some(v) = a.end_alpha_min {
+        s.end_alpha_min = v.to_radians();
+    }
     match a.edge_friction {
         Some(mu) => s.with_edge_friction(mu),
         None => s,

@@ -73,6 +73,9 @@ struct PlannerTable {
     max_slope: f64,
     tilt_reserve: f64,
     max_chassis_angle_deg: f64,
+    /// Absent in files written before it: no end constraint.
+    #[serde(default)]
+    end_alpha_min_deg: f64,
 }
 
 impl From<&PlanSettings> for PlannerTable {
@@ -86,6 +89,7 @@ impl From<&PlanSettings> for PlannerTable {
             max_slope: s.max_slope,
             tilt_reserve: s.tilt_reserve,
             max_chassis_angle_deg: s.max_chassis_angle.to_degrees(),
+            end_alpha_min_deg: s.end_alpha_min.to_degrees(),
         }
     }
 }
@@ -101,6 +105,7 @@ impl From<&PlannerTable> for PlanSettings {
             max_slope: t.max_slope,
             tilt_reserve: t.tilt_reserve,
             max_chassis_angle: t.max_chassis_angle_deg.to_radians(),
+            end_alpha_min: t.end_alpha_min_deg.to_radians(),
         }
     }
 }

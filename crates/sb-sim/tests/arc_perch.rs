@@ -16,10 +16,12 @@
 //!   20 of 20 drawn plants (±10 %) with the law designed for the robot its two-perch calibration
 //!   measures (4 of 20 with the nominal model's: the arc perch's design does not tolerate a
 //!   wrong chassis moment, shown without flying by the drawn linearizations); with the modelled
-//!   sensors 3 of 10 seeds (not robust yet).
+//!   sensors 15 of 30 seeds (not robust yet).
 
-use sb_control::handover::{Direction, HandOver, OnSupport};
+mod step;
+
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
+use step::{ArcMove, params, step_plant};
 use sb_model::State;
 use sb_model::Params;
 use sb_model::edge_contact::BeltPart;
@@ -168,136 +170,69 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 // lowest α with a balance there, 141.35°, so that drawn robots have one too) rolls the idler
 // over the edge cylinder onto the step's top face along the arc perches and goes on 3 cm onto
 // the face, on the floating plant with the top face, ideal sensors, the move taking 20, 30, 40
-// or 60 s: all four complete, the idler on the face, 1 (20 s) or 3 law hand-overs (onto the
-// face, back, onto it again), ending within 0.018 rad (α) and 0.067 rad (θ) of the face perch
-// 5 s after the move, the edge's friction ≤ 1.221 × normal (μ_edge = 2), |u| ≤ 0.79. (From
-// α* = 142.4°, the last session's start: the same to within 0.005 in friction.) The law
-// (`sb_control::handover::HandOver`, written here first as the test's `StepLaw`):
-// the paper's design at five arc perches, gain-scheduled in φ*, while the estimate's φ is short
-// of the cylinder's top, the face perch's own design past it (5 mrad of hysteresis), each
-// hand-over bumpless (the incoming law's integral state set so that its command continues the
-// outgoing one's: `Controller::set_integral`). Found on the way, on these moves:
+// or 60 s: all four complete, the idler on the face, one law hand-over each, ending within
+// 0.010 rad (α) and 0.033 rad (θ) of the face perch 5 s after the move, the edge's friction
+// ≤ 1.221 × normal (μ_edge = 2), |u| ≤ 0.79. The law (`ArcMove::law`, a
+// `sb_control::handover::HandOver`): the paper's design at five arc perches, gain-scheduled
+// in φ*, until the estimate's φ passes ψ = 10°, then the top law
+// (`ArcMove::top_controller`, [`the_top_law_holds_both_supports`]) over the cylinder's top
+// and on the face; the hand-over bumpless (the incoming law's integral state set so that its
+// command continues the outgoing one's). Found on the way, on these moves:
 // - the arc's gains at ψ = 0 kept on the face tip the robot forward within 0.5 s (4 of 4): the
 //   idler then rolls on a flat, not on the cylinder's curvature, other dynamics at the same
 //   balance;
+// - the face perch's own design switched in at the top (the last session's law) works too
+//   (4 of 4, 3 hand-overs: onto the face, back, onto it again; within 0.018 and 0.067 rad),
+//   but the idler rocks over the top with the modelled sensors, each crossing a law change
+//   (10 of 30 seeds complete against 15 with the top law);
 // - gains interpolated in the reference's φ* from the top to 0.02 rad past it (not switched on
 //   the estimate) change while the idler is still on the arc: the command jumps (u₂ −0.19 →
 //   −0.01) and the idler rolls back over the top: 1 of 3 held;
-// - switched on the estimate but not bumpless: all four hold, but the idler rolls back and forth
-//   over the top, 7 to 29 law hand-overs (14 to 58 stair contact changes); they end nearer the
-//   perch (0.005 rad);
+// - a hand-over that is not bumpless: all four hold, but the idler rolls back and forth over
+//   the top, 7 to 29 law hand-overs;
 // - the sprocket's friction compensation of the perch tests (a_S = 0.06) drives a tread
 //   stick–slip at the control rate near the top and tips the robot after the hand-over: none.
 
 const PSI0_DEG: f64 = 50.0;
 const ALPHA0_DEG: f64 = 146.0;
-const ALPHA_FACE_DEG: f64 = 164.0;
 const START: f64 = 2.0;
 const HOLD: f64 = 5.0;
 
-/// The treads' friction with eq (2)'s static normal force, as the floor perch's closed-loop
-/// tests fly (the paper's m g / sin α is a law for the edge pressing the run).
-fn params() -> Params<f64> {
-    let mut b = Params::<f64>::builder();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    b.build().unwrap()
-}
-
-fn step_plant(p: Params<f64>) -> FloatingPlant {
-    let mut plant = FloatingPlant::new(p);
-    plant.model.mu_edge = 2.0;
-    plant.terrain.top_face = true;
-    plant.terrain.floor = Some(p.rho() - 0.178);
-    plant
+/// The step's arc move from the start (ψ 50°, α* 146°, φ = 0) on `p`'s model.
+fn arc_move(p: Params<f64>) -> ArcMove {
+    ArcMove { plant: step_plant(p), psi0: PSI0_DEG.to_radians(), alpha0: ALPHA0_DEG.to_radians(), phi0: 0.0 }
 }
 
 /// α* along the arc: linear in ψ from the start's (`ALPHA0_DEG`) to the top face's.
 fn alpha_at(psi: f64) -> f64 {
-    let (psi0, a0) = (PSI0_DEG.to_radians(), ALPHA0_DEG.to_radians());
-    a0 + (ALPHA_FACE_DEG.to_radians() - a0) * (1.0 - psi / psi0)
+    arc_move(params()).alpha_at(psi)
 }
-
-/// The hand-over's hysteresis in the estimate's φ \[rad\].
-const HYSTERESIS: f64 = 0.005;
 
 /// Flies the step with the move along the arc taking `move_time` \[s\] on a plant with
 /// parameters `flown`, the law and its references designed for the robot `model`.
 fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_sim::closed_loop::Sensing) -> (sb_sim::closed_loop::Run, usize, sb_model::Equilibrium<f64>) {
-    let p = model;
-    let plant = step_plant(p);
+    let arc = arc_move(model);
     let flown_plant = step_plant(flown);
-    let (r, big_r) = (p.r(), p.r_rho());
-    let psi0 = PSI0_DEG.to_radians();
-    let phi_top = -(big_r / r) * psi0;
-    let phi_end = phi_top - 0.03 / r;
-    let perch_at = |phi: f64| -> FloorPerch {
-        let psi = (psi0 + r / big_r * phi).max(0.0);
-        FloorPerch::on_edge_arc(plant, alpha_at(psi), psi).unwrap()
-    };
-    let mut points: Vec<(f64, nalgebra::SMatrix<f64, 2, 8>)> =
-        (0..5).map(|k| (f64::from(k) / 4.0 * phi_top, perch_at(f64::from(k) / 4.0 * phi_top).design(&DesignSettings::default()).unwrap().k_paper())).collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let arc = GainSchedule::<f64, 5> { phi: core::array::from_fn(|i| points[i].0), k: core::array::from_fn(|i| points[i].1) };
-    let face_perch = FloorPerch::new(FloatingPlant::on_floor(p, p.rho()), ALPHA_FACE_DEG.to_radians()).unwrap();
-    // With the modelled sensors the face perch's design takes the floor perch's R scale
-    // (`FLOOR_R_SCALE`: with the paper's, the modelled sensors and the floor law chatter at
-    // half the control rate); with ideal sensors the paper's (R × 3 there settles slower: 0.2
-    // rad from the face perch in θ 5 s after a 20 s move, and 19 of the 20 drawn plants).
-    let face_r_scale = if matches!(sensing, sb_sim::closed_loop::Sensing::Ideal) { 1.0 } else { sb_sim::floating::transfer::FLOOR_R_SCALE };
-    let face_settings = DesignSettings { r_scale: face_r_scale, ..DesignSettings::default() };
-    let face = GainSchedule::<f64, 1>::constant(face_perch.design(&face_settings).unwrap().k_paper());
-    let settings = || ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.0, 0.04).unwrap(), ..ControllerSettings::default() };
-    // The arc law until the estimate's φ passes the cylinder's top, then the face law
-    // (`sb_control::handover`: bumpless, the face perch's filter with it).
-    let face = OnSupport { law: Controller::new(face, settings()), support: sb_control::Support::Floor };
-    let mut law = HandOver::new(Controller::new(arc, settings()), face, phi_top, HYSTERESIS, Direction::Decreasing).unwrap();
-    let smooth = |t: f64| {
-        let s = ((t - START) / move_time).clamp(0.0, 1.0);
-        s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
-    };
-    let at = |t: f64| {
-        let phi = phi_end * smooth(t);
-        (phi, perch_at(phi).equilibrium)
-    };
-    let mut reference = |t: f64| -> Result<Reference<f64>, String> {
-        let (phi, e) = at(t);
-        let dt = 1e-3;
-        let ((pp, ep), (pm, em)) = (at(t + dt), at(t - dt));
-        let x = State::new(phi, e.alpha, e.theta, (pp - pm) / (2.0 * dt), (ep.alpha - em.alpha) / (2.0 * dt), (ep.theta - em.theta) / (2.0 * dt));
-        Ok(Reference { x, u: e.u })
-    };
+    // The arc law, then the top law from ψ 10° (`ArcMove::law`, `sb_control::handover`).
+    let mut law = arc.law();
+    let mut reference = |t: f64| -> Result<Reference<f64>, String> { Ok(arc.reference(t, START, move_time)) };
     // The nominal balance's angles, on the flown robot's own geometry (its r, ρ, ℓ put the
     // idler's centre at its own r + ρ from the edge).
-    let start = perch_at(0.0);
-    let (z0, zd0) = sb_sim::floating::floor_perch::arc_state(&flown, plant.terrain.edge.unwrap(), psi0, &start.equilibrium.state());
+    let start = arc.perch_at(0.0);
+    let (z0, zd0) = sb_sim::floating::floor_perch::arc_state(&flown, arc.plant.terrain.edge.unwrap(), arc.psi0, &start.equilibrium.state());
     // On the arc the contact is past the run's end by design: no "left the tread".
     let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
     let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing, limits, ..Default::default() };
     let h = sb_sim::floating::FloatingHybrid::from_state(&flown_plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    // With the modelled sensors, one Kalman filter per support: the arc perches' own
-    // (`FloorPerch::observer_design` at the five design points, scheduled in φ*) and the face
-    // perch's, switched with the law.
+    // With the modelled sensors, one Kalman filter per support (`ArcMove::filters`), switched
+    // with the law.
     let mut filters = match sensing {
         sb_sim::closed_loop::Sensing::Ideal => None,
-        _ => {
-            let h = settings.h;
-            let mut arc_designs: Vec<_> = (0..5)
-                .map(|k| {
-                    let phi = f64::from(k) / 4.0 * phi_top;
-                    let mut d = perch_at(phi).observer_design(h, &sb_control::ObserverSettings::default()).unwrap();
-                    d.equilibrium.phi = phi;
-                    d
-                })
-                .collect();
-            arc_designs.sort_by(|a, b| a.equilibrium.phi.total_cmp(&b.equilibrium.phi));
-            let arc = sb_control::Observer::new(sb_control::ObserverSchedule::from_designs(&<[_; 5]>::try_from(arc_designs).unwrap(), p.g()));
-            let face = sb_sim::floating::transfer::floor_observer(&face_perch, h).unwrap();
-            Some(sb_control::estimator::PerSupport::new(arc, face, sb_control::estimator::Support::Edge))
-        }
+        _ => Some(arc.filters(settings.h)),
     };
     let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = sb_sim::closed_loop::run_flown(h, &mut law, estimator, &mut reference, &settings, &mut |_| {}, None).unwrap();
-    (run, law.hand_overs() as usize, face_perch.equilibrium)
+    (run, law.hand_overs() as usize, arc.face_perch().equilibrium)
 }
 
 #[test]
@@ -439,28 +374,54 @@ fn the_perch_calibration_makes_the_arc_designs_robust() {
     }
 }
 
-/// The step (30 s move) of the Table I robot with the modelled sensors (seeds 1–10, the default
-/// sensor settings, the Kalman filter per support: the arc perches' own filters scheduled in φ*,
-/// the face perch's after the hand-over): **3 of 10 complete** (seeds 1, 3, 4). Of the seven
-/// that fail, three (5, 6, 7) tip on the arc 13–18 s into the move, the chassis joint and the
-/// treads in a stick–slip cycle from the start (the perch at rest holds within ±0.03 rad in θ,
-/// where with ideal sensors it does not move); one (2) passes α = 180° at the cylinder's top;
-/// three (8, 9, 10) reach the face and tip 2–3 s later, the idler rocking over the top (10–15
-/// law hand-overs). Measured and not kept: one filter (the arc's at ψ = 0) on the face too
-/// (no change: the filter switch is not the cause), hysteresis 20, 50, 100 mrad in φ instead of
-/// 5 (2, 1, 0 of 10), R × 3 on the arc perches too (0 of 8), the paper's R on the face (0 of 10).
-/// The step with the robot's own sensors is not yet robust (issue 16): this test guards the rate.
+/// The top law ([`ArcMove::top_controller`]: the LQR of 0.8 × the arc perch at the top + 0.2 ×
+/// the face perch, whose linearizations differ only in A's φ column) is stable on both
+/// supports, where each support's own design is unstable on the other (discrete spectral
+/// radius; measured: the face's gain on the arc at ψ 0° 1.0515, the arc's on the face 1.0339;
+/// the top law on the face 0.99949, on the arc at ψ 0–10° 0.99917–0.99918).
+#[test]
+fn the_top_law_holds_both_supports() {
+    use sb_control::riccati::spectral_radius;
+    let arc = arc_move(params());
+    let settings = DesignSettings::default();
+    let face = arc.face_perch().design(&settings).unwrap();
+    let k_top = arc.top_controller().law.gain_at(0.0);
+    let radius = |d: &sb_control::Design<f64>, k: &nalgebra::SMatrix<f64, 2, 8>| spectral_radius(&(d.discrete.f + d.discrete.g * k)).unwrap();
+    let on_face = radius(&face, &k_top);
+    println!("top law on the face {on_face:.5}");
+    assert!(on_face < 1.0);
+    for psi_deg in [0.0f64, 2.0, 5.0, 10.0] {
+        let psi = psi_deg.to_radians();
+        let d = FloorPerch::on_edge_arc(arc.plant, arc.alpha_at(psi), psi).unwrap().design(&settings).unwrap();
+        let (top, face_on_arc, arc_on_face) = (radius(&d, &k_top), radius(&d, &face.k_paper()), radius(&face, &d.k_paper()));
+        println!("psi {psi_deg}: top law {top:.5}, the face's gain {face_on_arc:.5}, the arc's gain on the face {arc_on_face:.5}");
+        assert!(top < 1.0 && face_on_arc > 1.01 && arc_on_face > 1.01);
+    }
+}
+
+/// The step (30 s move) of the Table I robot with the modelled sensors (seeds 1–30, the default
+/// sensor settings, the arc perches' own Kalman filters scheduled in φ*): **15 of 30 complete**
+/// with the arc law and the top law from ψ 10°. The failures: on the arc before the top law
+/// (seeds 5–7: the treads stuck in stiction (mode T) most of the move, φ falling behind φ* and
+/// θ drifting 0.3 rad below θ* over 3 s while the estimate stays within 2 mrad of the state,
+/// then a tip), at the top (α past 180°) and on the face. Measured on the way (30 seeds unless
+/// said): the face perch's own law switched in at the top (the last session's; its design with
+/// the floor law's R × 3) 10 of 30; the top law from ψ 5°, 15°, 25°, 49° 4, 5, 3, 3 of 10; on
+/// the face perch's filter 13 of 30; eq (20)'s a_S on the arc law 0.02, 0.03, 0.045: 13, 19,
+/// 13 of 30 (no trend: the rates move by ±5 of 30 with small changes, the stick–slip's
+/// sensitivity); hysteresis 20–100 mrad instead of 5 (no better). The step with the robot's own
+/// sensors is not yet robust (issue 16): this test guards the rate.
 #[test]
 fn the_step_with_the_modelled_sensors() {
     let mut done = Vec::new();
     let mut failed = Vec::new();
-    for seed in 1..=10u64 {
+    for seed in 1..=30u64 {
         let sensing = sb_sim::closed_loop::Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() });
         let (run, hand_overs, _) = fly_step(30.0, params(), params(), sensing);
         let on_face = run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
         println!("seed {seed}: {}; on the face {on_face} at {:?}; {hand_overs} hand-overs", run.end, run.stair.map(|s| s.first_touchdown[2]));
         if run.end.completed() && on_face { done.push(seed) } else { failed.push(seed) }
     }
-    println!("{} of 10 complete: {done:?}; failed {failed:?}", done.len());
-    assert!(done.len() >= 3, "{} of 10 complete", done.len());
+    println!("{} of 30 complete: {done:?}; failed {failed:?}", done.len());
+    assert!(done.len() >= 12, "{} of 30 complete", done.len());
 }

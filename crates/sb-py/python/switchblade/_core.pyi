@@ -700,6 +700,7 @@ def plan(
     max_chassis_angle_deg: float = 80.0,
     max_slope: float = 2.0,
     end_clearance: float = 0.02,
+    end_alpha_min_deg: float = 0.0,
     alpha_steps: int = 161,
     w_steps: int = 45,
     edge_friction: Optional[float] = None,
@@ -710,7 +711,8 @@ def plan(
     "mean_margin", "w", "alpha" (the knots), "rise", "run", "settings" (the planner settings);
     ``simulate("climb", plan=...)`` flies it, and makes it again for a robot the perch
     calibration measures to differ from its model. ``edge_friction`` (the treads' Coulomb
-    coefficient on the edge) keeps alpha* where they can perch, |alpha* - 90 deg| <= atan(mu).
+    coefficient on the edge) keeps alpha* where they can perch, |alpha* - 90 deg| <= atan(mu);
+    ``end_alpha_min_deg`` holds the climb's end to alpha* >= it (the step onto the top face).
     PlanError for an impossible stair, bad settings or no path."""
 
 def decode_telemetry(

@@ -138,6 +138,9 @@ pub struct StairRecord {
     /// When each contact first closed from open \[s\] (`None`: it never did, or was closed
     /// from the start).
     pub first_touchdown: [Option<f64>; POINTS],
+    /// The belt part the closed edge contact was on at the end, and how often it changed
+    /// (`FloatingHybrid::edge_parts`; `None` when the edge contact is open at the end).
+    pub edge_part: (Option<BeltPart>, usize),
 }
 
 impl<'a> FloatingHybrid<'a> {
@@ -347,7 +350,8 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         let first_touchdown = core::array::from_fn(|i| {
             self.touches.iter().find(|e| e.point == i && e.from == Touch::Open && e.to != Touch::Open).map(|e| e.t)
         });
-        Some(StairRecord { loads: self.loads, changes: self.touches.len(), first_touchdown })
+        let part = (self.contacts.touch[EDGE] != Touch::Open).then_some(self.contacts.edge_part);
+        Some(StairRecord { loads: self.loads, changes: self.touches.len(), first_touchdown, edge_part: (part, self.edge_parts.len()) })
     }
 
     fn advance_sampled(&mut self, u: &Input<f64>, t_stop: f64, max_events: usize, sampler: Option<(f64, &mut dyn Sampler)>) -> Result<usize, AdvanceError> {

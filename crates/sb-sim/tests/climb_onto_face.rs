@@ -1,0 +1,176 @@
+//! The climb of the edge joined to the step onto the top face (issue 16), on the floating
+//! plant: the planned climb ends where the robot balances with the edge at the run's end
+//! (`PlanSettings::end_alpha_min`), the edge leaves the run for the idler's arc, and the arc
+//! move rolls the idler over the cylinder onto the face. One law for the whole maneuver:
+//! `HandOver(edge, HandOver(arc, top))` (`sb_control::handover`; the arc and top laws of
+//! `step::ArcMove`), each hand-over on the estimate's φ, bumpless.
+//!
+//! The treads' friction is eq (2) with the static normal force (as the arc tests), and the climb
+//! law's compensator has no sprocket term (a_S = 0: eq 20's a_S / sin α is the paper's normal
+//! force m g / sin α; with the static one it over-compensates, and the climb with the modelled
+//! sensors tips 10–14 s in, where with a_S = 0 it reaches the arc).
+//!
+//! Not yet: the maneuver with the modelled sensors (the edge model's filters along the climb
+//! and the arc perches' past the run's end, one schedule in φ*; measured, not kept: 0 of 20
+//! seeds complete, every one reaching the arc and tipping on it 13–14 s into the arc's move,
+//! against 15 of 30 for the arc's move alone from rest, `arc_perch.rs`); the floor and the
+//! transfer before the climb.
+
+mod step;
+
+use sb_control::handover::{Direction, HandOver};
+use sb_control::planner::{PlanSettings, plan};
+use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, NormRule, Reference, schedule};
+use sb_model::{Coords, Params, Stair};
+use sb_sim::closed_loop::{FallLimits, LoopSettings, Run, Sensing, run_flown};
+use sb_sim::floating::FloatingHybrid;
+use sb_sim::plant::Contacts;
+use step::{ArcMove, HYSTERESIS, step_plant};
+
+/// The climb's end \[deg\]: on the arc the step starts from (`arc_perch.rs`: 4.6° above the
+/// lowest α with a balance at the run's end).
+const END_ALPHA_DEG: f64 = 146.0;
+/// The climb's move \[s\], the hold at the run's end, the arc's move, the hold on the face.
+const CLIMB: f64 = 20.0;
+const AT_THE_END: f64 = 2.0;
+const ARC: f64 = 30.0;
+const ON_THE_FACE: f64 = 5.0;
+
+/// The robot: Table I with σ_S = 8 (the issue's robot until the design study names one; the
+/// Table I robot has no positive torque margin on this climb), eq (2)'s static normal force.
+fn robot() -> Params<f64> {
+    let mut b = Params::<f64>::builder();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    b.sigma_s = 8.0;
+    b.build().unwrap()
+}
+
+struct Flight {
+    run: Run,
+    hand_overs: (u32, u32),
+    plan_end: (f64, f64),
+    worst_margin: f64,
+}
+
+/// Flies the whole maneuver with ideal sensors on a plant with parameters `flown`, the plan,
+/// the law and its references made for the robot `model`.
+fn fly(model: Params<f64>, flown: Params<f64>) -> Flight {
+    let p = model;
+    let stair = Stair::residential();
+    let settings = PlanSettings { end_clearance: 0.0, end_alpha_min: END_ALPHA_DEG.to_radians(), ..PlanSettings::default() };
+    let planned = plan(&p, &stair, &settings).unwrap();
+    let path = planned.path;
+    let design = DesignSettings::default();
+    let (table, _) = schedule::<f64, 5>(&p, &path, &design, NormRule::None).unwrap();
+    // The climb scenario's law: the planned path's schedule, eq (20) with the climb's
+    // compensator.
+    let edge = Controller::new(table, ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.05, 0.04).unwrap(), ..ControllerSettings::default() });
+    let end = path.at(&p, 1.0).unwrap();
+    // The far end starts off the floor: no transfer here.
+    let no_floor = |p: Params<f64>| {
+        let mut plant = step_plant(p);
+        plant.terrain.floor = None;
+        plant
+    };
+    let (plant, flown_plant) = (no_floor(p), no_floor(flown));
+    let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
+    let mut law = HandOver::new(edge, arc.law(), end.phi, HYSTERESIS, Direction::Decreasing).unwrap();
+    let arc_start = CLIMB + AT_THE_END;
+    let mut reference = |t: f64| -> Result<Reference<f64>, String> {
+        if t < arc_start {
+            path.reference(&p, t.min(CLIMB), CLIMB).map_err(|e| e.to_string())
+        } else {
+            Ok(arc.reference(t, arc_start, ARC))
+        }
+    };
+    // At rest at the path's start: the flown robot's own balance there (eq 17 with its
+    // parameters), as the climb scenario starts a drawn plant.
+    let start = path.at(&p, 0.0).unwrap();
+    let q0: Coords<f64> = sb_model::equilibrium::equilibrium_at_w(&flown, start.w, start.alpha).map_or(start.coords(), |e| e.coords());
+    // The contact leaves the run by design: no "left the tread".
+    let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
+    let loop_settings = LoopSettings { duration: arc_start + ARC + ON_THE_FACE, sensing: Sensing::Ideal, limits, ..Default::default() };
+    let h = FloatingHybrid::new(&flown_plant, &q0, &Coords::zeros(), Contacts::stuck(), loop_settings.tolerances).unwrap();
+    let run = run_flown(h, &mut law, None, &mut reference, &loop_settings, &mut |_| {}, None).unwrap();
+    let (w, a) = (path.w(), path.alpha());
+    Flight {
+        run,
+        hand_overs: (law.hand_overs(), law.after.hand_overs()),
+        plan_end: (*w.last().unwrap(), a.last().unwrap().to_degrees()),
+        worst_margin: planned.worst_margin,
+    }
+}
+
+/// The Table I robot with σ_S = 8, ideal sensors: the planned climb ends at the run's end
+/// (w = ℓ = 0.252 m, α* = 146°; worst torque margin 0.531), the edge leaves the run for the
+/// idler's arc (one part change, no impact), the law hands over once to the arc law and once to
+/// the top law, and the idler ends on the top face 3 cm past the cylinder's top, within 0.002
+/// rad (α) and 0.005 rad (θ) of the face perch 5 s after, the edge's friction ≤ 1.513 × normal
+/// (the arc's start at ψ = 56° needs tan 56° = 1.483 at rest), |u| ≤ 0.44.
+#[test]
+fn the_climb_goes_on_over_the_arc_onto_the_top_face() {
+    let f = fly(robot(), robot());
+    let run = &f.run;
+    let stair = run.stair.unwrap();
+    let last = run.trace.q.last().unwrap();
+    let edge = stair.loads[sb_sim::floating::plant::EDGE];
+    println!(
+        "plan ends at w {:.4} m, alpha {:.1} deg (worst margin {:.3}); {}; hand-overs edge->arc {}, arc->top {}; stair changes {}, edge part at the end {:?} after {} changes; idler on the face at {:?} s; edge friction <= {:.3} x normal, normal >= {:.2} N; end (phi, alpha, theta) ({:.4}, {:.4}, {:.4}); peak u {:?}",
+        f.plan_end.0, f.plan_end.1, f.worst_margin, run.end, f.hand_overs.0, f.hand_overs.1, stair.changes, stair.edge_part.0, stair.edge_part.1, stair.first_touchdown[2], edge.max_friction_ratio, edge.min_normal_force, last[1], last[2], last[3], run.trace.peak_u()
+    );
+    assert!(run.end.completed(), "{}", run.end);
+    let p = robot();
+    assert!((f.plan_end.0 - p.tread_length()).abs() < 1e-12 && (f.plan_end.1 - END_ALPHA_DEG).abs() < 1e-9, "{:?}", f.plan_end);
+    assert_eq!(f.hand_overs, (1, 1));
+    // Off the run onto the idler's arc once, and off the arc onto the face (the edge open).
+    assert_eq!(stair.edge_part, (None, 1));
+    assert!(stair.first_touchdown[2].is_some(), "the idler never reached the top face");
+    let face = step::ArcMove { plant: step_plant(p), psi0: 0.5, alpha0: 2.5, phi0: 0.0 }.face_perch().equilibrium;
+    assert!((last[2] - face.alpha).abs() < 0.01 && (last[3] - face.theta).abs() < 0.02, "end {last:?}, face perch {face:?}");
+    assert!(edge.max_friction_ratio < 1.55 && run.trace.peak_u().iter().all(|u| u.abs() < 0.6));
+}
+
+/// Draw `draw` of the design study's `DRAWN` parameters, each scaled by a factor uniform in
+/// [0.9, 1.1], on [`robot`].
+fn drawn(draw: u64) -> Params<f64> {
+    let mut rng = sb_estim::sensor_model::Rng::seed(draw.wrapping_mul(0x9E37_79B9).wrapping_add(12));
+    let mut b = sb_model::ParamsBuilder::default();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    b.sigma_s = 8.0;
+    for name in sb_sim::study::DRAWN {
+        let v = b.get(name).unwrap();
+        b.set(name, v * (1.0 + 0.1 * (2.0 * rng.uniform() - 1.0))).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// `flown` as its two-perch calibration on the edge measures it (α 150°, w 5 and 15 cm).
+fn calibrated(flown: Params<f64>) -> Params<f64> {
+    use sb_sim::calibration::{Perch, calibrated_two};
+    let mut b = sb_model::ParamsBuilder::default();
+    b.normal_force = sb_model::params::NormalForce::Static;
+    b.sigma_s = 8.0;
+    let alpha = 150f64.to_radians();
+    let perch = |w: f64| Perch { w, alpha, theta: sb_model::equilibrium::equilibrium_at_w(&flown, w, alpha).unwrap().theta };
+    calibrated_two(&b, &robot(), perch(0.05), perch(0.15)).unwrap_or_else(robot)
+}
+
+/// The same maneuver on drawn plants 1–20 (the design study's `DRAWN` ±10 %), the plan, the
+/// law and its references made for the robot each one's two-perch calibration measures: **20
+/// of 20** end on the face (ideal sensors), each with one hand-over into the top law, 17 with
+/// one edge → arc hand-over and 3 with three (the idler rolling back onto the run once).
+#[test]
+fn over_drawn_plants() {
+    let mut done = Vec::new();
+    let mut failed = Vec::new();
+    for draw in 1..=20u64 {
+        let flown = drawn(draw);
+        let model = calibrated(flown);
+        let f = fly(model, flown);
+        let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
+        println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}; peak u {:?}", f.run.end, f.hand_overs, f.run.trace.peak_u());
+        if f.run.end.completed() && on_face { done.push(draw) } else { failed.push(draw) }
+    }
+    println!("{} of 20: failed {failed:?}", done.len());
+    assert!(done.len() >= 19, "{} of 20: failed {failed:?}", done.len());
+}
