@@ -409,7 +409,8 @@ fn the_top_law_holds_both_supports() {
 /// the floor law's R × 3) 10 of 30; the top law from ψ 5°, 15°, 25°, 49° 4, 5, 3, 3 of 10; on
 /// the face perch's filter 13 of 30; eq (20)'s a_S on the arc law 0.02, 0.03, 0.045: 13, 19,
 /// 13 of 30 (no trend: the rates move by ±5 of 30 with small changes, the stick–slip's
-/// sensitivity); hysteresis 20–100 mrad instead of 5 (no better). The step with the robot's own
+/// sensitivity); the move in 15, 20, 40 s: 10, 18, 19 of 30; hysteresis 20–100 mrad instead of
+/// 5 (no better). The step with the robot's own
 /// sensors is not yet robust (issue 16): this test guards the rate.
 #[test]
 fn the_step_with_the_modelled_sensors() {
