@@ -16,7 +16,7 @@
 //!   20 of 20 drawn plants (±10 %) with the law designed for the robot its two-perch calibration
 //!   measures (4 of 20 with the nominal model's: the arc perch's design does not tolerate a
 //!   wrong chassis moment, shown without flying by the drawn linearizations); with the modelled
-//!   sensors 15 of 30 seeds (not robust yet).
+//!   sensors 27 of 30 seeds (the arc's filters with a tenth of the default process noise).
 
 mod step;
 
@@ -400,18 +400,22 @@ fn the_top_law_holds_both_supports() {
 }
 
 /// The step (30 s move) of the Table I robot with the modelled sensors (seeds 1–30, the default
-/// sensor settings, the arc perches' own Kalman filters scheduled in φ*): **15 of 30 complete**
-/// with the arc law and the top law from ψ 10°. The failures: on the arc before the top law
-/// (seeds 5–7: the treads stuck in stiction (mode T) most of the move, φ falling behind φ* and
-/// θ drifting 0.3 rad below θ* over 3 s while the estimate stays within 2 mrad of the state,
-/// then a tip), at the top (α past 180°) and on the face. Measured on the way (30 seeds unless
-/// said): the face perch's own law switched in at the top (the last session's; its design with
-/// the floor law's R × 3) 10 of 30; the top law from ψ 5°, 15°, 25°, 49° 4, 5, 3, 3 of 10; on
-/// the face perch's filter 13 of 30; eq (20)'s a_S on the arc law 0.02, 0.03, 0.045: 13, 19,
-/// 13 of 30 (no trend: the rates move by ±5 of 30 with small changes, the stick–slip's
-/// sensitivity); the move in 15, 20, 40 s: 10, 18, 19 of 30; hysteresis 20–100 mrad instead of
-/// 5 (no better). The step with the robot's own
-/// sensors is not yet robust (issue 16): this test guards the rate.
+/// sensor settings, the arc perches' own Kalman filters scheduled in φ* with a tenth of the
+/// default process noise, `ArcMove::filter_settings`): **27 of 30 complete** (seeds 31–60 and
+/// 61–90: 30 and 29 of 30); the three failures (4, 25, 29) tip on the face after reaching it.
+/// What found it: with the default filter settings 15 of 30 (19 of 30 on seeds 31–60), the
+/// treads stuck in stiction most of the move and θ drifting 0.3 rad below θ* over 3 s while the
+/// estimate stays within 2 mrad of the state; not the joints' friction (all four Coulomb
+/// constants × 0.3: 10 of 30, × 0.01: 9 of 30), not the encoders (sampled every 0.1 ms instead
+/// of 0.5: 12 of 30), and the filter-plus-law loop is linearly stable at every arc point
+/// (output-feedback radius 0.99899; the top law's 0.99917–0.99918 for ψ ≤ 30°), but the IMU's
+/// noise: noiseless 30 of 30, a tenth of it 23, the gyro quiet 24, the accelerometer quiet 18.
+/// Less process noise makes the filter lean on its model and average the IMU: accel_noise ×
+/// 0.1 alone 21 of 30, friction_noise × 0.1 alone 22, both 27 (× 0.03 both: 19; accel_noise ×
+/// 10: 1). Measured on the way, default filters (30 seeds unless said): the face perch's own
+/// law switched in at the top 10 of 30; the top law from ψ 5°, 15°, 25°, 49° 4, 5, 3, 3 of 10;
+/// eq (20)'s a_S on the arc law 0.02, 0.03, 0.045: 13, 19, 13; the move in 15, 20, 40 s: 10,
+/// 18, 19; hysteresis 20–100 mrad instead of 5: no better.
 #[test]
 fn the_step_with_the_modelled_sensors() {
     let mut done = Vec::new();
@@ -424,5 +428,5 @@ fn the_step_with_the_modelled_sensors() {
         if run.end.completed() && on_face { done.push(seed) } else { failed.push(seed) }
     }
     println!("{} of 30 complete: {done:?}; failed {failed:?}", done.len());
-    assert!(done.len() >= 12, "{} of 30 complete", done.len());
+    assert!(done.len() >= 25, "{} of 30 complete", done.len());
 }

@@ -10,11 +10,10 @@
 //! force m g / sin α; with the static one it over-compensates, and the climb with the modelled
 //! sensors tips 10–14 s in, where with a_S = 0 it reaches the arc).
 //!
-//! Not yet: the maneuver with the modelled sensors (the edge model's filters along the climb
-//! and the arc perches' past the run's end, one schedule in φ*; measured, not kept: 0 of 20
-//! seeds complete, every one reaching the arc and tipping on it 13–14 s into the arc's move,
-//! against 15 of 30 for the arc's move alone from rest, `arc_perch.rs`); the floor and the
-//! transfer before the climb.
+//! With the modelled sensors (the edge model's filters along the climb and the arc perches'
+//! past the run's end, one schedule in φ*) 18 of 20 seeds complete; drawn plants 7 of 20. Not
+//! yet: drawn plants with the sensors, the floor and the transfer before the climb, the
+//! sequencer's phases.
 
 mod step;
 
@@ -52,16 +51,16 @@ struct Flight {
     worst_margin: f64,
 }
 
-/// Flies the whole maneuver with ideal sensors on a plant with parameters `flown`, the plan,
-/// the law and its references made for the robot `model`.
-fn fly(model: Params<f64>, flown: Params<f64>) -> Flight {
+/// Flies the whole maneuver with `sensing` on a plant with parameters `flown`, the plan, the
+/// law and its references made for the robot `model`.
+fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
     let p = model;
     let stair = Stair::residential();
     let settings = PlanSettings { end_clearance: 0.0, end_alpha_min: END_ALPHA_DEG.to_radians(), ..PlanSettings::default() };
     let planned = plan(&p, &stair, &settings).unwrap();
     let path = planned.path;
     let design = DesignSettings::default();
-    let (table, _) = schedule::<f64, 5>(&p, &path, &design, NormRule::None).unwrap();
+    let (table, designs) = schedule::<f64, 5>(&p, &path, &design, NormRule::None).unwrap();
     // The climb scenario's law: the planned path's schedule, eq (20) with the climb's
     // compensator.
     let edge = Controller::new(table, ControllerSettings { friction: FrictionCompensator::new(0.0, 0.04, 0.05, 0.04).unwrap(), ..ControllerSettings::default() });
@@ -89,9 +88,23 @@ fn fly(model: Params<f64>, flown: Params<f64>) -> Flight {
     let q0: Coords<f64> = sb_model::equilibrium::equilibrium_at_w(&flown, start.w, start.alpha).map_or(start.coords(), |e| e.coords());
     // The contact leaves the run by design: no "left the tread".
     let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
-    let loop_settings = LoopSettings { duration: arc_start + ARC + ON_THE_FACE, sensing: Sensing::Ideal, limits, ..Default::default() };
+    let loop_settings = LoopSettings { duration: arc_start + ARC + ON_THE_FACE, sensing, limits, ..Default::default() };
     let h = FloatingHybrid::new(&flown_plant, &q0, &Coords::zeros(), Contacts::stuck(), loop_settings.tolerances).unwrap();
-    let run = run_flown(h, &mut law, None, &mut reference, &loop_settings, &mut |_| {}, None).unwrap();
+    // With the modelled sensors: the edge model's filters at the climb's design points and the
+    // arc perches' past the run's end (`ArcMove::observer_designs`), one schedule in φ* (the
+    // run's end is the climb's last point; the arc's own there is the same pose and is left
+    // out); the top law runs on it too.
+    let mut filters = match sensing {
+        Sensing::Ideal => None,
+        _ => {
+            let h = loop_settings.h;
+            let mut all: Vec<_> = designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, h, &sb_control::ObserverSettings::default()).unwrap()).collect();
+            all.extend(arc.observer_designs(h).into_iter().filter(|d| d.equilibrium.phi < end.phi - 1e-9));
+            Some(sb_control::Observer::new(sb_control::ObserverSchedule::from_designs(&<[_; 9]>::try_from(all).unwrap(), p.g())))
+        }
+    };
+    let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
+    let run = run_flown(h, &mut law, estimator, &mut reference, &loop_settings, &mut |_| {}, None).unwrap();
     let (w, a) = (path.w(), path.alpha());
     Flight {
         run,
@@ -109,7 +122,7 @@ fn fly(model: Params<f64>, flown: Params<f64>) -> Flight {
 /// (the arc's start at ψ = 56° needs tan 56° = 1.483 at rest), |u| ≤ 0.44.
 #[test]
 fn the_climb_goes_on_over_the_arc_onto_the_top_face() {
-    let f = fly(robot(), robot());
+    let f = fly(robot(), robot(), Sensing::Ideal);
     let run = &f.run;
     let stair = run.stair.unwrap();
     let last = run.trace.q.last().unwrap();
@@ -166,11 +179,48 @@ fn over_drawn_plants() {
     for draw in 1..=20u64 {
         let flown = drawn(draw);
         let model = calibrated(flown);
-        let f = fly(model, flown);
+        let f = fly(model, flown, Sensing::Ideal);
         let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
         println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}; peak u {:?}", f.run.end, f.hand_overs, f.run.trace.peak_u());
         if f.run.end.completed() && on_face { done.push(draw) } else { failed.push(draw) }
     }
     println!("{} of 20: failed {failed:?}", done.len());
     assert!(done.len() >= 19, "{} of 20: failed {failed:?}", done.len());
+}
+
+/// The maneuver with the robot's own sensors (seeds 1–20, the default sensor settings): **18 of
+/// 20 complete**, the two others (17, 20) tipping on the face 2–3 s after reaching it. The
+/// filters: the edge model's along the climb (the defaults), the arc perches' with a tenth of
+/// the process noise (`ArcMove::filter_settings`: with the defaults 0 of 20, every seed tipping
+/// on the arc 13–14 s into its move).
+#[test]
+fn with_the_modelled_sensors() {
+    let mut done = Vec::new();
+    let mut failed = Vec::new();
+    for seed in 1..=20u64 {
+        let f = fly(robot(), robot(), Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() }));
+        let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
+        println!("seed {seed}: {}; on the face {on_face}; hand-overs {:?}", f.run.end, f.hand_overs);
+        if f.run.end.completed() && on_face { done.push(seed) } else { failed.push(seed) }
+    }
+    println!("{} of 20 complete: {done:?}; failed {failed:?}", done.len());
+    assert!(done.len() >= 16, "{} of 20 complete; failed {failed:?}", done.len());
+}
+
+/// Drawn plants (1–20, ±10 %) with the modelled sensors (seed 100 + draw), the plan and the law
+/// made for each one's calibration (its moments exact: the IMU's measurement at rest is not
+/// modelled here): **7 of 20** complete. Four tip in the climb 12–15 s in (draws 2, 7, 13, 17),
+/// nine near or on the face (37–47 s). Not robust yet (issue 16): this test guards the rate.
+#[test]
+fn over_drawn_plants_with_the_modelled_sensors() {
+    let mut done = 0;
+    for draw in 1..=20u64 {
+        let flown = drawn(draw);
+        let f = fly(calibrated(flown), flown, Sensing::Models(sb_sim::sensors::SensorSettings { seed: draw + 100, ..Default::default() }));
+        let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
+        println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}", f.run.end, f.hand_overs);
+        done += usize::from(f.run.end.completed() && on_face);
+    }
+    println!("{done} of 20 drawn plants complete with the modelled sensors");
+    assert!(done >= 5, "{done} of 20");
 }

@@ -160,14 +160,24 @@ impl ArcMove {
         Reference { x, u: e.u }
     }
 
-    /// The arc perches' Kalman filters (`FloorPerch::observer_design`) at the design points,
-    /// each at its φ, in ascending φ, at sample time `h` \[s\].
+    /// The arc's filter settings: the defaults with a tenth of their process noise (φ̈, α̈, θ̈
+    /// and the friction torques' random walk). With the defaults the IMU's noise drives the arc
+    /// perch off: 15 of 30 seeds complete the step, 30 of 30 with the IMU noiseless, 24 and 18
+    /// with only its gyro or its accelerometer quiet; these settings 86 of 90 (seeds 1–90,
+    /// `arc_perch.rs`).
+    pub fn filter_settings() -> ObserverSettings {
+        let d = ObserverSettings::default();
+        ObserverSettings { accel_noise: 0.1 * d.accel_noise, friction_noise: 0.1 * d.friction_noise, ..d }
+    }
+
+    /// The arc perches' Kalman filters (`FloorPerch::observer_design`, [`Self::filter_settings`])
+    /// at the design points, each at its φ, in ascending φ, at sample time `h` \[s\].
     pub fn observer_designs(&self, h: f64) -> Vec<ObserverDesign<f64>> {
         let mut designs: Vec<_> = self
             .points()
             .iter()
             .map(|&phi| {
-                let mut d = self.perch_at(phi).observer_design(h, &ObserverSettings::default()).unwrap();
+                let mut d = self.perch_at(phi).observer_design(h, &Self::filter_settings()).unwrap();
                 d.equilibrium.phi = phi;
                 d
             })
