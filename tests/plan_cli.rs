@@ -85,11 +85,17 @@ fn plan_files_keep_their_planner_settings() {
     assert_eq!(older.settings, Some(settings));
     std::fs::remove_file(&file).unwrap();
     // Held steep at its end (the staircase's step onto the top face): written and read back.
-    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--end-clearance", "0", "--end-alpha-min", "146", "--out", f]);
+    // 145°: its radians fall an ulp below the grid's row, and again after the file's degrees.
+    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--end-clearance", "0", "--end-alpha-min", "145", "--out", f]);
     assert_eq!(code, 0, "{out}{err}");
     let steep = switchblade::sim::plan_file::parse(&std::fs::read_to_string(&file).unwrap(), sb_model::ParamsBuilder::default()).unwrap();
-    assert!((steep.settings.unwrap().end_alpha_min.to_degrees() - 146.0).abs() < 1e-9);
-    assert!((steep.knots.last().unwrap().1.to_degrees() - 146.0).abs() < 1e-9, "{:?}", steep.knots.last());
+    assert!((steep.settings.unwrap().end_alpha_min.to_degrees() - 145.0).abs() < 1e-9);
+    assert!((steep.knots.last().unwrap().1.to_degrees() - 145.0).abs() < 1e-9, "{:?}", steep.knots.last());
+    // A re-plan from the file's settings ends there too.
+    let mut b = sb_model::Params::<f64>::builder();
+    b.sigma_s = 8.0;
+    let again = sb_control::planner::plan(&b.build().unwrap(), &sb_model::Stair::residential(), &steep.settings.unwrap()).unwrap();
+    assert!((again.path.alpha().last().unwrap().to_degrees() - 145.0).abs() < 1e-9);
     std::fs::remove_file(&file).unwrap();
 }
 

@@ -111,8 +111,9 @@ def test_the_plan_keeps_where_the_treads_can_perch():
 def test_the_climb_can_end_steep_for_the_step_onto_the_top_face():
     """end_alpha_min_deg holds the climb's end to alpha* >= it (issue 16: the step onto the top
     face starts where the robot balances with the edge at the run's end): free, the sigma_S = 8
-    plan to the run's end ends at 142 deg; held to 146 deg, there, with less margin, and the
-    settings carry it into a re-plan; a NaN is a PlanError (a ValueError)."""
+    plan to the run's end ends at 142 deg; held to 146 deg, there, with less margin; the returned
+    settings carry it (what simulate's re-plan reads); the plan flies; a NaN is a PlanError (a
+    ValueError)."""
     free = sb.plan(STRONG, end_clearance=0.0)
     held = sb.plan(STRONG, end_clearance=0.0, end_alpha_min_deg=146.0)
     assert np.degrees(free["alpha"][-1]) == pytest.approx(142.0, abs=1e-9)

@@ -1,21 +1,23 @@
 //! Two laws joined at a sprocket angle: the hand-over between supports of the staircase maneuver
 //! (issue 16). The climb's edge law gives way to the arc law where the tread's run ends on the
-//! edge, the arc law to the face perch's where the idler passes the edge cylinder's top; each
-//! law was designed at its own support (the run, the idler's arc, the top face), and a law kept
-//! past its support's end tips the robot (the arc's gains on the face: 4 of 4 moves,
+//! edge, the arc law to a law for the cylinder's top and the face on the way there; each law
+//! was designed for its own support (the run, the idler's arc, the top), and a law kept past
+//! its support's end tips the robot (the arc's gains on the face: 4 of 4 moves,
 //! `crates/sb-sim/tests/arc_perch.rs`).
 //!
 //! **When.** On the estimate's φ, not the reference's: the hand-over follows where the robot
 //! is. With the move toward decreasing φ ([`Direction::Decreasing`]) the `after` law takes over
-//! once φ̂ < φ_h − δ and gives the robot back to `before` once φ̂ > φ_h + δ, δ the hysteresis
+//! once φ̂ < φ_h − δ and gives the robot back to `before` once φ̂ ≥ φ_h + δ, δ the hysteresis
 //! (the reverse for [`Direction::Increasing`]; a descent runs the same joint backwards).
 //!
 //! **Bumpless.** At a hand-over the incoming law's integral state ξ is set so that its feedback
 //! equals the outgoing law's at this step's (x̃, ξ): K_to,x x̃ + K_to,ξ ξ_to = K_from,x x̃ +
 //! K_from,ξ ξ_from, solved for ξ_to (K_to,ξ is 2 × 2), held to the incoming law's integral
 //! limit ([`Controller::set_integral`]). Both laws track the loop's reference and add its u*,
-//! so the command continues: without it the idler rocks over the cylinder's top, 7–29
-//! hand-overs in a move instead of 3 (measured, the arc test).
+//! so the command continues where their friction compensators (eq 20) agree; otherwise it
+//! steps by their difference (up to a_T in u₂ when one has a chassis term and the other not).
+//! Without it the idler rocked over the cylinder's top, 7–29 hand-overs in a move instead of 3
+//! (measured with the face perch's law switched in at the top, the arc test).
 //!
 //! Laws nest: a [`HandOver`] is itself [`Bumpless`], the active side answering (its gain, its
 //! ξ, its [`Law::support`]), so the maneuver's edge → arc → face is
@@ -36,7 +38,7 @@ pub trait Bumpless<T: Real>: Law<T> {
     fn gain_at(&self, phi: T) -> SMatrix<T, 2, 8>;
     /// The integral state ξ [rad·s].
     fn integral(&self) -> Vector2<T>;
-    /// Sets ξ (non-finite entries ignored, held to the law's limit).
+    /// Sets ξ (a non-finite ξ is ignored; each entry held to the law's limit).
     fn set_integral(&mut self, xi: Vector2<T>);
 }
 

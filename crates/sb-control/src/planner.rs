@@ -347,8 +347,10 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
     let mut margin = vec![f64::NEG_INFINITY; n * m];
     for i in 0..n {
         for j in 0..m {
-            // The last column only where the climb may end (end_alpha_min).
-            if i + 1 < n || a_at(j) >= s.end_alpha_min {
+            // The last column only where the climb may end (end_alpha_min; a row within 1e-9
+            // rad of it counts, so that a whole degree taken through to_radians, or back from
+            // a plan file's degrees, keeps its row).
+            if i + 1 < n || a_at(j) >= s.end_alpha_min - 1e-9 {
                 margin[i * m + j] = worst(node(w_at(i), a_at(j)));
             }
         }

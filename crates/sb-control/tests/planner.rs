@@ -257,6 +257,11 @@ fn the_end_can_be_held_steep() {
     assert!((end(&a) - 142.0).abs() < 1e-9 && (end(&held) - 146.0).abs() < 1e-9);
     assert!(held.worst_margin < a.worst_margin && held.worst_margin > 0.4);
     assert_eq!(a.path.w()[0], held.path.w()[0]);
+    // A whole degree whose radians fall an ulp off the grid's row (145°, 154°, ...) keeps it.
+    for deg in [145.0f64, 154.0] {
+        let at = plan(&p, &stair, &PlanSettings { end_alpha_min: deg.to_radians(), ..free }).unwrap();
+        assert!((end(&at) - deg).abs() < 1e-9, "held to {deg}: ends at {}", end(&at));
+    }
     assert_eq!(below.path, a.path);
     // Held to 174°, the best path has no margin left (the sprocket motor): the verdict says so.
     let steep = plan(&p, &stair, &PlanSettings { end_alpha_min: 174f64.to_radians(), ..free }).unwrap();

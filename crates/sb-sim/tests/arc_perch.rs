@@ -166,8 +166,8 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 }
 
 // The step from the edge onto the top face, flown: the Table I robot (eq 2's static normal
-// force) balanced on its idler's arc near the run's end (ψ = 50°, α* = 146°: 4.6° above the
-// lowest α with a balance there, 141.35°, so that drawn robots have one too) rolls the idler
+// force) balanced on its idler's arc near the run's end (ψ = 50°, α* = 146°: 4.3° above the
+// lowest α with a balance there, 141.7°, so that drawn robots have one too) rolls the idler
 // over the edge cylinder onto the step's top face along the arc perches and goes on 3 cm onto
 // the face, on the floating plant with the top face, ideal sensors, the move taking 20, 30, 40
 // or 60 s: all four complete, the idler on the face, one law hand-over each, ending within
@@ -188,8 +188,8 @@ fn the_robot_holds_the_arc_perch_in_closed_loop() {
 // - gains interpolated in the reference's φ* from the top to 0.02 rad past it (not switched on
 //   the estimate) change while the idler is still on the arc: the command jumps (u₂ −0.19 →
 //   −0.01) and the idler rolls back over the top: 1 of 3 held;
-// - a hand-over that is not bumpless: all four hold, but the idler rolls back and forth over
-//   the top, 7 to 29 law hand-overs;
+// - with the face perch's law switched in at the top and a hand-over that is not bumpless: all
+//   four hold, but the idler rolls back and forth over the top, 7 to 29 law hand-overs;
 // - the sprocket's friction compensation of the perch tests (a_S = 0.06) drives a tread
 //   stick–slip at the control rate near the top and tips the robot after the hand-over: none.
 
@@ -224,11 +224,11 @@ fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_
     let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
     let settings = sb_sim::closed_loop::LoopSettings { duration: START + move_time + HOLD, sensing, limits, ..Default::default() };
     let h = sb_sim::floating::FloatingHybrid::from_state(&flown_plant, &z0, &zd0, start.contacts(Contacts::stuck()), settings.tolerances).unwrap();
-    // With the modelled sensors, one Kalman filter per support (`ArcMove::filters`), switched
-    // with the law.
+    // With the modelled sensors, the arc perches' Kalman filters (`ArcMove::filter`; the top
+    // law runs on them too).
     let mut filters = match sensing {
         sb_sim::closed_loop::Sensing::Ideal => None,
-        _ => Some(arc.filters(settings.h)),
+        _ => Some(arc.filter(settings.h)),
     };
     let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = sb_sim::closed_loop::run_flown(h, &mut law, estimator, &mut reference, &settings, &mut |_| {}, None).unwrap();
@@ -252,36 +252,21 @@ fn the_idler_rolls_over_the_edge_onto_the_top_face_balanced() {
         let p = params();
         let phi_top = -(p.r_rho() / p.r()) * PSI0_DEG.to_radians();
         assert!((last[1] - (phi_top - 0.03 / p.r())).abs() < 0.01 / p.r(), "phi {} (the top at {phi_top})", last[1]);
-        assert!((last[2] - face.alpha).abs() < 0.03 && (last[3] - face.theta).abs() < 0.1, "end {last:?}");
-        assert!(stair.loads[EDGE].max_friction_ratio < 1.3, "edge friction {}", stair.loads[EDGE].max_friction_ratio);
-        assert!(run.trace.peak_u().iter().all(|u| u.abs() < 1.0), "saturated: {:?}", run.trace.peak_u());
-        assert!(hand_overs <= 5, "the idler rocked over the top: {hand_overs} hand-overs");
+        assert!((last[2] - face.alpha).abs() < 0.012 && (last[3] - face.theta).abs() < 0.035, "end {last:?}");
+        assert!(stair.loads[EDGE].max_friction_ratio < 1.23, "edge friction {}", stair.loads[EDGE].max_friction_ratio);
+        assert!(run.trace.peak_u().iter().all(|u| u.abs() < 0.8), "peak u {:?}", run.trace.peak_u());
+        assert_eq!(hand_overs, 1, "the idler rocked about the hand-over");
     }
 }
 
-/// Draw `draw` of the design study's `DRAWN` parameters (masses, inertias, L_C, motor and
-/// friction constants) each scaled by a factor uniform in [0.9, 1.1], on [`params`]' law.
+/// Draw `draw` of the design study's `DRAWN` parameters ±10 % (`step::drawn`) of [`params`].
 fn drawn(draw: u64) -> Params<f64> {
-    let mut rng = sb_estim::sensor_model::Rng::seed(draw.wrapping_mul(0x9E37_79B9).wrapping_add(12));
-    let mut b = sb_model::ParamsBuilder::default();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    for name in sb_sim::study::DRAWN {
-        let v = b.get(name).unwrap();
-        b.set(name, v * (1.0 + 0.1 * (2.0 * rng.uniform() - 1.0))).unwrap();
-    }
-    b.build().unwrap()
+    step::drawn(step::static_builder(), draw)
 }
 
-/// The robot `flown` as its perch calibration sees it: the nominal model with L_C and L_T moved
-/// to the moments measured at rest on the edge at two perches (α 150°, w 5 and 15 cm; ideal
-/// sensors).
+/// The robot `flown` as its two-perch calibration on the edge sees it (`step::calibrated`).
 fn calibrated(flown: Params<f64>) -> Params<f64> {
-    use sb_sim::calibration::{Perch, calibrated_two};
-    let mut b = sb_model::ParamsBuilder::default();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    let alpha = 150f64.to_radians();
-    let perch = |w: f64| Perch { w, alpha, theta: sb_model::equilibrium::equilibrium_at_w(&flown, w, alpha).unwrap().theta };
-    calibrated_two(&b, &params(), perch(0.05), perch(0.15)).unwrap_or_else(params)
+    step::calibrated(step::static_builder(), flown)
 }
 
 /// The same step (30 s) on drawn plants 1–20 (±10 %), the law and its references designed for
@@ -390,6 +375,14 @@ fn the_top_law_holds_both_supports() {
     let on_face = radius(&face, &k_top);
     println!("top law on the face {on_face:.5}");
     assert!(on_face < 1.0);
+    // The two supports' linearizations at the top: the same B, A the same but for its φ column.
+    let top = FloorPerch::on_edge_arc(arc.plant, arc.alpha_at(0.0), 0.0).unwrap().linearize().unwrap();
+    let flat = arc.face_perch().linearize().unwrap();
+    let db = (top.b - flat.b).amax() / flat.b.amax();
+    let da = (top.a.columns(1, 5) - flat.a.columns(1, 5)).amax() / flat.a.amax();
+    let dphi = (top.a.column(0) - flat.a.column(0)).amax();
+    println!("at the top: |dB|/|B| {db:.1e}, A's other columns {da:.1e}, A's phi column differs by {dphi:.1}");
+    assert!(db < 1e-6 && da < 1e-6 && dphi > 100.0);
     for psi_deg in [0.0f64, 2.0, 5.0, 10.0] {
         let psi = psi_deg.to_radians();
         let d = FloorPerch::on_edge_arc(arc.plant, arc.alpha_at(psi), psi).unwrap().design(&settings).unwrap();

@@ -38,10 +38,14 @@ const ON_THE_FACE: f64 = 5.0;
 /// The robot: Table I with σ_S = 8 (the robot until the design study names one; the
 /// Table I robot has no positive torque margin on this climb), eq (2)'s static normal force.
 fn robot() -> Params<f64> {
-    let mut b = Params::<f64>::builder();
-    b.normal_force = sb_model::params::NormalForce::Static;
+    builder().build().unwrap()
+}
+
+/// [`robot`]'s parameters.
+fn builder() -> sb_model::ParamsBuilder {
+    let mut b = step::static_builder();
     b.sigma_s = 8.0;
-    b.build().unwrap()
+    b
 }
 
 struct Flight {
@@ -49,6 +53,8 @@ struct Flight {
     hand_overs: (u32, u32),
     plan_end: (f64, f64),
     worst_margin: f64,
+    /// The face perch the maneuver ends at.
+    face: sb_model::Equilibrium<f64>,
 }
 
 /// Flies the whole maneuver with `sensing` on a plant with parameters `flown`, the plan, the
@@ -111,6 +117,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
         hand_overs: (law.hand_overs(), law.after.hand_overs()),
         plan_end: (*w.last().unwrap(), a.last().unwrap().to_degrees()),
         worst_margin: planned.worst_margin,
+        face: arc.face_perch().equilibrium,
     }
 }
 
@@ -138,34 +145,20 @@ fn the_climb_goes_on_over_the_arc_onto_the_top_face() {
     // Off the run onto the idler's arc once, and off the arc onto the face (the edge open).
     assert_eq!(stair.edge_part, (None, 1));
     assert!(stair.first_touchdown[2].is_some(), "the idler never reached the top face");
-    let face = step::ArcMove { plant: step_plant(p), psi0: 0.5, alpha0: 2.5, phi0: 0.0 }.face_perch().equilibrium;
-    assert!((last[2] - face.alpha).abs() < 0.01 && (last[3] - face.theta).abs() < 0.02, "end {last:?}, face perch {face:?}");
-    assert!(edge.max_friction_ratio < 1.55 && run.trace.peak_u().iter().all(|u| u.abs() < 0.6));
+    let face = f.face;
+    assert!((last[2] - face.alpha).abs() < 0.003 && (last[3] - face.theta).abs() < 0.006, "end {last:?}, face perch {face:?}");
+    assert!(edge.max_friction_ratio < 1.52 && run.trace.peak_u().iter().all(|u| u.abs() < 0.45), "{edge:?}, {:?}", run.trace.peak_u());
+    assert!(f.worst_margin > 0.5, "{}", f.worst_margin);
 }
 
-/// Draw `draw` of the design study's `DRAWN` parameters, each scaled by a factor uniform in
-/// [0.9, 1.1], on [`robot`].
+/// Draw `draw` of the design study's `DRAWN` parameters ±10 % (`step::drawn`) of [`robot`].
 fn drawn(draw: u64) -> Params<f64> {
-    let mut rng = sb_estim::sensor_model::Rng::seed(draw.wrapping_mul(0x9E37_79B9).wrapping_add(12));
-    let mut b = sb_model::ParamsBuilder::default();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    b.sigma_s = 8.0;
-    for name in sb_sim::study::DRAWN {
-        let v = b.get(name).unwrap();
-        b.set(name, v * (1.0 + 0.1 * (2.0 * rng.uniform() - 1.0))).unwrap();
-    }
-    b.build().unwrap()
+    step::drawn(builder(), draw)
 }
 
-/// `flown` as its two-perch calibration on the edge measures it (α 150°, w 5 and 15 cm).
+/// `flown` as its two-perch calibration on the edge measures it (`step::calibrated`).
 fn calibrated(flown: Params<f64>) -> Params<f64> {
-    use sb_sim::calibration::{Perch, calibrated_two};
-    let mut b = sb_model::ParamsBuilder::default();
-    b.normal_force = sb_model::params::NormalForce::Static;
-    b.sigma_s = 8.0;
-    let alpha = 150f64.to_radians();
-    let perch = |w: f64| Perch { w, alpha, theta: sb_model::equilibrium::equilibrium_at_w(&flown, w, alpha).unwrap().theta };
-    calibrated_two(&b, &robot(), perch(0.05), perch(0.15)).unwrap_or_else(robot)
+    step::calibrated(builder(), flown)
 }
 
 /// The same maneuver on drawn plants 1–20 (the design study's `DRAWN` ±10 %), the plan, the
@@ -183,6 +176,7 @@ fn over_drawn_plants() {
         let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
         println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}; peak u {:?}", f.run.end, f.hand_overs, f.run.trace.peak_u());
         if f.run.end.completed() && on_face { done.push(draw) } else { failed.push(draw) }
+        assert!(f.hand_overs.1 == 1 && matches!(f.hand_overs.0, 1 | 3), "draw {draw}: hand-overs {:?}", f.hand_overs);
     }
     println!("{} of 20: failed {failed:?}", done.len());
     assert!(done.len() >= 19, "{} of 20: failed {failed:?}", done.len());

@@ -138,8 +138,10 @@ pub struct StairRecord {
     /// When each contact first closed from open \[s\] (`None`: it never did, or was closed
     /// from the start).
     pub first_touchdown: [Option<f64>; POINTS],
-    /// The belt part the closed edge contact was on at the end, and how often it changed
-    /// (`FloatingHybrid::edge_parts`; `None` when the edge contact is open at the end).
+    /// The belt part the closed edge contact was on at the end (`None` when it is open) and
+    /// the number of `FloatingHybrid::edge_parts` records: the latched part's changes at part
+    /// ends and the edge re-taken from the top face (a part taken afresh at a touchdown is not
+    /// counted).
     pub edge_part: (Option<BeltPart>, usize),
 }
 

@@ -4,10 +4,9 @@
 
 #![allow(dead_code)] // each test binary uses its part
 
-use sb_control::estimator::PerSupport;
 use sb_control::handover::{Direction, HandOver, OnSupport};
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Observer, ObserverDesign, ObserverSchedule, ObserverSettings, Reference, Support};
-use sb_model::{Params, State};
+use sb_model::{Params, ParamsBuilder, State};
 use sb_sim::floating::FloatingPlant;
 use sb_sim::floating::floor_perch::FloorPerch;
 
@@ -22,12 +21,40 @@ pub const TOP_BLEND: f64 = 0.2;
 /// ψ where the top law takes over from the arc law \[deg\].
 pub const TOP_FROM_DEG: f64 = 10.0;
 
-/// The treads' friction with eq (2)'s static normal force, as the floor perch's closed-loop
-/// tests fly (the paper's m g / sin α is a law for the edge pressing the run).
-pub fn params() -> Params<f64> {
+/// Table I with the treads' friction from eq (2)'s static normal force, as the floor perch's
+/// closed-loop tests fly (the paper's m g / sin α is a law for the edge pressing the run).
+pub fn static_builder() -> ParamsBuilder {
     let mut b = Params::<f64>::builder();
     b.normal_force = sb_model::params::NormalForce::Static;
+    b
+}
+
+/// [`static_builder`]'s robot.
+pub fn params() -> Params<f64> {
+    static_builder().build().unwrap()
+}
+
+/// Draw `draw` of the design study's `DRAWN` parameters (masses, inertias, L_C, motor and
+/// friction constants) of `base`, each scaled by a factor uniform in [0.9, 1.1].
+pub fn drawn(base: ParamsBuilder, draw: u64) -> Params<f64> {
+    let mut rng = sb_estim::sensor_model::Rng::seed(draw.wrapping_mul(0x9E37_79B9).wrapping_add(12));
+    let mut b = base;
+    for name in sb_sim::study::DRAWN {
+        let v = b.get(name).unwrap();
+        b.set(name, v * (1.0 + 0.1 * (2.0 * rng.uniform() - 1.0))).unwrap();
+    }
     b.build().unwrap()
+}
+
+/// The robot `flown` as its perch calibration sees it: the model `base` with L_C and L_T moved
+/// to the moments measured at rest on the edge at two perches (α 150°, w 5 and 15 cm; the
+/// measurement exact).
+pub fn calibrated(base: ParamsBuilder, flown: Params<f64>) -> Params<f64> {
+    use sb_sim::calibration::{Perch, calibrated_two};
+    let nominal = base.build().unwrap();
+    let alpha = 150f64.to_radians();
+    let perch = |w: f64| Perch { w, alpha, theta: sb_model::equilibrium::equilibrium_at_w(&flown, w, alpha).unwrap().theta };
+    calibrated_two(&base, &nominal, perch(0.05), perch(0.15)).unwrap_or(nominal)
 }
 
 /// The stair for the step: the edge (μ_edge = 2), its top face, the floor a residential rise below.
@@ -186,16 +213,10 @@ impl ArcMove {
         designs
     }
 
-    /// One Kalman filter per support: the arc perches' own ([`Self::observer_designs`],
-    /// scheduled in φ*) and the face perch's, at sample time `h` \[s\].
-    pub fn filters(&self, h: f64) -> PerSupport<f64, 5> {
+    /// The arc's Kalman filter: [`Self::observer_designs`] scheduled in φ*, at sample time `h`
+    /// \[s\] (the top law runs on it too: on the face its last design, at the cylinder's top).
+    pub fn filter(&self, h: f64) -> Observer<f64, 5> {
         let g = self.plant.params().g();
-        let arc = Observer::new(ObserverSchedule::from_designs(&<[_; 5]>::try_from(self.observer_designs(h)).unwrap(), g));
-        PerSupport::new(arc, self.face_filter(h), Support::Edge)
-    }
-
-    /// The face perch's Kalman filter at sample time `h` \[s\].
-    pub fn face_filter(&self, h: f64) -> Observer<f64, 1> {
-        sb_sim::floating::transfer::floor_observer(&self.face_perch(), h).unwrap()
+        Observer::new(ObserverSchedule::from_designs(&<[_; 5]>::try_from(self.observer_designs(h)).unwrap(), g))
     }
 }
