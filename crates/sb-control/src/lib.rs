@@ -62,6 +62,7 @@ pub mod path;
 pub mod planner;
 pub mod riccati;
 pub mod schedule;
+pub mod sequence;
 pub mod telemetry;
 pub mod trajectory;
 pub mod transfer;

@@ -95,3 +95,13 @@ pub fn step_chain_f32(c: &mut StepChainF32, x: &State<f32>, r: &Reference<f32>) 
 pub fn step_chain_f64(c: &mut StepChainF64, x: &State<f64>, r: &Reference<f64>) -> Command<f64> {
     crate::Law::step(c, x, r)
 }
+
+/// The step chain watched as a sequence of three phases (issue 16), f32.
+pub fn step_sequence_f32(s: &mut crate::sequence::Sequence<f32, StepChainF32, 3>, x: &State<f32>, r: &Reference<f32>) -> Command<f32> {
+    crate::Law::step(s, x, r)
+}
+
+/// See [`step_sequence_f32`].
+pub fn step_sequence_f64(s: &mut crate::sequence::Sequence<f64, StepChainF64, 3>, x: &State<f64>, r: &Reference<f64>) -> Command<f64> {
+    crate::Law::step(s, x, r)
+}

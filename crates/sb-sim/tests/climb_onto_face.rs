@@ -3,7 +3,9 @@
 //! (`PlanSettings::end_alpha_min`), the edge leaves the run for the idler's arc, and the arc
 //! move rolls the idler over the cylinder onto the face. One law for the whole maneuver:
 //! `HandOver(edge, HandOver(arc, top))` (`sb_control::handover`; the arc and top laws of
-//! `step::ArcMove`), each hand-over on the estimate's φ, bumpless.
+//! `step::ArcMove`), each hand-over on the estimate's φ, bumpless, watched as three phases
+//! (`sb_control::sequence`: a deadline for each, a tracking limit, the safe state with its
+//! reason).
 //!
 //! The treads' friction is eq (2) with the static normal force (as the arc tests), and the climb
 //! law's compensator has no sprocket term (a_S = 0: eq 20's a_S / sin α is the paper's normal
@@ -18,6 +20,7 @@
 mod step;
 
 use sb_control::handover::{Direction, HandOver};
+use sb_control::sequence::{Progress, Sequence, Watch};
 use sb_control::planner::{PlanSettings, plan};
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, NormRule, Reference, schedule};
 use sb_model::{Coords, Params, Stair};
@@ -55,6 +58,9 @@ struct Flight {
     worst_margin: f64,
     /// The face perch the maneuver ends at.
     face: sb_model::Equilibrium<f64>,
+    /// The sequence's phase (or why it stopped) at the end, and when each phase began \[s\].
+    progress: Progress,
+    entered: [Option<f64>; 3],
 }
 
 /// Flies the whole maneuver with `sensing` on a plant with parameters `flown`, the plan, the
@@ -79,8 +85,14 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
     };
     let (plant, flown_plant) = (no_floor(p), no_floor(flown));
     let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
-    let mut law = HandOver::new(edge, arc.law(), end.phi, HYSTERESIS, Direction::Decreasing).unwrap();
     let arc_start = CLIMB + AT_THE_END;
+    // The maneuver watched (`sb_control::sequence`): the climb left (the arc entered) by half
+    // the arc's move, the arc (the top law entered) by its end, |α̂ − α*|, |θ̂ − θ*| ≤ 0.6 rad
+    // (the fall limits' 1 rad less a margin to stop in).
+    let chain = HandOver::new(edge, arc.law(), end.phi, HYSTERESIS, Direction::Decreasing).unwrap();
+    let end_time = arc_start + ARC + ON_THE_FACE;
+    let watch = Watch { h: 0.01, deadlines: [arc_start + ARC / 2.0, arc_start + ARC, end_time], max_error: 0.6 };
+    let mut law = Sequence::new(chain, watch).unwrap();
     let mut reference = |t: f64| -> Result<Reference<f64>, String> {
         if t < arc_start {
             path.reference(&p, t.min(CLIMB), CLIMB).map_err(|e| e.to_string())
@@ -94,7 +106,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
     let q0: Coords<f64> = sb_model::equilibrium::equilibrium_at_w(&flown, start.w, start.alpha).map_or(start.coords(), |e| e.coords());
     // The contact leaves the run by design: no "left the tread".
     let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
-    let loop_settings = LoopSettings { duration: arc_start + ARC + ON_THE_FACE, sensing, limits, ..Default::default() };
+    let loop_settings = LoopSettings { duration: end_time, sensing, limits, ..Default::default() };
     let h = FloatingHybrid::new(&flown_plant, &q0, &Coords::zeros(), Contacts::stuck(), loop_settings.tolerances).unwrap();
     // With the modelled sensors: the edge model's filters at the climb's design points and the
     // arc perches' past the run's end (`ArcMove::observer_designs`), one schedule in φ* (the
@@ -114,7 +126,9 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
     let (w, a) = (path.w(), path.alpha());
     Flight {
         run,
-        hand_overs: (law.hand_overs(), law.after.hand_overs()),
+        hand_overs: (law.law.hand_overs(), law.law.after.hand_overs()),
+        progress: law.progress(),
+        entered: law.entered(),
         plan_end: (*w.last().unwrap(), a.last().unwrap().to_degrees()),
         worst_margin: planned.worst_margin,
         face: arc.face_perch().equilibrium,
@@ -149,6 +163,10 @@ fn the_climb_goes_on_over_the_arc_onto_the_top_face() {
     assert!((last[2] - face.alpha).abs() < 0.003 && (last[3] - face.theta).abs() < 0.006, "end {last:?}, face perch {face:?}");
     assert!(edge.max_friction_ratio < 1.52 && run.trace.peak_u().iter().all(|u| u.abs() < 0.45), "{edge:?}, {:?}", run.trace.peak_u());
     assert!(f.worst_margin > 0.5, "{}", f.worst_margin);
+    // The sequence ran its three phases in order and is holding the last.
+    assert_eq!(f.progress, Progress::Running { phase: 2 });
+    let [Some(e0), Some(e1), Some(e2)] = f.entered else { panic!("{:?}", f.entered) };
+    assert!(e0 == 0.0 && e0 < e1 && e1 < e2, "{:?}", f.entered);
 }
 
 /// Draw `draw` of the design study's `DRAWN` parameters ±10 % (`step::drawn`) of [`robot`].
@@ -183,7 +201,9 @@ fn over_drawn_plants() {
 }
 
 /// The maneuver with the robot's own sensors (seeds 1–20, the default sensor settings): **18 of
-/// 20 complete**, the two others (17, 20) tipping on the face 2–3 s after reaching it. The
+/// 20 complete**, each ending in the sequence's last phase; the two others (17, 20) roll back
+/// onto the run from the face after the climb's deadline and the sequence stops them (safe
+/// state, `Timeout` of phase 0 at 41.7 and 43.2 s) before they tip. The
 /// filters: the edge model's along the climb (the defaults), the arc perches' with a tenth of
 /// the process noise (`ArcMove::filter_settings`: with the defaults 0 of 20, every seed tipping
 /// on the arc 13–14 s into its move).
@@ -194,8 +214,15 @@ fn with_the_modelled_sensors() {
     for seed in 1..=20u64 {
         let f = fly(robot(), robot(), Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() }));
         let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
-        println!("seed {seed}: {}; on the face {on_face}; hand-overs {:?}", f.run.end, f.hand_overs);
-        if f.run.end.completed() && on_face { done.push(seed) } else { failed.push(seed) }
+        println!("seed {seed}: {}; on the face {on_face}; hand-overs {:?}; {:?}, phases from {:?}", f.run.end, f.hand_overs, f.progress, f.entered);
+        if f.run.end.completed() && on_face {
+            done.push(seed);
+            assert_eq!(f.progress, Progress::Running { phase: 2 }, "seed {seed}");
+        } else {
+            failed.push(seed);
+            // The sequence stopped it, with the reason, before the fall.
+            assert!(matches!(f.progress, Progress::Safe(_)), "seed {seed}: {:?}", f.progress);
+        }
     }
     println!("{} of 20 complete: {done:?}; failed {failed:?}", done.len());
     assert!(done.len() >= 16, "{} of 20 complete; failed {failed:?}", done.len());
@@ -204,7 +231,9 @@ fn with_the_modelled_sensors() {
 /// Drawn plants (1–20, ±10 %) with the modelled sensors (seed 100 + draw), the plan and the law
 /// made for each one's calibration (its moments exact: the IMU's measurement at rest is not
 /// modelled here): **7 of 20** complete. Four tip in the climb 12–15 s in (draws 2, 7, 13, 17),
-/// nine near or on the face (37–47 s). Not robust yet (issue 16): this test guards the rate.
+/// nine near or on the face (37–47 s); the sequence stops 11 of the 13 first (tracking beyond
+/// 0.6 rad, or the climb's phase re-entered past its deadline). Not robust yet (issue 16): this
+/// test guards the rate.
 #[test]
 fn over_drawn_plants_with_the_modelled_sensors() {
     let mut done = 0;
@@ -212,7 +241,7 @@ fn over_drawn_plants_with_the_modelled_sensors() {
         let flown = drawn(draw);
         let f = fly(calibrated(flown), flown, Sensing::Models(sb_sim::sensors::SensorSettings { seed: draw + 100, ..Default::default() }));
         let on_face = f.run.stair.is_some_and(|s| s.first_touchdown[2].is_some());
-        println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}", f.run.end, f.hand_overs);
+        println!("draw {draw}: {}; on the face {on_face}; hand-overs {:?}; {:?}", f.run.end, f.hand_overs, f.progress);
         done += usize::from(f.run.end.completed() && on_face);
     }
     println!("{done} of 20 drawn plants complete with the modelled sensors");
