@@ -21,7 +21,8 @@
 mod step;
 
 use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, GainSchedule, Reference};
-use step::{ArcMove, params, step_plant};
+use sb_sim::floating::step::ArcMove;
+use step::{params, step_plant};
 use sb_model::State;
 use sb_model::Params;
 use sb_model::edge_contact::BeltPart;
@@ -214,11 +215,11 @@ fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_
     let arc = arc_move(model);
     let flown_plant = step_plant(flown);
     // The arc law, then the top law from ψ 10° (`ArcMove::law`, `sb_control::handover`).
-    let mut law = arc.law();
-    let mut reference = |t: f64| -> Result<Reference<f64>, String> { Ok(arc.reference(t, START, move_time)) };
+    let mut law = arc.law().unwrap();
+    let mut reference = |t: f64| -> Result<Reference<f64>, String> { arc.reference(t, START, move_time) };
     // The nominal balance's angles, on the flown robot's own geometry (its r, ρ, ℓ put the
     // idler's centre at its own r + ρ from the edge).
-    let start = arc.perch_at(0.0);
+    let start = arc.perch_at(0.0).unwrap();
     let (z0, zd0) = sb_sim::floating::floor_perch::arc_state(&flown, arc.plant.terrain.edge.unwrap(), arc.psi0, &start.equilibrium.state());
     // On the arc the contact is past the run's end by design: no "left the tread".
     let limits = sb_sim::closed_loop::FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
@@ -228,11 +229,11 @@ fn fly_step(move_time: f64, model: Params<f64>, flown: Params<f64>, sensing: sb_
     // law runs on them too).
     let mut filters = match sensing {
         sb_sim::closed_loop::Sensing::Ideal => None,
-        _ => Some(arc.filter(settings.h)),
+        _ => Some(arc.filter(settings.h).unwrap()),
     };
     let estimator = filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = sb_sim::closed_loop::run_flown(h, &mut law, estimator, &mut reference, &settings, &mut |_| {}, None).unwrap();
-    (run, law.hand_overs() as usize, arc.face_perch().equilibrium)
+    (run, law.hand_overs() as usize, arc.face_perch().unwrap().equilibrium)
 }
 
 #[test]
@@ -369,15 +370,15 @@ fn the_top_law_holds_both_supports() {
     use sb_control::riccati::spectral_radius;
     let arc = arc_move(params());
     let settings = DesignSettings::default();
-    let face = arc.face_perch().design(&settings).unwrap();
-    let k_top = arc.top_controller().law.gain_at(0.0);
+    let face = arc.face_perch().unwrap().design(&settings).unwrap();
+    let k_top = arc.top_controller().unwrap().law.gain_at(0.0);
     let radius = |d: &sb_control::Design<f64>, k: &nalgebra::SMatrix<f64, 2, 8>| spectral_radius(&(d.discrete.f + d.discrete.g * k)).unwrap();
     let on_face = radius(&face, &k_top);
     println!("top law on the face {on_face:.5}");
     assert!(on_face < 1.0);
     // The two supports' linearizations at the top: the same B, A the same but for its φ column.
     let top = FloorPerch::on_edge_arc(arc.plant, arc.alpha_at(0.0), 0.0).unwrap().linearize().unwrap();
-    let flat = arc.face_perch().linearize().unwrap();
+    let flat = arc.face_perch().unwrap().linearize().unwrap();
     let db = (top.b - flat.b).amax() / flat.b.amax();
     let da = (top.a.columns(1, 5) - flat.a.columns(1, 5)).amax() / flat.a.amax();
     let dphi = (top.a.column(0) - flat.a.column(0)).amax();

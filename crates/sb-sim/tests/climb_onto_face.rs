@@ -3,7 +3,7 @@
 //! (`PlanSettings::end_alpha_min`), the edge leaves the run for the idler's arc, and the arc
 //! move rolls the idler over the cylinder onto the face. One law for the whole maneuver:
 //! `HandOver(edge, HandOver(arc, top))` (`sb_control::handover`; the arc and top laws of
-//! `step::ArcMove`), each hand-over on the estimate's φ, bumpless, watched as three phases
+//! `sb_sim::floating::step::ArcMove`), each hand-over on the estimate's φ, bumpless, watched as three phases
 //! (`sb_control::sequence`: a deadline for each, a tracking limit, the safe state with its
 //! reason).
 //!
@@ -27,7 +27,8 @@ use sb_model::{Coords, Params, Stair};
 use sb_sim::closed_loop::{FallLimits, LoopSettings, Run, Sensing, run_flown};
 use sb_sim::floating::FloatingHybrid;
 use sb_sim::plant::Contacts;
-use step::{ArcMove, HYSTERESIS, step_plant};
+use sb_sim::floating::step::{ArcMove, HYSTERESIS};
+use step::step_plant;
 
 /// The climb's end \[deg\]: on the arc the step starts from (`arc_perch.rs`: 4.6° above the
 /// lowest α with a balance at the run's end).
@@ -89,7 +90,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
     // The maneuver watched (`sb_control::sequence`): the climb left (the arc entered) by half
     // the arc's move, the arc (the top law entered) by its end, |α̂ − α*|, |θ̂ − θ*| ≤ 0.6 rad
     // (the fall limits' 1 rad less a margin to stop in).
-    let chain = HandOver::new(edge, arc.law(), end.phi, HYSTERESIS, Direction::Decreasing).unwrap();
+    let chain = HandOver::new(edge, arc.law().unwrap(), end.phi, HYSTERESIS, Direction::Decreasing).unwrap();
     let end_time = arc_start + ARC + ON_THE_FACE;
     let watch = Watch { h: 0.01, deadlines: [arc_start + ARC / 2.0, arc_start + ARC, end_time], max_error: 0.6 };
     let mut law = Sequence::new(chain, watch).unwrap();
@@ -97,7 +98,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
         if t < arc_start {
             path.reference(&p, t.min(CLIMB), CLIMB).map_err(|e| e.to_string())
         } else {
-            Ok(arc.reference(t, arc_start, ARC))
+            arc.reference(t, arc_start, ARC)
         }
     };
     // At rest at the path's start: the flown robot's own balance there (eq 17 with its
@@ -117,7 +118,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
         _ => {
             let h = loop_settings.h;
             let mut all: Vec<_> = designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, h, &sb_control::ObserverSettings::default()).unwrap()).collect();
-            all.extend(arc.observer_designs(h).into_iter().filter(|d| d.equilibrium.phi < end.phi - 1e-9));
+            all.extend(arc.observer_designs(h).unwrap().into_iter().filter(|d| d.equilibrium.phi < end.phi - 1e-9));
             Some(sb_control::Observer::new(sb_control::ObserverSchedule::from_designs(&<[_; 9]>::try_from(all).unwrap(), p.g())))
         }
     };
@@ -131,7 +132,7 @@ fn fly(model: Params<f64>, flown: Params<f64>, sensing: Sensing) -> Flight {
         entered: law.entered(),
         plan_end: (*w.last().unwrap(), a.last().unwrap().to_degrees()),
         worst_margin: planned.worst_margin,
-        face: arc.face_perch().equilibrium,
+        face: arc.face_perch().unwrap().equilibrium,
     }
 }
 

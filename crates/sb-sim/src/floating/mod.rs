@@ -8,7 +8,9 @@
 //! - [`floor_perch`]: balanced on the idler on the floor (the approach's perch), its
 //!   equilibrium and the paper's design path at it;
 //! - [`transfer`]: the floor → edge transfer's pose and its statics on two contacts, the table
-//!   the firmware's transfer law ([`sb_control::transfer`]) flies.
+//!   the firmware's transfer law ([`sb_control::transfer`]) flies;
+//! - [`step`]: the step from the edge onto the top face, the idler rolling over the edge
+//!   cylinder: its move, law (arc perches, then the top law), references and filter.
 //!
 //! The closed loop ([`crate::closed_loop::run_flown`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
@@ -16,6 +18,7 @@
 pub mod floor_perch;
 pub mod hybrid;
 pub mod plant;
+pub mod step;
 pub mod transfer;
 
 pub use hybrid::{ContactLoad, EdgeLoad, FloatingHybrid, StairRecord, TouchEvent};
