@@ -101,16 +101,26 @@ impl<T: Real> Design<T> {
 /// assert!(cmd.faults.safe_stop() && cmd.u == Input::zeros());
 /// ```
 pub fn design<T: Real>(p: &Params<T>, eq: &Equilibrium<T>, settings: &DesignSettings<T>) -> Result<Design<T>, DesignError> {
-    if !settings.weights.is_valid() {
-        return Err(DesignError::InvalidSetting { what: "Bryson excursions must be positive and finite" });
-    }
-    if !(settings.r_scale.finite() && settings.r_scale > T::zero()) {
-        return Err(DesignError::InvalidSetting { what: "R scale must be positive and finite" });
-    }
-    if !(settings.h.finite() && settings.h > T::zero()) {
-        return Err(DesignError::InvalidSetting { what: "sample time h must be positive and finite" });
-    }
+    validate(settings)?;
     let linear = linearize(p, eq, settings.jacobian).ok_or(DesignError::Singular)?;
+    from_linear(eq, linear, settings)
+}
+
+/// The design path from a linearization (A, B) made elsewhere (a floating-base perch's, a
+/// blend of two supports'), recorded at `eq`: the integral states of eq (21), c2d with
+/// discretized weights, the discrete LQR; what [`design`] does after linearizing the edge
+/// model.
+///
+/// # Errors
+/// [`DesignError::InvalidSetting`] for bad weights or h; [`DesignError::Singular`] if it cannot
+/// be discretized; the Riccati errors of [`dlqr`].
+pub fn design_linear<T: Real>(eq: &Equilibrium<T>, linear: Linearization<T>, settings: &DesignSettings<T>) -> Result<Design<T>, DesignError> {
+    validate(settings)?;
+    from_linear(eq, linear, settings)
+}
+
+/// The path after the linearization, the settings checked.
+fn from_linear<T: Real>(eq: &Equilibrium<T>, linear: Linearization<T>, settings: &DesignSettings<T>) -> Result<Design<T>, DesignError> {
     let (a_aug, b_aug) = augment(&linear);
     let qc = settings.weights.q();
     let rc = settings.weights.r() * settings.r_scale;
@@ -120,4 +130,17 @@ pub fn design<T: Real>(p: &Params<T>, eq: &Equilibrium<T>, settings: &DesignSett
     let spectral_radius = spectral_radius(&closed).ok_or(DesignError::Singular)?;
     let dare_residual = dare_residual(&discrete.f, &discrete.g, &discrete.q, &discrete.r, &discrete.n, &lqr.p);
     Ok(Design { equilibrium: *eq, linear, a_aug, b_aug, qc, rc, discrete, lqr, spectral_radius, dare_residual })
+}
+
+fn validate<T: Real>(settings: &DesignSettings<T>) -> Result<(), DesignError> {
+    if !settings.weights.is_valid() {
+        return Err(DesignError::InvalidSetting { what: "Bryson excursions must be positive and finite" });
+    }
+    if !(settings.r_scale.finite() && settings.r_scale > T::zero()) {
+        return Err(DesignError::InvalidSetting { what: "R scale must be positive and finite" });
+    }
+    if !(settings.h.finite() && settings.h > T::zero()) {
+        return Err(DesignError::InvalidSetting { what: "sample time h must be positive and finite" });
+    }
+    Ok(())
 }

@@ -334,23 +334,21 @@ fn the_step_onto_the_top_face_over_drawn_plants() {
 /// procedure does), the model balances where the robot does and every drawn plant is stable.
 #[test]
 fn the_perch_calibration_makes_the_arc_designs_robust() {
-    use sb_control::riccati::spectral_radius;
     let settings = DesignSettings::default();
     let nominal = params();
     for psi_deg in [50.0f64, 25.0, 0.0] {
         let psi = psi_deg.to_radians();
         let alpha = alpha_at(psi);
-        let k_nominal = FloorPerch::on_edge_arc(step_plant(nominal), alpha, psi).unwrap().design(&settings).unwrap().lqr.k;
+        let k_nominal = FloorPerch::on_edge_arc(step_plant(nominal), alpha, psi).unwrap().design(&settings).unwrap().k_paper();
         let (mut with_balance, mut nominal_stable, mut calibrated_stable, mut worst) = (0, 0, 0, 0.0f64);
         for draw in 1..=20 {
             let flown = drawn(draw);
             let Ok(own) = FloorPerch::on_edge_arc(step_plant(flown), alpha, psi) else { continue };
             with_balance += 1;
             let d = own.design(&settings).unwrap();
-            let radius = |k: &nalgebra::SMatrix<f64, 2, 8>| spectral_radius(&(d.discrete.f - d.discrete.g * k)).unwrap();
-            nominal_stable += usize::from(radius(&k_nominal) < 1.0);
-            let k_calibrated = FloorPerch::on_edge_arc(step_plant(calibrated(flown)), alpha, psi).unwrap().design(&settings).unwrap().lqr.k;
-            let r = radius(&k_calibrated);
+            nominal_stable += usize::from(closed_loop_radius(&d, &k_nominal) < 1.0);
+            let k_calibrated = FloorPerch::on_edge_arc(step_plant(calibrated(flown)), alpha, psi).unwrap().design(&settings).unwrap().k_paper();
+            let r = closed_loop_radius(&d, &k_calibrated);
             worst = worst.max(r);
             calibrated_stable += usize::from(r < 1.0);
         }
@@ -365,14 +363,19 @@ fn the_perch_calibration_makes_the_arc_designs_robust() {
 /// supports, where each support's own design is unstable on the other (discrete spectral
 /// radius; measured: the face's gain on the arc at ψ 0° 1.0515, the arc's on the face 1.0339;
 /// the top law on the face 0.99949, on the arc at ψ 0–10° 0.99917–0.99918).
+/// The discrete spectral radius of design `d`'s plant closed with the gain `k` (the paper's
+/// sign, ũ = K x̄).
+fn closed_loop_radius(d: &sb_control::Design<f64>, k: &nalgebra::SMatrix<f64, 2, 8>) -> f64 {
+    sb_control::riccati::spectral_radius(&(d.discrete.f + d.discrete.g * k)).unwrap()
+}
+
 #[test]
 fn the_top_law_holds_both_supports() {
-    use sb_control::riccati::spectral_radius;
     let arc = arc_move(params());
     let settings = DesignSettings::default();
     let face = arc.face_perch().unwrap().design(&settings).unwrap();
     let k_top = arc.top_controller().unwrap().law.gain_at(0.0);
-    let radius = |d: &sb_control::Design<f64>, k: &nalgebra::SMatrix<f64, 2, 8>| spectral_radius(&(d.discrete.f + d.discrete.g * k)).unwrap();
+    let radius = closed_loop_radius;
     let on_face = radius(&face, &k_top);
     println!("top law on the face {on_face:.5}");
     assert!(on_face < 1.0);

@@ -34,11 +34,8 @@
 //! the paper's.
 
 use nalgebra::{Matrix2, Matrix6, Matrix6x2, SMatrix, SVector, Vector2};
-use sb_control::augment::augment;
-use sb_control::c2d::c2d;
 use sb_control::linearize::Linearization;
 use sb_control::observer_design::{NZ, friction_from_input, observer_from_model};
-use sb_control::riccati::{dare_residual, dlqr, spectral_radius};
 use sb_control::{Design, DesignError, DesignSettings, ObserverDesign, ObserverSettings};
 use sb_model::floating_base::FbCoords;
 use sb_model::{Equilibrium, Input, Mode, Params, State};
@@ -324,16 +321,10 @@ impl FloorPerch {
     /// The paper's design path at this balance (module docs).
     ///
     /// # Errors
-    /// [`DesignError::Singular`] if it cannot be linearized or discretized; the Riccati errors.
+    /// [`DesignError::Singular`] if it cannot be linearized or discretized; as
+    /// [`sb_control::design::design_linear`] (which runs the path from the linearization).
     pub fn design(&self, settings: &DesignSettings<f64>) -> Result<Design<f64>, DesignError> {
         let linear = self.linearize().ok_or(DesignError::Singular)?;
-        let (a_aug, b_aug) = augment(&linear);
-        let qc = settings.weights.q();
-        let rc = settings.weights.r() * settings.r_scale;
-        let discrete = c2d(&a_aug, &b_aug, &qc, &rc, settings.h).ok_or(DesignError::Singular)?;
-        let lqr = dlqr(&discrete.f, &discrete.g, &discrete.q, &discrete.r, &discrete.n, &settings.riccati)?;
-        let radius = spectral_radius(&(discrete.f - discrete.g * lqr.k)).ok_or(DesignError::Singular)?;
-        let residual = dare_residual(&discrete.f, &discrete.g, &discrete.q, &discrete.r, &discrete.n, &lqr.p);
-        Ok(Design { equilibrium: self.equilibrium, linear, a_aug, b_aug, qc, rc, discrete, lqr, spectral_radius: radius, dare_residual: residual })
+        sb_control::design::design_linear(&self.equilibrium, linear, settings)
     }
 }

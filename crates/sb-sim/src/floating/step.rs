@@ -79,10 +79,15 @@ impl ArcMove {
         (self.psi0 + p.r() / p.r_rho() * (phi - self.phi0)).max(0.0)
     }
 
-    /// φ where the idler's contact reaches the cylinder's top.
-    pub fn phi_top(&self) -> f64 {
+    /// φ where the idler's centre is at ψ (the inverse of [`Self::psi_at`] on the arc).
+    pub fn phi_at(&self, psi: f64) -> f64 {
         let p = self.plant.params();
-        self.phi0 - (p.r_rho() / p.r()) * self.psi0
+        self.phi0 + (p.r_rho() / p.r()) * (psi - self.psi0)
+    }
+
+    /// φ where the idler's contact reaches the cylinder's top (ψ = 0).
+    pub fn phi_top(&self) -> f64 {
+        self.phi_at(0.0)
     }
 
     /// φ at the move's end, [`ON_THE_FACE`] past the top.
@@ -146,24 +151,13 @@ impl ArcMove {
     /// # Errors
     /// Either perch without a balance or a linearization, or no LQR.
     pub fn top_controller(&self) -> Result<OnSupport<Controller<f64, 1>>, String> {
-        use sb_control::augment::augment;
-        use sb_control::c2d::c2d;
-        use sb_control::linearize::Linearization;
-        use sb_control::riccati::dlqr;
-        let s = DesignSettings::default();
-        let lin_of = |f: FloorPerch| f.linearize().ok_or_else(|| "a perch that cannot be linearized".to_string());
-        let (top, face) = (lin_of(self.perch_at(self.phi_top())?)?, lin_of(self.face_perch()?)?);
-        let lin = Linearization { a: top.a * (1.0 - TOP_BLEND) + face.a * TOP_BLEND, b: top.b * (1.0 - TOP_BLEND) + face.b * TOP_BLEND };
-        let (a_aug, b_aug) = augment(&lin);
-        let d = c2d(&a_aug, &b_aug, &s.weights.q(), &(s.weights.r() * s.r_scale), s.h).ok_or("the top law's model cannot be discretized")?;
-        let k = dlqr(&d.f, &d.g, &d.q, &d.r, &d.n, &s.riccati).map_err(|e| format!("the top law's LQR: {e}"))?.k_paper();
-        Ok(OnSupport { law: Controller::new(GainSchedule::constant(k), Self::settings()), support: Support::Edge })
-    }
-
-    /// φ where the idler's centre is at ψ.
-    pub fn phi_at(&self, psi: f64) -> f64 {
-        let p = self.plant.params();
-        self.phi0 + (p.r_rho() / p.r()) * (psi - self.psi0)
+        let top = self.perch_at(self.phi_top())?;
+        let lin_of = |f: &FloorPerch| f.linearize().ok_or_else(|| "a perch that cannot be linearized".to_string());
+        let (a, b) = (lin_of(&top)?, lin_of(&self.face_perch()?)?);
+        let blend = sb_control::linearize::Linearization { a: a.a * (1.0 - TOP_BLEND) + b.a * TOP_BLEND, b: a.b * (1.0 - TOP_BLEND) + b.b * TOP_BLEND };
+        // The same pose and u* on both supports: recorded at the top's.
+        let d = sb_control::design::design_linear(&top.equilibrium, blend, &DesignSettings::default()).map_err(|e| format!("the top law's design: {e}"))?;
+        Ok(OnSupport { law: Controller::new(GainSchedule::constant(d.k_paper()), Self::settings()), support: Support::Edge })
     }
 
     /// The arc law until the estimate's φ passes ψ = [`TOP_FROM_DEG`], then the top law over
