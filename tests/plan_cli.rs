@@ -97,6 +97,16 @@ fn plan_files_keep_their_planner_settings() {
     let again = sb_control::planner::plan(&b.build().unwrap(), &sb_model::Stair::residential(), &steep.settings.unwrap()).unwrap();
     assert!((again.path.alpha().last().unwrap().to_degrees() - 145.0).abs() < 1e-9);
     std::fs::remove_file(&file).unwrap();
+    // Held to a start (the transfer's touch, issue 16): written, read back, and absent before.
+    assert_eq!(steep.settings.unwrap().start_alpha, None);
+    let (code, out, err) = cli(&["plan", "--param", "sigma_S=8", "--end-clearance", "0", "--end-alpha-min", "146", "--start-alpha", "162", "--out", f]);
+    assert_eq!(code, 0, "{out}{err}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("start_alpha_deg = 162"), "{text}");
+    let started = switchblade::sim::plan_file::parse(&text, sb_model::ParamsBuilder::default()).unwrap();
+    assert!((started.settings.unwrap().start_alpha.unwrap().to_degrees() - 162.0).abs() < 1e-9);
+    assert!((started.knots[0].1.to_degrees() - 162.0).abs() < 1e-9, "{:?}", started.knots[0]);
+    std::fs::remove_file(&file).unwrap();
 }
 
 #[test]

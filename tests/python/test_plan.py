@@ -125,3 +125,18 @@ def test_the_climb_can_end_steep_for_the_step_onto_the_top_face():
     assert r["completed"]
     with pytest.raises(ValueError):
         sb.plan(STRONG, end_alpha_min_deg=float("nan"))
+
+
+def test_the_climb_can_start_at_the_transfers_touch():
+    """start_alpha_deg starts the climb on the grid's row nearest it, the far end on the floor
+    (issue 16: the floor -> edge transfer hands over at its touch's alpha): the sigma_S = 8
+    plan from 162 deg to the run's end at >= 146 deg starts at 162 deg and, the slope limit
+    allowing no more, ends at 151 deg; the settings carry it; outside the grid it is a
+    PlanError (a ValueError)."""
+    held = sb.plan(STRONG, end_clearance=0.0, end_alpha_min_deg=146.0, start_alpha_deg=162.0)
+    assert np.degrees(held["alpha"][0]) == pytest.approx(162.0, abs=1e-9)
+    assert np.degrees(held["alpha"][-1]) == pytest.approx(151.0, abs=1e-9)
+    assert held["settings"]["start_alpha_deg"] == 162.0
+    assert "start_alpha_deg" not in sb.plan(STRONG)["settings"]
+    with pytest.raises(ValueError):
+        sb.plan(STRONG, start_alpha_deg=179.0)

@@ -58,6 +58,11 @@ pub struct PlanSettings {
     /// (eq 17's arcsine argument reaches 1), and the arc's step starts from 146°
     /// (`crates/sb-sim/tests/arc_perch.rs`).
     pub end_alpha_min: f64,
+    /// The climb's start tread angle \[rad\] (default `None`: any row). `Some(α)` keeps only
+    /// the grid's row nearest α (within half a row) as a start: the whole staircase (issue 16)
+    /// hands the climb over from the floor → edge transfer at its touch's α (164°), where the
+    /// far end rests on the floor at w_S(α).
+    pub start_alpha: Option<f64>,
 }
 
 impl Default for PlanSettings {
@@ -72,6 +77,7 @@ impl Default for PlanSettings {
             tilt_reserve: 0.05,
             max_chassis_angle: 80f64.to_radians(),
             end_alpha_min: 0.0,
+            start_alpha: None,
         }
     }
 }
@@ -329,6 +335,15 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
         return Err(PlanError::Setting("end_alpha_min must not exceed alpha_max"));
     }
     let (n, m) = (s.w_steps, s.alpha_steps);
+    let row_step = (s.alpha_max - s.alpha_min) / (m - 1) as f64;
+    // The one start row when the start's α is given: the nearest, within half a row.
+    let start_row = match s.start_alpha {
+        None => None,
+        Some(a) if a.is_finite() && (s.alpha_min - 0.5 * row_step..=s.alpha_max + 0.5 * row_step).contains(&a) => {
+            Some((((a - s.alpha_min) / row_step).round() as usize).min(m - 1))
+        }
+        Some(_) => return Err(PlanError::Setting("start_alpha must be finite and within [alpha_min, alpha_max]")),
+    };
     let (w_lo, w_hi) = (s.end_clearance, len - s.end_clearance);
     let w_at = |i: usize| w_lo + (w_hi - w_lo) * i as f64 / (n - 1) as f64;
     let a_at = |j: usize| s.alpha_min + (s.alpha_max - s.alpha_min) * j as f64 / (m - 1) as f64;
@@ -359,6 +374,9 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
     let mut any_geometric_start = false;
     let start: Vec<_> = (0..m)
         .map(|j| {
+            if start_row.is_some_and(|r| r != j) {
+                return None;
+            }
             let a = a_at(j);
             let ws = stair.start_w(p, a)?;
             if !(w_lo - 1e-12..=w_hi).contains(&ws) || stair.far_end_within_run(p, ws, a) < 0.0 {
@@ -379,7 +397,7 @@ pub fn plan(p: &Params<f64>, stair: &Stair<f64>, settings: &PlanSettings) -> Res
             },
         });
     }
-    let jump = ((s.max_slope * dw) / ((s.alpha_max - s.alpha_min) / (m - 1) as f64) + 1e-9) as usize; // floor: the ratio is positive
+    let jump = ((s.max_slope * dw) / row_step + 1e-9) as usize; // floor: the ratio is positive
     let grid = Grid { cols: n, rows: m, margin, dw, start, jump };
     let Some(found) = solve_grid(&grid) else {
         // The furthest column any start reaches, for the message.

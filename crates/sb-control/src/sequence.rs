@@ -6,7 +6,12 @@
 //! `HandOver(edge, HandOver(arc, top))` the climb 0, the arc 1, the top 2. A phase is entered
 //! when the chain hands over to its law, i.e. on the estimate's sprocket angle φ̂ passing the
 //! hand-over's angle (the sensors alone: the encoders and the filter). The chain may hand back
-//! (the idler rolling back over a hand-over's angle); the phase follows it.
+//! (the idler rolling back over a hand-over's angle); the phase follows it. The whole step
+//! (`sb_sim::floating::staircase`) puts the approach and the transfer in front:
+//! [`crate::approach::Approach`]'s drive is phase 0 (left at the touch seen from the sprocket's
+//! rate), [`crate::transfer::Transfer`]'s swing and unloading the next two (left at θ₁ on the
+//! chassis encoder, at the belt's travel on the tread-shaft encoder), the edge controller's
+//! phases after; a [`crate::nearest::Nearest`] family is its active member's.
 //!
 //! **Timeouts.** Phase k must be left (a later phase entered) by `deadlines[k]` \[s\] after the
 //! maneuver's start (the planned end of its move plus a margin); the last phase has no
@@ -15,13 +20,17 @@
 //!
 //! **Safe state** ([`Progress::Safe`], u = 0, with its [`Abort`] reason, and it stays there): a
 //! non-finite estimate or reference, a tracking error |α̂ − α*| or |θ̂ − θ*| beyond `max_error`
-//! \[rad\], or a phase past its deadline. u = 0 is the motors off: for a robot balanced on an edge
-//! that is a controlled stop, not a recovery; the reason is what the log and the firmware's
-//! supervisor need.
+//! \[rad\] (against the reference the law tracks, [`Law::tracking`]), a phase's own law giving
+//! up ([`Phased::gave_up`]), or a phase past its deadline. u = 0 is the motors off: for a
+//! robot balanced on an edge that is a controlled stop, not a recovery; the reason is what the
+//! log and the firmware's supervisor need.
 //!
 //! No allocation, no panic path; `f32` or `f64`.
 
+use crate::approach::{Approach, ApproachPhase};
 use crate::controller::{Command, Controller, Law};
+use crate::nearest::Nearest;
+use crate::transfer::{Phase as TransferPhase, Transfer};
 use crate::estimator::Support;
 use crate::handover::{Bumpless, HandOver, OnSupport, Side};
 use crate::trajectory::Reference;
@@ -31,8 +40,13 @@ use sb_model::{Real, State};
 pub trait Phased {
     /// How many phases the law has.
     const PHASES: u8;
-    /// The phase running now, in 0..PHASES.
+    /// The phase running now, in 0..PHASES (once the law gave up, the one it gave up in).
     fn phase(&self) -> u8;
+    /// Whether the law stopped itself in its own safe state (u = 0 with its own reason, e.g.
+    /// the transfer's [`crate::transfer::Phase::Safe`]). Default: never.
+    fn gave_up(&self) -> bool {
+        false
+    }
 }
 
 impl<T: Real, const N: usize> Phased for Controller<T, N> {
@@ -59,6 +73,50 @@ impl<T: Real, A: Bumpless<T> + Phased, B: Bumpless<T> + Phased> Phased for HandO
     }
 }
 
+/// The approach's drive is phase 0, the next law's phases follow.
+impl<T: Real, F: Law<T>, N: Law<T> + Phased, D: FnMut(T) -> Reference<T>> Phased for Approach<T, F, N, D> {
+    const PHASES: u8 = 1 + N::PHASES;
+    fn phase(&self) -> u8 {
+        match Approach::phase(self) {
+            ApproachPhase::Handed => 1 + self.next().phase(),
+            ApproachPhase::Driving | ApproachPhase::Safe(_) => 0,
+        }
+    }
+    fn gave_up(&self) -> bool {
+        match Approach::phase(self) {
+            ApproachPhase::Handed => self.next().gave_up(),
+            ApproachPhase::Driving => false,
+            ApproachPhase::Safe(_) => true,
+        }
+    }
+}
+
+/// The family member that runs (before the first step, the default one).
+impl<T: Real, L: Law<T> + Phased, const M: usize> Phased for Nearest<T, L, M> {
+    const PHASES: u8 = L::PHASES;
+    fn phase(&self) -> u8 {
+        self.active().phase()
+    }
+    fn gave_up(&self) -> bool {
+        self.active().gave_up()
+    }
+}
+
+/// The swing 0, the unloading 1, then the edge controller's phases.
+impl<T: Real, const N: usize, L: Law<T> + Phased, A: FnMut(T, &Reference<T>) -> Reference<T>> Phased for Transfer<T, N, L, A> {
+    const PHASES: u8 = 2 + L::PHASES;
+    fn phase(&self) -> u8 {
+        match self.given_up_in().unwrap_or(Transfer::phase(self)) {
+            TransferPhase::Swing | TransferPhase::Safe(_) => 0,
+            TransferPhase::Unload => 1,
+            TransferPhase::Balance => 2 + self.balance().phase(),
+        }
+    }
+    fn gave_up(&self) -> bool {
+        matches!(Transfer::phase(self), TransferPhase::Safe(_)) || self.balance().gave_up()
+    }
+}
+
 /// Why the maneuver stopped.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Abort {
@@ -73,6 +131,12 @@ pub enum Abort {
         phase: u8,
         /// The larger of the two errors \[rad\].
         error: f64,
+    },
+    /// The phase's own law gave up ([`Phased::gave_up`]; its reason is the law's, e.g. the
+    /// transfer's [`crate::transfer::Abort`]).
+    Law {
+        /// The phase it gave up in.
+        phase: u8,
     },
     /// The phase was not left by its deadline.
     Timeout {
@@ -174,7 +238,10 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
         if !estimate.iter().all(|v| v.finite()) || !reference.is_finite() {
             return self.stop(Abort::NonFinite { phase });
         }
-        let error = (estimate[1] - reference.x[1]).abs().max((estimate[2] - reference.x[2]).abs());
+        // Against the reference the law tracks (the loop's, or the one a phase makes itself: the
+        // approach's drive, the transfer's swing and climb), as of its last step.
+        let tracked = self.law.tracking(reference);
+        let error = (estimate[1] - tracked.x[1]).abs().max((estimate[2] - tracked.x[2]).abs());
         if error > self.watch.max_error {
             return self.stop(Abort::Tracking { phase, error: error.to_f64() });
         }
@@ -186,6 +253,9 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
         }
         self.steps = self.steps.saturating_add(1);
         let t = T::lit(f64::from(self.steps)) * self.watch.h;
+        if self.law.gave_up() {
+            return self.stop(Abort::Law { phase: now });
+        }
         // A phase is done once a later one was entered; the one running now must not be
         // overdue (the last has no deadline).
         let last = P - 1;

@@ -164,6 +164,8 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     anchor: Option<State<T>>,
     /// φ − α at the unloading's start \[rad\].
     belt0: T,
+    /// The phase it gave up in (meaningful once [`Phase::Safe`]).
+    given_up_in: Phase,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -182,7 +184,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero() };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing };
         law.last = law.reference();
         law
     }
@@ -217,7 +219,20 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         Reference { x: State::new(t.phi, t.alpha, theta, T::zero(), T::zero(), rate), u: Input::new(u1, u2) }
     }
 
+    /// The edge controller, the balance phase's law.
+    #[must_use]
+    pub fn balance(&self) -> &L {
+        &self.balance
+    }
+
+    /// The phase it gave up in (`Swing`, `Unload` or `Balance`), once in [`Phase::Safe`].
+    #[must_use]
+    pub fn given_up_in(&self) -> Option<Phase> {
+        matches!(self.phase, Phase::Safe(_)).then_some(self.given_up_in)
+    }
+
     fn give_up(&mut self, why: Abort) -> Command<T> {
+        self.given_up_in = self.phase;
         self.phase = Phase::Safe(why);
         Command::safe()
     }

@@ -232,6 +232,8 @@ fn bad_stairs_settings_and_unreachable_plans_are_named() {
         PlanSettings { tilt_reserve: f64::NAN, ..s },
         PlanSettings { end_alpha_min: 176f64.to_radians(), ..s },
         PlanSettings { end_alpha_min: f64::NAN, ..s },
+        PlanSettings { start_alpha: Some(f64::NAN), ..s },
+        PlanSettings { start_alpha: Some(3.1), ..s },
     ] {
         assert!(matches!(plan(&p, &Stair::residential(), &bad), Err(PlanError::Setting(_))), "{bad:?}");
     }
@@ -267,4 +269,31 @@ fn the_end_can_be_held_steep() {
     let steep = plan(&p, &stair, &PlanSettings { end_alpha_min: 174f64.to_radians(), ..free }).unwrap();
     println!("held to 174: worst {:.4} ({:?})", steep.worst_margin, steep.binding);
     assert!(!steep.feasible() && steep.worst_margin < 0.0);
+}
+
+/// The climb's start held to one tread angle (issue 16: the floor → edge transfer hands over
+/// at its touch's α, the far end on the floor). σ_S = 8, the run's end at α* ≥ 146°: free, the
+/// plan starts at 130° (w* 3.1 mm); held to 162°, it starts on that row at the two-contact
+/// pose's w_S(162°) = 0.1208 m and, the slope limit (2 rad/m) allowing no steeper descent,
+/// ends at 151° (worst margin 0.467, lower than free); held to a row the grid rounds to (the
+/// nearest, within half a row) it is that row; where the far end cannot reach the floor or no
+/// balance exists (100°), no start.
+#[test]
+fn the_start_can_be_held_to_the_touch() {
+    let mut b = Params::<f64>::builder();
+    b.sigma_s = 8.0;
+    b.normal_force = sb_model::params::NormalForce::Static;
+    let p = b.build().unwrap();
+    let stair = Stair::residential();
+    let free = PlanSettings { end_clearance: 0.0, end_alpha_min: 146f64.to_radians(), ..PlanSettings::default() };
+    let a = plan(&p, &stair, &free).unwrap();
+    let held = plan(&p, &stair, &PlanSettings { start_alpha: Some(162f64.to_radians()), ..free }).unwrap();
+    let (w, al) = (held.path.w(), held.path.alpha());
+    println!("free: starts at {:.2} deg, w {:.4}; held to 162: starts at {:.2} deg, w {:.4}, ends at {:.2} deg, worst {:.4} (free {:.4})", a.path.alpha()[0].to_degrees(), a.path.w()[0], al[0].to_degrees(), w[0], al.last().unwrap().to_degrees(), held.worst_margin, a.worst_margin);
+    assert!((a.path.alpha()[0].to_degrees() - 130.0).abs() < 1e-9);
+    assert!((al[0].to_degrees() - 162.0).abs() < 1e-9 && (w[0] - stair.start_w(&p, al[0]).unwrap()).abs() < 1e-15);
+    assert!((al.last().unwrap().to_degrees() - 151.0).abs() < 1e-9 && held.worst_margin < a.worst_margin && held.worst_margin > 0.4);
+    let near = plan(&p, &stair, &PlanSettings { start_alpha: Some(162.2f64.to_radians()), ..free }).unwrap();
+    assert_eq!(near.path, held.path);
+    assert!(matches!(plan(&p, &stair, &PlanSettings { start_alpha: Some(100f64.to_radians()), ..free }), Err(PlanError::NoStart { .. })));
 }

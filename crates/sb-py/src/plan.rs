@@ -15,7 +15,9 @@ use crate::params::PyParams;
 /// and stiction at that alpha, a reserve for a tilt `tilt_reserve` [rad]), within eq (17) with
 /// |theta*| <= `max_chassis_angle_deg`, |d alpha*/d w*| <= `max_slope` [rad/m], and
 /// `end_clearance` [m] of tread kept free at each end, alpha* >= `end_alpha_min_deg` at the
-/// climb's end (the step onto the top face starts where the robot balances at the run's end), and, given `edge_friction` (the treads'
+/// climb's end (the step onto the top face starts where the robot balances at the run's end),
+/// the climb's start on the grid's row nearest `start_alpha_deg` if given (the floor → edge
+/// transfer's touch), and, given `edge_friction` (the treads'
 /// Coulomb coefficient on the edge), |alpha* - 90 deg| <= atan(edge_friction), where the treads
 /// can perch at rest (default None: the paper's rolling, no limit); by dynamic programming on a
 /// grid of `w_steps` x `alpha_steps` points.
@@ -30,7 +32,7 @@ use crate::params::PyParams;
 /// Raises PlanError (a ValueError) for an impossible stair (a rise beyond what the tread
 /// spans, a non-positive run), bad settings, or no path (naming why).
 #[pyfunction]
-#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, end_alpha_min_deg = 0.0, alpha_steps = 161, w_steps = 45, edge_friction = None))]
+#[pyo3(signature = (params = None, rise = 0.178, run = 0.279, *, tilt_reserve = 0.05, max_chassis_angle_deg = 80.0, max_slope = 2.0, end_clearance = 0.02, end_alpha_min_deg = 0.0, alpha_steps = 161, w_steps = 45, edge_friction = None, start_alpha_deg = None))]
 #[allow(clippy::too_many_arguments)]
 fn plan<'py>(
     py: Python<'py>,
@@ -45,6 +47,7 @@ fn plan<'py>(
     alpha_steps: usize,
     w_steps: usize,
     edge_friction: Option<f64>,
+    start_alpha_deg: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params.map_or_else(sb_model::Params::<f64>::switchblade, |p| p.get().inner);
     let settings = PlanSettings {
@@ -53,6 +56,7 @@ fn plan<'py>(
         max_slope,
         end_clearance,
         end_alpha_min: end_alpha_min_deg.to_radians(),
+        start_alpha: start_alpha_deg.map(f64::to_radians),
         alpha_steps,
         w_steps,
         ..PlanSettings::default()
@@ -85,6 +89,9 @@ fn plan<'py>(
     given.set_item("w_steps", settings.w_steps)?;
     if let Some(mu) = edge_friction {
         given.set_item("edge_friction", mu)?;
+    }
+    if let Some(a) = start_alpha_deg {
+        given.set_item("start_alpha_deg", a)?;
     }
     d.set_item("settings", given)?;
     Ok(d)

@@ -444,6 +444,7 @@ fn replan_of(d: &Bound<'_, PyDict>) -> PyResult<Option<(sb_model::Stair<f64>, sb
             "max_slope" => settings.max_slope = float(&name, &v)?,
             "end_clearance" => settings.end_clearance = float(&name, &v)?,
             "end_alpha_min_deg" => settings.end_alpha_min = float(&name, &v)?.to_radians(),
+            "start_alpha_deg" => settings.start_alpha = Some(float(&name, &v)?.to_radians()),
             "alpha_steps" => settings.alpha_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
             "w_steps" => settings.w_steps = v.extract().map_err(|_| type_error(format!("{name} must be an int")))?,
             "edge_friction" => edge_friction = Some(float(&name, &v)?),

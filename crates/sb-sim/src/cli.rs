@@ -384,6 +384,10 @@ pub struct PlanArgs {
     /// edge at the run's end, for the step onto the top face (with --end-clearance 0)
     #[arg(long, value_name = "DEG", value_parser = number, help_heading = "Planner")]
     pub end_alpha_min: Option<f64>,
+    /// The climb's start tread angle (deg): the grid row nearest it is the only start (the
+    /// floor -> edge transfer touches at 164 deg)
+    #[arg(long, value_name = "DEG", value_parser = number, help_heading = "Planner")]
+    pub start_alpha: Option<f64>,
     /// Coulomb coefficient of the treads on the edge: keep alpha* where they can perch,
     /// |alpha* - 90 deg| <= atan(MU) (default: the paper's rolling, no limit)
     #[arg(long, value_name = "MU", value_parser = number, help_heading = "Planner")]

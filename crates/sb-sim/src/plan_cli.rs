@@ -31,6 +31,7 @@ pub fn settings(a: &PlanArgs) -> PlanSettings {
     if let Some(v) = a.end_alpha_min {
         s.end_alpha_min = v.to_radians();
     }
+    s.start_alpha = a.start_alpha.map(f64::to_radians);
     match a.edge_friction {
         Some(mu) => s.with_edge_friction(mu),
         None => s,

@@ -76,6 +76,9 @@ struct PlannerTable {
     /// Absent in files written before it: no end constraint.
     #[serde(default)]
     end_alpha_min_deg: f64,
+    /// Absent: any start row (and in files written before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    start_alpha_deg: Option<f64>,
 }
 
 impl From<&PlanSettings> for PlannerTable {
@@ -90,6 +93,7 @@ impl From<&PlanSettings> for PlannerTable {
             tilt_reserve: s.tilt_reserve,
             max_chassis_angle_deg: s.max_chassis_angle.to_degrees(),
             end_alpha_min_deg: s.end_alpha_min.to_degrees(),
+            start_alpha_deg: s.start_alpha.map(f64::to_degrees),
         }
     }
 }
@@ -106,6 +110,7 @@ impl From<&PlannerTable> for PlanSettings {
             tilt_reserve: t.tilt_reserve,
             max_chassis_angle: t.max_chassis_angle_deg.to_radians(),
             end_alpha_min: t.end_alpha_min_deg.to_radians(),
+            start_alpha: t.start_alpha_deg.map(f64::to_radians),
         }
     }
 }

@@ -704,6 +704,7 @@ def plan(
     alpha_steps: int = 161,
     w_steps: int = 45,
     edge_friction: Optional[float] = None,
+    start_alpha_deg: Optional[float] = None,
 ) -> Dict[str, Any]:
     """The climb of a stair (rise, run [m]) planned on the equilibrium manifold: the path of
     largest worst torque margin, by dynamic programming. Returns "feasible", "worst_margin",
@@ -712,8 +713,9 @@ def plan(
     ``simulate("climb", plan=...)`` flies it, and makes it again for a robot the perch
     calibration measures to differ from its model. ``edge_friction`` (the treads' Coulomb
     coefficient on the edge) keeps alpha* where they can perch, |alpha* - 90 deg| <= atan(mu);
-    ``end_alpha_min_deg`` holds the climb's end to alpha* >= it (the step onto the top face).
-    PlanError for an impossible stair, bad settings or no path."""
+    ``end_alpha_min_deg`` holds the climb's end to alpha* >= it (the step onto the top face);
+    ``start_alpha_deg`` starts it on the grid's row nearest it (the floor -> edge transfer's
+    touch). PlanError for an impossible stair, bad settings or no path."""
 
 def decode_telemetry(
     capture: Union[str, "os.PathLike[str]"],

@@ -10,7 +10,9 @@
 //! - [`transfer`]: the floor → edge transfer's pose and its statics on two contacts, the table
 //!   the firmware's transfer law ([`sb_control::transfer`]) flies;
 //! - [`step`]: the step from the edge onto the top face, the idler rolling over the edge
-//!   cylinder: its move, law (arc perches, then the top law), references and filter.
+//!   cylinder: its move, law (arc perches, then the top law), references and filter;
+//! - [`staircase`]: one step of the staircase, the whole maneuver (approach, transfer, climb,
+//!   arc, top) as one law watched as six phases.
 //!
 //! The closed loop ([`crate::closed_loop::run_flown`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
@@ -18,6 +20,7 @@
 pub mod floor_perch;
 pub mod hybrid;
 pub mod plant;
+pub mod staircase;
 pub mod step;
 pub mod transfer;
 

@@ -370,44 +370,17 @@ pub fn fly_approach(
     // floor perch's estimate of α at the hand-over picks one. The middle one is the touch's own
     // (its loop reference and Kalman filter are the flight's).
     let (mut perch, mut observer) = (Reference::from(pose.edge), None);
-    let mut keys = [0.0; FAMILY];
-    let mut laws = Vec::with_capacity(FAMILY);
-    for (k, key) in keys.iter_mut().enumerate() {
-        if k == FAMILY / 2 {
-            *key = pose.alpha;
-            let (law, r, o) = transfer_law(plant, pose, settings, after, sensing)?;
+    let transfer = transfer_family(&p, pose, |at, own| {
+        if own {
+            let (law, r, o) = transfer_law(plant, at, settings, after, sensing)?;
             (perch, observer) = (r, o);
-            laws.push(law);
+            Ok(law)
         } else {
-            *key = pose.alpha + (k as f64 - (FAMILY / 2) as f64) * FAMILY_STEP;
-            laws.push(transfer_law(plant, &pose.at(&p, *key)?, settings, after, crate::closed_loop::Sensing::Ideal)?.0);
+            Ok(transfer_law(plant, at, settings, after, crate::closed_loop::Sensing::Ideal)?.0)
         }
-    }
-    let laws: [_; FAMILY] = laws.try_into().map_err(|_| "transfer family size".to_string())?;
-    let transfer = sb_control::nearest::Nearest::new(laws, keys, 1, FAMILY / 2);
-    let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
+    })?;
+    let (z0, zd0, floor, drive) = approach_start(plant, pose, start)?;
     let floor_law = floor_controller(&floor)?;
-    // The touch pose, rolled back along the floor by `back` (x and φ together, the idler rolling).
-    let (z_touch, zd0) = two_contact_state(plant, pose, pose.theta_floor);
-    let toward = -z_touch[0].signum();
-    let mut z0 = z_touch;
-    z0[0] -= toward * start.back;
-    z0[3] -= toward * start.back / p.r();
-    // φ*(τ): the rate eases in over 1 s (smoothstep), then holds.
-    let (phi0, rate, ramp) = (z0[3], toward * start.speed / p.r(), 1.0);
-    let eq = floor.equilibrium;
-    let drive = move |tau: f64| {
-        let sigma = (tau / ramp).clamp(0.0, 1.0);
-        let (phi, phid) = if tau < ramp {
-            (phi0 + rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma), rate * sigma * sigma * (3.0 - 2.0 * sigma))
-        } else {
-            (phi0 + rate * (tau - 0.5 * ramp), rate)
-        };
-        let mut r = Reference::from(eq);
-        r.x[0] = phi;
-        r.x[3] = phid;
-        r
-    };
     let mut law = Approach::new(
         floor_law,
         transfer,
@@ -441,6 +414,70 @@ pub fn fly_approach(
         record,
     )?;
     Ok((run, law.phase(), law.next().active().phase(), law.handed_at()))
+}
+
+/// The approach's transfer family ([`sb_control::nearest`]): `make` at the touch's pose (its
+/// second argument `true`: the touch's own, whose loop reference and filter a flight takes) and
+/// at [`FAMILY`] − 1 neighbours [`FAMILY_STEP`] apart in α, keyed by α (the floor perch's
+/// estimate of α at the hand-over picks one).
+///
+/// # Errors
+/// `make`'s, or a neighbour without a pose.
+pub fn transfer_family<L: sb_control::Law<f64>>(
+    p: &Params<f64>,
+    pose: &TransferPose,
+    mut make: impl FnMut(&TransferPose, bool) -> Result<L, String>,
+) -> Result<sb_control::nearest::Nearest<f64, L, FAMILY>, String> {
+    let mut keys = [0.0; FAMILY];
+    let mut laws = Vec::with_capacity(FAMILY);
+    for (k, key) in keys.iter_mut().enumerate() {
+        if k == FAMILY / 2 {
+            *key = pose.alpha;
+            laws.push(make(pose, true)?);
+        } else {
+            *key = pose.alpha + (k as f64 - (FAMILY / 2) as f64) * FAMILY_STEP;
+            laws.push(make(&pose.at(p, *key)?, false)?);
+        }
+    }
+    let laws: [L; FAMILY] = laws.try_into().map_err(|_| "transfer family size".to_string())?;
+    Ok(sb_control::nearest::Nearest::new(laws, keys, 1, FAMILY / 2))
+}
+
+/// Where an approach starts and what it drives: the touch pose (the two-contact state at the
+/// floor perch's θ₀) rolled back along the floor by `start.back` (x and φ together, the idler
+/// rolling), the floor perch on the idler at the pose's α, and the drive's reference φ*(τ) (the
+/// rate eased in over 1 s by a smoothstep, then held at `start.speed`), τ since the start \[s\].
+///
+/// # Errors
+/// No balance on the idler at the pose's α.
+#[allow(clippy::type_complexity)]
+pub fn approach_start(
+    plant: &FloatingPlant,
+    pose: &TransferPose,
+    start: ApproachStart,
+) -> Result<(FbCoords<f64>, FbCoords<f64>, super::floor_perch::FloorPerch, impl FnMut(f64) -> sb_control::Reference<f64> + Copy + use<>), String> {
+    let p = *plant.params();
+    let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
+    let (z_touch, zd0) = two_contact_state(plant, pose, pose.theta_floor);
+    let toward = -z_touch[0].signum();
+    let mut z0 = z_touch;
+    z0[0] -= toward * start.back;
+    z0[3] -= toward * start.back / p.r();
+    let (phi0, rate, ramp) = (z0[3], toward * start.speed / p.r(), 1.0);
+    let eq = floor.equilibrium;
+    let drive = move |tau: f64| {
+        let sigma = (tau / ramp).clamp(0.0, 1.0);
+        let (phi, phid) = if tau < ramp {
+            (phi0 + rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma), rate * sigma * sigma * (3.0 - 2.0 * sigma))
+        } else {
+            (phi0 + rate * (tau - 0.5 * ramp), rate)
+        };
+        let mut r = sb_control::Reference::from(eq);
+        r.x[0] = phi;
+        r.x[3] = phid;
+        r
+    };
+    Ok((z0, zd0, floor, drive))
 }
 
 /// R_C's scale in the floor perch's design for the approach: 3. With the paper's weights

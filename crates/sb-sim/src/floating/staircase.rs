@@ -1,0 +1,312 @@
+//! One step of the staircase, the whole maneuver (issue 16): perched on the idler on the floor,
+//! the approach to the step, the floor → edge transfer, the planned climb of the edge, the
+//! idler's arc over the edge onto the top face, the face perch. One law, watched as six
+//! phases ([`sb_control::sequence`]):
+//!
+//! | phase | law | entered when |
+//! |---|---|---|
+//! | 0 drive | the floor perch's ([`super::transfer::floor_controller`]) | the start |
+//! | 1 swing | the transfer's ([`sb_control::transfer`]) | the touch, seen from the sprocket's rate ([`sb_control::approach`]) |
+//! | 2 unload | the transfer's | the chassis at θ₁ (chassis encoder) |
+//! | 3 climb | the edge controller along the planned path | the belt's travel: the idler lifted |
+//! | 4 arc | the arc perches' ([`super::step::ArcMove`]) | φ̂ past the run's end |
+//! | 5 top | the top law | φ̂ past ψ = 10° on the arc |
+//!
+//! Every entry is decided from the sensors (encoders, the filter); each phase but the last has
+//! a deadline, the tracking error a limit, and a phase's own law may give up (the approach's
+//! timeout, the transfer's); any of them ends in the safe state with its reason.
+//!
+//! **The climb's path** is the planner's ([`sb_control::planner`]), started where the transfer
+//! hands over — the far end on the floor at the touch's α, [`PlanSettings::start_alpha`] — and
+//! ended at the run's end at α* ≥ [`END_ALPHA_MIN_DEG`], where the arc starts
+//! ([`PlanSettings::end_alpha_min`]). After the hand-over the references run on the transfer's
+//! clock: the path in [`StepTimes::climb`] s, a hold at the run's end, the arc's move.
+//!
+//! **The touch's α** ([`TOUCH_ALPHA_DEG`], 162°). The floor perch on the idler needs sin θ₀ =
+//! (m ℓ − m_T L_T) sin α / (m_C L_C) < 1, α > 157.6° for the σ_S = 8 robot, and at 160° the
+//! approach tips on it; at 164° the transfer tips in the swing on this plant. From 162° the
+//! planner's slope limit (2 rad/m) reaches the run's end at 151° (worst margin 0.467), the
+//! arc's start at ψ₀ = 61°.
+//!
+//! **The stair's edge grips**: at the touch the run's normal leans 72° from vertical and
+//! perching there needs μ ≥ |cot α| = 3.1; the plant's edge is the paper's rolling one
+//! ([`MU_EDGE`]). The treads' friction is eq (2)'s with the robot's own normal-force law (the
+//! tests fly [`sb_model::params::NormalForce::Static`], as the arc's); the climb's compensator
+//! is the paper's balance one (a_S 0.06, `FrictionCompensator::paper`).
+//!
+//! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
+//! with ideal sensors the step completes, each phase entered once and in order, the run ending
+//! at the face perch. With the modelled sensors it seldom does: 3 of seeds 1–20. 14 of the 17
+//! failures are one mechanism: the idler lands on the floor again 0.1–1.5 s after the hand-over
+//! (the balance at w_S(α) has no clearance below it; the edge controller's first command pulls
+//! the belt back toward the perch it started at, and the filter's tilt, noisy right after the
+//! anchor, adds to it), and the edge controller, whose model is the edge's, drives the chassis
+//! back (u₂ = −1) and tips the robot before the sequence's tracking limit sees it (the estimate
+//! diverges with the model). Of the others, one tips in the approach, two in the swing, one at
+//! the run's end. With the IMU noiseless 9 of seeds 2–10 complete, at a third of its noise 5.
+//! Tried and not kept (seeds 1–10 each, 0–2 complete): the reference rebased onto the estimate
+//! at the hand-over, a bumpless start continuing the unloading's command, a 2 cm lift at the
+//! touch's α first (in 1 or 2 s, with a Hermite launch from the hand-over's φ, φ̇), the
+//! transfer's θ₁ shifted ±0.02–0.04 rad, the filter's process noise a tenth or its
+//! accelerometer σ ×3–10, R_C ×3–10, tighter or looser φ, φ̇ weights, lift-off at 0.01–0.04
+//! rad, no unloading overshoot, the chassis PD at ω = 20, the edge's friction from its normal
+//! force, a static-normal-force compensator; the edge controller's first step from the pose
+//! the contacts held instead of the estimate breaks the transfer scenario (1 of 10 where 10 of
+//! 10 hold the lifted perch): the filter's 7 mrad tilt bias on two contacts kicks the belt
+//! uphill at the hand-over, and that kick is what keeps the idler off the floor there.
+
+use sb_control::handover::{Direction, HandOver, OnSupport};
+use sb_control::planner::{Plan, PlanSettings, plan};
+use sb_control::sequence::{Progress, Sequence, Watch};
+use sb_control::transfer::{Phase, Transfer};
+use sb_control::{Controller, ControllerSettings, DesignSettings, FrictionCompensator, NormRule, Reference, schedule};
+use sb_model::{Params, Stair};
+
+use super::FloatingPlant;
+use super::step::{ArcMove, HYSTERESIS};
+use super::transfer::{ApproachStart, TABLE_POINTS, TransferPose, approach_start, floor_controller, floor_observer, transfer_family, transfer_settings, transfer_table};
+use crate::closed_loop::{FallLimits, LoopSettings, Run, Sensing, run_flown};
+use crate::plant::Contacts;
+
+/// The touch's tread angle \[deg\]: the climb starts there (the far end on the floor).
+pub const TOUCH_ALPHA_DEG: f64 = 162.0;
+/// The climb's end on the run's end, at least \[deg\] (the arc's start; `arc_perch.rs`).
+pub const END_ALPHA_MIN_DEG: f64 = 146.0;
+/// The edge's Coulomb coefficient: the paper's gripping edge.
+pub const MU_EDGE: f64 = 1e6;
+/// Points of the climb's gain schedule.
+pub const CLIMB_POINTS: usize = 17;
+/// The phases of [`StepLaw`].
+pub const PHASES: usize = 6;
+/// The phases' names, by index.
+pub const PHASE_NAMES: [&str; PHASES] = ["drive", "swing", "unload", "climb", "arc", "top"];
+
+/// How long each part of the maneuver takes \[s\] (the approach's drive is the distance over its
+/// speed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepTimes {
+    /// The transfer's chassis swing and its unloading ramp.
+    pub swing: f64,
+    /// See `swing`.
+    pub unload: f64,
+    /// The climb along the planned path.
+    pub climb: f64,
+    /// The hold at the run's end.
+    pub at_the_end: f64,
+    /// The arc's move onto the face.
+    pub arc: f64,
+    /// The hold on the face at the end.
+    pub on_the_face: f64,
+    /// Slack on each phase's planned end before its deadline.
+    pub slack: f64,
+}
+
+impl Default for StepTimes {
+    /// 3 s swing, 1 s ramp (the transfer scenario's), a 20 s climb, 2 s at the end, a 30 s arc
+    /// (the joined climb's), 5 s on the face, 5 s slack.
+    fn default() -> Self {
+        Self { swing: 3.0, unload: 1.0, climb: 20.0, at_the_end: 2.0, arc: 30.0, on_the_face: 5.0, slack: 5.0 }
+    }
+}
+
+/// The step's plant for robot `p` on `stair`: the lower floor a rise below the edge, the edge
+/// ([`MU_EDGE`]), its top face.
+#[must_use]
+pub fn step_plant(p: Params<f64>, stair: &Stair<f64>) -> FloatingPlant {
+    let mut plant = FloatingPlant::new(p);
+    plant.model.mu_edge = MU_EDGE;
+    plant.terrain.top_face = true;
+    plant.terrain.floor = Some(p.rho() - stair.rise);
+    plant
+}
+
+/// The planner's settings for the step: from the touch's α to the run's end at α* ≥
+/// [`END_ALPHA_MIN_DEG`], no clearance at the ends.
+#[must_use]
+pub fn plan_settings() -> PlanSettings {
+    PlanSettings { end_clearance: 0.0, end_alpha_min: END_ALPHA_MIN_DEG.to_radians(), start_alpha: Some(TOUCH_ALPHA_DEG.to_radians()), ..PlanSettings::default() }
+}
+
+/// The law after the transfer: the climb's edge controller, then the arc law and the top law.
+pub type Balance = HandOver<f64, Controller<f64, CLIMB_POINTS>, HandOver<f64, Controller<f64, 5>, OnSupport<Controller<f64, 1>>>>;
+/// The references after the transfer's hand-over, on its clock.
+pub type After = Box<dyn FnMut(f64, &Reference<f64>) -> Reference<f64> + Send>;
+/// The approach's drive reference.
+pub type Drive = Box<dyn FnMut(f64) -> Reference<f64> + Send>;
+/// The whole step's law.
+pub type StepLaw = Sequence<f64, sb_control::approach::Approach<f64, Controller<f64, 1>, sb_control::nearest::Nearest<f64, Transfer<f64, TABLE_POINTS, Boxed<Balance>, After>, { super::transfer::FAMILY }>, Drive>, PHASES>;
+
+/// A law on the heap: the transfer family's 41 members each own their balance law (the
+/// climb's 17-point schedule and the arc's), 4.6 kB apiece.
+pub struct Boxed<L>(pub Box<L>);
+
+impl<L: sb_control::Law<f64>> sb_control::Law<f64> for Boxed<L> {
+    fn step(&mut self, estimate: &sb_model::State<f64>, reference: &Reference<f64>) -> sb_control::Command<f64> {
+        self.0.step(estimate, reference)
+    }
+    fn tracking(&self, reference: &Reference<f64>) -> Reference<f64> {
+        self.0.tracking(reference)
+    }
+    fn anchor(&mut self) -> Option<sb_model::State<f64>> {
+        self.0.anchor()
+    }
+    fn support(&self) -> sb_control::Support {
+        self.0.support()
+    }
+}
+
+impl<L: sb_control::sequence::Phased> sb_control::sequence::Phased for Boxed<L> {
+    const PHASES: u8 = L::PHASES;
+    fn phase(&self) -> u8 {
+        self.0.phase()
+    }
+    fn gave_up(&self) -> bool {
+        self.0.gave_up()
+    }
+}
+
+/// The step made for a robot: the plan, the transfer's pose, the arc's move, the law, the
+/// filters and where the flight starts.
+pub struct StepManeuver {
+    /// The climb's plan.
+    pub plan: Plan,
+    /// The transfer's two-contact pose (the climb's start).
+    pub pose: TransferPose,
+    /// The arc's move from the climb's end.
+    pub arc: ArcMove,
+    /// The law.
+    pub law: Box<StepLaw>,
+    /// The filters (floor perch's, edge and arc's), with the modelled sensors and the Kalman
+    /// filter.
+    pub filters: Option<sb_control::PerSupport<f64, 9>>,
+    /// The start: perched on the idler, `back` short of the touch, at rest.
+    pub z0: sb_model::floating_base::FbCoords<f64>,
+    /// See `z0`.
+    pub zd0: sb_model::floating_base::FbCoords<f64>,
+    /// The run's duration: the nominal maneuver and the hold on the face \[s\].
+    pub duration: f64,
+}
+
+/// The maneuver for the robot `model` on `plant`'s stair (`stair`), `back` m short of the touch,
+/// with `times`; filters when `sensing` is the modelled sensors with the Kalman filter.
+///
+/// # Errors
+/// No plan (the planner's verdict, e.g. no path from the touch), no pose, design or filter on
+/// the way.
+pub fn maneuver(model: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepTimes, sensing: Sensing) -> Result<StepManeuver, String> {
+    let p = *model;
+    for (v, what) in [(times.swing, "swing"), (times.unload, "unload"), (times.climb, "climb"), (times.arc, "arc"), (times.at_the_end, "at_the_end"), (times.on_the_face, "on_the_face"), (times.slack, "slack")] {
+        if !(v.is_finite() && v >= 0.0) || (v == 0.0 && !matches!(what, "at_the_end" | "on_the_face")) {
+            return Err(format!("{what} must be positive and finite, got {v}"));
+        }
+    }
+    let plant = step_plant(p, stair);
+    let planned = plan(&p, stair, &plan_settings()).map_err(|e| format!("no climb of this stair: {e}"))?;
+    if !planned.feasible() {
+        return Err(format!("the planner finds no climb with a positive torque margin (worst {:.3})", planned.worst_margin));
+    }
+    let path = planned.path;
+    let pose = TransferPose::new(&p, stair, path.alpha()[0])?;
+    let design = DesignSettings::default();
+    let (gains, _) = schedule::<f64, CLIMB_POINTS>(&p, &path, &design, NormRule::None).map_err(|e| e.to_string())?;
+    let (_, climb_designs) = schedule::<f64, 5>(&p, &path, &design, NormRule::None).map_err(|e| e.to_string())?;
+    // The climb's law, with the paper's balance compensator (with the joined climb's, a_S = 0,
+    // the step tips within 2 s of the hand-over even with ideal sensors).
+    let edge = Controller::new(gains, ControllerSettings { friction: FrictionCompensator::paper(), ..ControllerSettings::default() });
+    let end = path.at(&p, 1.0).map_err(|e| e.to_string())?;
+    let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
+    let balance: Balance = HandOver::new(edge, arc.law()?, end.phi, HYSTERESIS, Direction::Decreasing).map_err(|e| e.to_string())?;
+    let settings = transfer_settings(&p, times.swing, times.unload, 10.0);
+    let arc_start = times.climb + times.at_the_end;
+    let arc_time = times.arc;
+    let after = move || -> After {
+        let mut last: Option<Reference<f64>> = None;
+        Box::new(move |tau: f64, r: &Reference<f64>| {
+            let next = if tau < arc_start { path.reference(&p, tau.min(times.climb), times.climb).map_err(|e| e.to_string()) } else { arc.reference(tau, arc_start, arc_time) };
+            let next = next.unwrap_or(last.unwrap_or(*r));
+            last = Some(next);
+            next
+        })
+    };
+    let family = transfer_family(&p, &pose, |at, _| Ok(Transfer::new(transfer_table::<TABLE_POINTS>(&plant, at)?, settings, Boxed(Box::new(balance)), after())))?;
+    let start = ApproachStart { back, ..ApproachStart::DEFAULT };
+    if !(back.is_finite() && back > 0.0) {
+        return Err(format!("the approach needs a positive distance, got {back} m"));
+    }
+    let (z0, zd0, floor, drive) = approach_start(&plant, &pose, start)?;
+    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, Box::new(drive) as Drive, sb_control::approach::ApproachSettings { h: settings.h, ..start.settings });
+    // Deadlines from the start: each phase's planned end plus the slack.
+    let drive_time = back / start.speed + 1.0;
+    let handed = drive_time + times.swing + times.unload;
+    let climbed = handed + arc_start;
+    let s = times.slack;
+    let deadlines = [drive_time + s, drive_time + times.swing + s, handed + s, climbed + 0.5 * times.arc + s, climbed + times.arc + s, climbed + times.arc + times.on_the_face];
+    let watch = Watch { h: settings.h, deadlines, max_error: 0.6 };
+    let law = Box::new(Sequence::new(approach, watch).map_err(|e| e.to_string())?);
+    let kalman = matches!(sensing, Sensing::Models(s) if s.state_estimator == crate::sensors::StateEstimator::Kalman);
+    let filters = if kalman {
+        // The edge model's filters along the climb, the arc perches' past the run's end, one
+        // schedule in φ* (the joined climb's); the floor perch's on the floor.
+        let h = settings.h;
+        let mut all: Vec<_> = climb_designs.iter().map(|d| sb_control::observer_design(&p, &d.equilibrium, h, &sb_control::ObserverSettings::default())).collect::<Result<_, _>>().map_err(|e| format!("the climb's filter: {e}"))?;
+        all.extend(arc.observer_designs(h)?.into_iter().filter(|d| d.equilibrium.phi < end.phi - 1e-9));
+        let all = <[_; 9]>::try_from(all).map_err(|_| "nine filter designs".to_string())?;
+        let edge = sb_control::Observer::new(sb_control::ObserverSchedule::from_designs(&all, p.g()));
+        Some(sb_control::PerSupport::new(edge, floor_observer(&floor, h)?, sb_control::Support::Floor))
+    } else {
+        None
+    };
+    Ok(StepManeuver { plan: planned, pose, arc, law, filters, z0, zd0, duration: climbed + times.arc + times.on_the_face })
+}
+
+/// A flown step.
+pub struct StepFlight {
+    /// The run.
+    pub run: Run,
+    /// Where the sequence ended (its phase, or why it stopped).
+    pub progress: Progress,
+    /// When each phase was entered \[s\].
+    pub entered: [Option<f64>; PHASES],
+    /// The transfer's phase at the end (its own reason if it gave up).
+    pub transfer: Phase,
+    /// Whether the run completed with the robot near the face perch (α within 0.05 rad, θ within
+    /// 0.1 rad), the sequence in its last phase.
+    pub on_the_face: bool,
+    /// The face perch the maneuver ends at.
+    pub face: sb_model::Equilibrium<f64>,
+    /// The hand-overs climb ↔ arc and arc ↔ top of the law that flew.
+    pub hand_overs: (u32, u32),
+}
+
+/// Flies the maneuver made for `model` on a plant with parameters `flown` (the same robot, or a
+/// drawn one), with `sensing`.
+///
+/// # Errors
+/// As [`maneuver`]; the closed loop's settings.
+pub fn fly_step(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepTimes, sensing: Sensing, record: super::transfer::Recording<'_>) -> Result<StepFlight, String> {
+    let mut m = maneuver(model, stair, back, times, sensing)?;
+    let plant = step_plant(*flown, stair);
+    // The contact leaves the run by design: no "left the tread".
+    let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
+    let loop_settings = LoopSettings { duration: m.duration, sensing, limits, retention: record.retention, scene: record.scene, ..Default::default() };
+    let contacts = super::floor_perch::perched_contacts(Contacts::stuck());
+    let h = super::FloatingHybrid::from_state(&plant, &m.z0, &m.zd0, contacts, loop_settings.tolerances).map_err(|e| e.to_string())?;
+    let perch = Reference::from(m.pose.edge);
+    let mut quiet = |_: f64| {};
+    let progress = match record.progress {
+        Some(p) => p,
+        None => &mut quiet,
+    };
+    let estimator = m.filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
+    let run = run_flown(h, &mut *m.law, estimator, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
+    let progress = m.law.progress();
+    let face = m.arc.face_perch()?.equilibrium;
+    // Ended balanced near the face perch (α within 0.05 rad, θ within 0.1 rad: with the
+    // modelled sensors the filter's tilt on the face is off by 0.02–0.04), in the last phase.
+    let at_face = run.trace.q.last().is_some_and(|q| (q[2] - face.alpha).abs() < 0.05 && (q[3] - face.theta).abs() < 0.1);
+    let on_the_face = run.end.completed() && progress == (Progress::Running { phase: (PHASES - 1) as u8 }) && at_face;
+    let flown = m.law.law.next().active();
+    let balance = &flown.balance().0;
+    let hand_overs = (balance.hand_overs(), balance.after.hand_overs());
+    Ok(StepFlight { run, progress, entered: m.law.entered(), transfer: flown.phase(), on_the_face, face, hand_overs })
+}

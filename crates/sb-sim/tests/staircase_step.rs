@@ -1,0 +1,79 @@
+//! One step of the staircase, the whole maneuver (issue 16, `sb_sim::floating::staircase`):
+//! perched on the floor 2 cm short of the touch, the approach, the transfer, the planned climb,
+//! the arc onto the top face, the face perch, one law watched as six phases.
+
+mod step;
+
+use sb_control::sequence::Progress;
+use sb_model::{Params, Stair};
+use sb_sim::closed_loop::Sensing;
+use sb_sim::floating::staircase::{PHASES, StepFlight, StepTimes, TOUCH_ALPHA_DEG, fly_step, maneuver};
+use sb_sim::floating::transfer::Recording;
+
+/// Table I with σ_S = 8, eq (2)'s static normal force (the arc's and the joined climb's robot).
+fn robot() -> Params<f64> {
+    let mut b = step::static_builder();
+    b.sigma_s = 8.0;
+    b.build().unwrap()
+}
+
+fn fly(sensing: Sensing) -> StepFlight {
+    let p = robot();
+    fly_step(&p, &p, &Stair::residential(), 0.02, StepTimes::default(), sensing, Recording::memory()).unwrap()
+}
+
+/// The maneuver's plan starts where the transfer hands over: the planner's start row is the
+/// touch's α (162°) and its first knot the two-contact pose's w_S(α) (0.1208 m), and it ends at
+/// the run's end (w = ℓ) at α* 151°, the arc's start (ψ₀ 61°).
+#[test]
+fn the_plan_starts_at_the_touch() {
+    let p = robot();
+    let m = maneuver(&p, &Stair::residential(), 0.02, StepTimes::default(), Sensing::Ideal).unwrap();
+    let (w, a) = (m.plan.path.w(), m.plan.path.alpha());
+    println!("plan w {:.4} -> {:.4} m, alpha {:.2} -> {:.2} deg, worst margin {:.3}; pose w {:.4} m", w[0], w.last().unwrap(), a[0].to_degrees(), a.last().unwrap().to_degrees(), m.plan.worst_margin, m.pose.w);
+    assert!((a[0].to_degrees() - TOUCH_ALPHA_DEG).abs() < 1e-9 && (w[0] - m.pose.w).abs() < 1e-12, "{} {} {}", a[0].to_degrees(), w[0], m.pose.w);
+    assert!((w.last().unwrap() - p.tread_length()).abs() < 1e-12 && a.last().unwrap().to_degrees() >= 146.0 - 1e-9);
+    assert!((m.arc.alpha0 - a.last().unwrap()).abs() < 1e-12 && m.plan.worst_margin > 0.4);
+}
+
+/// With ideal sensors the whole step completes: the touch is seen 2.5 s in (2 cm at 1 cm/s
+/// after a 1 s ease-in), the swing and the unloading take their 3 s and 1 s, the idler lifts
+/// 6.65 s in and the climb runs its 20 s and the 2 s hold, the arc law takes over 31.2 s in and
+/// the top law 45.4 s in, once each; the run ends at the face perch (α within 2e-4 rad, θ within
+/// 1e-3 rad), the sequence holding its last phase, |u| ≤ 1.
+#[test]
+fn one_step_with_ideal_sensors() {
+    let f = fly(Sensing::Ideal);
+    let last = f.run.trace.q.last().unwrap();
+    println!("{}; {:?}; hand-overs {:?}; entered {:?}; transfer {:?}; end (alpha, theta) ({:.5}, {:.5}), face ({:.5}, {:.5}); peak u {:?}", f.run.end, f.progress, f.hand_overs, f.entered, f.transfer, last[2], last[3], f.face.alpha, f.face.theta, f.run.trace.peak_u());
+    assert!(f.on_the_face, "{}", f.run.end);
+    assert_eq!(f.progress, Progress::Running { phase: (PHASES - 1) as u8 });
+    assert_eq!(f.hand_overs, (1, 1));
+    let entered: Vec<f64> = f.entered.iter().map(|e| e.expect("every phase entered")).collect();
+    assert!(entered.windows(2).all(|w| w[0] < w[1]), "{entered:?}");
+    assert!((2.0..3.5).contains(&entered[1]), "the touch at {}", entered[1]);
+    assert!((entered[2] - entered[1] - 3.0).abs() < 0.05 && (6.0..8.0).contains(&entered[3]), "{entered:?}");
+    assert!((last[2] - f.face.alpha).abs() < 2e-4 && (last[3] - f.face.theta).abs() < 1e-3);
+}
+
+/// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
+/// completes: **2 of 10** (of seeds 1–20: 3). Nearly every failure is the same: the idler lands
+/// on the floor again within 0.1–1.5 s of the hand-over and the edge controller, whose model is
+/// the edge's, throws the chassis back (u₂ = −1) and tips it (module docs of
+/// `sb_sim::floating::staircase`). With the IMU noiseless 9 of 9 (seeds 2–10) complete, at a
+/// third of its noise 5 of 9: the filter's tilt noise after the hand-over meets a balance with
+/// no clearance below it. Guarded here, not robust (issue 16).
+#[test]
+fn one_step_with_the_modelled_sensors() {
+    let mut done = Vec::new();
+    for seed in 1..=10u64 {
+        let f = fly(Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() }));
+        let last = f.run.trace.q.last().unwrap();
+        println!("seed {seed}: {}; {:?}; hand-overs {:?}; entered {:?}; end (alpha, theta) errors ({:+.4}, {:+.4})", f.run.end, f.progress, f.hand_overs, f.entered, last[2] - f.face.alpha, last[3] - f.face.theta);
+        if f.on_the_face {
+            done.push(seed);
+        }
+    }
+    println!("{} of 10 complete: {done:?}", done.len());
+    assert!(done.len() >= 1, "{} of 10", done.len());
+}
