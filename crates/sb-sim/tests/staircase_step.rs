@@ -57,12 +57,12 @@ fn one_step_with_ideal_sensors() {
 }
 
 /// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
-/// completes: **2 of 10** (of seeds 1–20: 3). Nearly every failure is the same: the idler lands
-/// on the floor again within 0.1–1.5 s of the hand-over and the edge controller, whose model is
-/// the edge's, throws the chassis back (u₂ = −1) and tips it (module docs of
-/// `sb_sim::floating::staircase`). With the IMU noiseless 9 of 9 (seeds 2–10) complete, at a
-/// third of its noise 5 of 9: the filter's tilt noise after the hand-over meets a balance with
-/// no clearance below it. Guarded here, not robust (issue 16).
+/// completes: **3 of 10** (seeds 1, 5, 6; of seeds 1–20: 3). 14 of the 17 failures of seeds
+/// 1–20 are the same: the idler lands on the floor again 0.5–1.5 s after the hand-over and the
+/// edge controller, whose model is the edge's, throws the chassis back (u₂ = −1) and tips it
+/// (module docs of `sb_sim::floating::staircase`); one tips in the approach, two in the swing.
+/// With the IMU noiseless 10 of 10 complete, at 0.3 of its noise 3 of 10. Guarded here, not
+/// robust (issue 16).
 #[test]
 fn one_step_with_the_modelled_sensors() {
     let mut done = Vec::new();

@@ -36,24 +36,30 @@
 //!
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
-//! at the face perch. With the modelled sensors it seldom does: 3 of seeds 1–20. 14 of the 17
-//! failures are one mechanism: the idler lands on the floor again 0.1–1.5 s after the hand-over
-//! (the balance at w_S(α) has no clearance below it; the edge controller's first command pulls
-//! the belt back toward the perch it started at, and the filter's tilt, noisy right after the
-//! anchor, adds to it), and the edge controller, whose model is the edge's, drives the chassis
-//! back (u₂ = −1) and tips the robot before the sequence's tracking limit sees it (the estimate
-//! diverges with the model). Of the others, one tips in the approach, two in the swing, one at
-//! the run's end. With the IMU noiseless 9 of seeds 2–10 complete, at a third of its noise 5.
-//! Tried and not kept (seeds 1–10 each, 0–2 complete): the reference rebased onto the estimate
-//! at the hand-over, a bumpless start continuing the unloading's command, a 2 cm lift at the
-//! touch's α first (in 1 or 2 s, with a Hermite launch from the hand-over's φ, φ̇), the
-//! transfer's θ₁ shifted ±0.02–0.04 rad, the filter's process noise a tenth or its
-//! accelerometer σ ×3–10, R_C ×3–10, tighter or looser φ, φ̇ weights, lift-off at 0.01–0.04
-//! rad, no unloading overshoot, the chassis PD at ω = 20, the edge's friction from its normal
-//! force, a static-normal-force compensator; the edge controller's first step from the pose
-//! the contacts held instead of the estimate breaks the transfer scenario (1 of 10 where 10 of
-//! 10 hold the lifted perch): the filter's 7 mrad tilt bias on two contacts kicks the belt
-//! uphill at the hand-over, and that kick is what keeps the idler off the floor there.
+//! at the face perch. With the modelled sensors it seldom does: 3 of seeds 1–10 (1, 5, 6), 3 of
+//! 1–20. 14 of the 17 failures are one mechanism: the balance at w_S(α) has no clearance below
+//! it, and 0.5–1.5 s after the hand-over the belt swings back and the idler lands on the floor
+//! again, where the edge controller, on the edge's model, drives the chassis back (u₂ = −1) and
+//! tips the robot before the sequence's tracking limit sees it (the estimate diverges with the
+//! model). The others: one tips in the approach, two in the swing. With the IMU noiseless 10 of
+//! 10 complete, at 0.3 of its noise 3 of 10.
+//!
+//! Against the transfer scenario's own flight (`floating::transfer::fly_transfer`, the lift 2 cm
+//! in 2 s then a hold, the gain and the filter at the lifted perch) on this plant, seeds 1–10:
+//! from the touch at rest 6 of 10 hold at 162°, 10 of 10 at 164°; after the 2 cm approach 5 and
+//! 6. So the approach (the floor perch's filter handing to the edge's at the touch, the family
+//! member picked on α̂) costs the transfer as much as the touch's α does, and the climb started
+//! at once from the touch (no lift) costs the rest. Tried here and not kept (seeds 1–10): the
+//! 2 cm lift first (1 of 10), the climb's filters at a tenth of the process noise (0), both (1).
+//! With the edge controller's first step from the pose the contacts held instead of the
+//! estimate (tried, and it breaks the transfer scenario: 1 of 10 where 10 of 10 hold the lifted
+//! perch, the filter's 7 mrad tilt bias on two contacts kicking the belt uphill at the
+//! hand-over being what keeps the idler off the floor there): the reference rebased onto the
+//! estimate, a bumpless start continuing the unloading's command, a Hermite launch from the
+//! hand-over's φ, φ̇ to the lifted perch, θ₁ shifted ±0.02–0.04 rad, R_C ×3–10, other φ, φ̇
+//! weights, lift-off at 0.01–0.04 rad, no unloading overshoot, the chassis PD at ω = 20, the
+//! edge's friction from its normal force, a static-normal-force compensator: 0–2 of 10 each.
+//! The hand-over at the touch needs a design of its own: the launch from a one-sided support.
 
 use sb_control::handover::{Direction, HandOver, OnSupport};
 use sb_control::planner::{Plan, PlanSettings, plan};
