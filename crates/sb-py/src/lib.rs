@@ -7,7 +7,7 @@
 //! One concern a file: `params` (Table I), `model` (M, F, modes, equilibrium, poses),
 //! `design` (linearize, c2d, dlqr, design, schedule), `kalman` (dlqe), `trajectory` (climb
 //! references), `compensator` (eq 20), `estim` (encoders, filters), `sim` (the scenarios of
-//! sb-sim), `plan` (the climbing planner), `ident` (excitation runs and identification),
+//! sb-sim), `stairs` (`simulate("stairs")`), `plan` (the climbing planner), `ident` (excitation runs and identification),
 //! `errors` (exceptions) and `arrays` (numpy ⇄ nalgebra with shape checks).
 //!
 //! Conventions: float64 numpy arrays in and out; shapes are checked (`TypeError`); every Rust
@@ -27,6 +27,7 @@ mod params;
 mod plan;
 mod riccati;
 mod sim;
+mod stairs;
 mod trajectory;
 mod transfer;
 

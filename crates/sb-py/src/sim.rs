@@ -190,7 +190,13 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 /// Runs a scenario of sb-sim and returns its recording.
 ///
 /// `scenario` is "balance", "traverse", "climb" or "descend" (the presets of sb-sim; the
-/// paper's values). Keyword settings override the preset: duration, move_time [s], alpha [rad]
+/// paper's values), or "stairs" (issue 16's whole step on the floating base, as `switchblade
+/// stairs`: settings steps (1 so far), rise, run, approach [m], climb, arc [s], ideal_sensors,
+/// seed, normal_force ("static", the default there, or "paper"); it returns "t", "q", "qd",
+/// "x_hat", "x_ref", "u", "end", "completed" (perched on the top face), "progress" (the
+/// sequence's state), "phase_names", "entered" (each phase's entry [s] or None),
+/// "hand_overs", "peak_u", "plan" {"w", "alpha", "worst_margin"}, "log"; a stair the planner
+/// refuses is a ValueError before the run). Keyword settings override the preset: duration, move_time [s], alpha [rad]
 /// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, calibrate_chassis (the
 /// perch calibration of the chassis moment, on by default), a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,
@@ -235,6 +241,9 @@ fn simulate<'py>(
     keep_in_memory: bool,
     settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if scenario == "stairs" {
+        return crate::stairs::simulate_stairs(py, params, out, keep_in_memory, settings);
+    }
     let s = scenario_from(scenario, params, settings)?;
     if !keep_in_memory && out.is_none() {
         return Err(value("keep_in_memory=False needs out=PATH: the run is kept only in its log".to_string()));

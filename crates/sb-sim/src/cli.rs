@@ -457,6 +457,11 @@ pub enum Command {
     /// The floor -> edge transfer on the floating base (issue 16): from standing on the idler
     /// with the run against the edge to balancing on the edge (exit 1 if it falls or gives up)
     Transfer(crate::transfer_cli::TransferArgs),
+    /// One step of the staircase on the floating base (issue 16): perched on the idler short of
+    /// the step, the approach, the transfer, the planned climb, the arc onto the top face, one
+    /// law watched as six phases (exit 1 if the planner refuses the stair, it falls or the
+    /// sequence stops)
+    Stairs(crate::stairs_cli::StairsArgs),
     /// Decode a firmware telemetry capture (144-byte frames, e.g. a UART dump) into an MCAP
     /// log with the simulator's channels; exit 1 if it holds no good frame
     Telemetry(TelemetryArgs),
@@ -534,6 +539,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Study(a) => return crate::plan_cli::study(&a),
         Command::Telemetry(a) => return telemetry(&a),
         Command::Transfer(a) => return crate::transfer_cli::run(&a),
+        Command::Stairs(a) => return crate::stairs_cli::run(&a),
         Command::EstimatorTable(a) => {
             print!("{}", crate::study::estimator_table(a.seeds, a.draws, a.spread));
             return ExitCode::SUCCESS;

@@ -16,7 +16,9 @@
 //! - [`trace`]: what a run records, the end reason, Table II statistics.
 //! - [`scenario`]: the named presets `balance`, `traverse`, `climb`, `descend`.
 //! - [`floating`]: the floating base on the stair (issue 16); [`transfer_scenario`]: the floor →
-//!   edge transfer flown on it, with its log (`switchblade transfer`, [`transfer_cli`]).
+//!   edge transfer flown on it, with its log (`switchblade transfer`, [`transfer_cli`]);
+//!   [`stairs_scenario`]: the staircase's step flown whole, refused first by the planner's
+//!   verdict where the robot cannot climb it (`switchblade stairs`, [`stairs_cli`]).
 //! - [`calibration`]: eq (17) solved for the moments a robot at rest measures; [`perch`]: the
 //!   perch procedure of a run (where it rests, what it measures, what it is designed for).
 //! - [`study`]: the estimator study (completion over seeds and plant draws), on rayon.
@@ -44,6 +46,8 @@ pub mod plot;
 pub mod scenario;
 pub mod scene;
 pub mod sensors;
+pub mod stairs_cli;
+pub mod stairs_scenario;
 pub mod study;
 pub mod telemetry;
 pub mod transfer_cli;

@@ -6,7 +6,7 @@ anything numpy.asarray converts; a wrong shape raises TypeError."""
 
 import os
 
-from typing import Any, Dict, List, Literal, Optional, Tuple, Union, final
+from typing import Any, Dict, List, Literal, Optional, Tuple, Union, final, overload
 
 from typing_extensions import Self, TypeAlias
 
@@ -640,6 +640,35 @@ def _sweep_rayon(
     """Many sweep points on sb-sim's rayon pool (the GIL released): per point its summary dict,
     or the error message of a point whose settings are invalid."""
 
+@overload
+def simulate(
+    scenario: Literal["stairs"],
+    *,
+    params: Optional[Params] = None,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    keep_in_memory: bool = True,
+    steps: int = ...,
+    rise: float = ...,
+    run: float = ...,
+    approach: float = ...,
+    climb: float = ...,
+    arc: float = ...,
+    ideal_sensors: bool = ...,
+    seed: int = ...,
+    normal_force: Literal["static", "paper"] = ...,
+) -> Dict[str, Any]:
+    """The staircase (issue 16, ``switchblade stairs``): one step on the floating base, from
+    ``approach`` m (0.02) short of the touch perched on the idler, through the approach, the
+    floor -> edge transfer, the planned climb, the arc and the top law, to the top face's
+    perch; ``steps`` is 1 so far. The robot's tread friction takes the static normal force
+    unless ``normal_force="paper"`` (at the touch's 162 deg the paper's m g / sin alpha is ten
+    times it). Returns {"t", "q", "qd", "x_hat", "x_ref", "u", "end", "completed" (on the top
+    face), "progress" (the sequence's state), "phase_names", "entered" (each phase's entry [s]
+    or None), "hand_overs", "peak_u", "plan" {"w", "alpha", "worst_margin"}, "log"}.
+    ValueError for a stair the planner refuses (before the run) or bad settings, TypeError for
+    unknown settings or wrong types."""
+
+@overload
 def simulate(
     scenario: Literal["balance", "traverse", "climb", "descend"],
     *,

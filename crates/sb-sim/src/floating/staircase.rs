@@ -282,6 +282,8 @@ pub struct StepFlight {
     pub face: sb_model::Equilibrium<f64>,
     /// The hand-overs climb ↔ arc and arc ↔ top of the law that flew.
     pub hand_overs: (u32, u32),
+    /// The climb's plan.
+    pub plan: Plan,
 }
 
 /// Flies the maneuver made for `model` on a plant with parameters `flown` (the same robot, or a
@@ -314,5 +316,6 @@ pub fn fly_step(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, ba
     let flown = m.law.law.next().active();
     let balance = &flown.balance().0;
     let hand_overs = (balance.hand_overs(), balance.after.hand_overs());
-    Ok(StepFlight { run, progress, entered: m.law.entered(), transfer: flown.phase(), on_the_face, face, hand_overs })
+    let (entered, transfer) = (m.law.entered(), flown.phase());
+    Ok(StepFlight { run, progress, entered, transfer, on_the_face, face, hand_overs, plan: m.plan })
 }

@@ -1,0 +1,135 @@
+//! The staircase as a scenario (issue 16): its settings, validated, the step flown
+//! ([`crate::floating::staircase`]) with its MCAP log. What `switchblade stairs`
+//! ([`crate::stairs_cli`]) runs.
+//!
+//! One step so far: the floating plant's terrain has one edge and its top face, so a flight
+//! ends perched on the top face; `steps` above 1 is refused until the next step's edge is
+//! modelled.
+
+use std::path::Path;
+
+use sb_model::{ParamsBuilder, Stair};
+
+use crate::closed_loop::Sensing;
+use crate::floating::staircase::{PHASE_NAMES, PHASES, StepFlight, StepTimes, fly_step};
+use crate::floating::transfer::Recording;
+use crate::trace::Retention;
+
+/// The settings of a flight up the stairs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StairsScenario {
+    /// The robot (see [`StairsScenario::default`] on its normal-force law).
+    pub params: ParamsBuilder,
+    /// Steps to climb (1 so far).
+    pub steps: u32,
+    /// The step's rise and run \[m\].
+    pub rise: f64,
+    /// See `rise`.
+    pub run: f64,
+    /// How far short of the touch the robot starts, perched on the idler \[m\].
+    pub approach: f64,
+    /// How long each part takes.
+    pub times: StepTimes,
+    /// Ideal sensors instead of the modelled ones and the Kalman filter.
+    pub ideal_sensors: bool,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+}
+
+impl Default for StairsScenario {
+    /// Table I with the static normal force in eq (2)'s tread friction
+    /// ([`sb_model::NormalForce::Static`]: at the touch's α = 162° the paper's m g / sin α is ten
+    /// times the static m g sin α the transfer was designed for), one residential step (0.178 m,
+    /// 0.279 m), 2 cm short of the touch, the step's default times, modelled sensors, seed 1.
+    fn default() -> Self {
+        let params = ParamsBuilder { normal_force: sb_model::NormalForce::Static, ..ParamsBuilder::default() };
+        Self { params, steps: 1, rise: 0.178, run: 0.279, approach: 0.02, times: StepTimes::default(), ideal_sensors: false, seed: 1 }
+    }
+}
+
+/// A flight up the stairs.
+pub struct StairsOutcome {
+    /// The step flown.
+    pub flight: StepFlight,
+    /// How it ended, in words (the sequence's reason first when it stopped).
+    pub end: String,
+    /// Messages written to the log, if one was.
+    pub logged: Option<usize>,
+}
+
+/// Why a flight was not made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StairsError {
+    /// A setting is out of range (the message names it).
+    Setting(String),
+    /// The planner finds no climb of this stair for this robot (its verdict).
+    NoClimb(String),
+}
+
+impl core::fmt::Display for StairsError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Setting(m) => f.write_str(m),
+            Self::NoClimb(m) => write!(f, "the robot cannot climb this stair: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for StairsError {}
+
+/// Flies `s`, writing the MCAP log to `log` if given (during the run: a run cut short keeps
+/// what was written).
+///
+/// # Errors
+/// [`StairsError::Setting`] for a bad setting (steps other than 1, a stair the robot cannot
+/// span, non-positive times or distance), [`StairsError::NoClimb`] when the planner's verdict
+/// refuses the stair, before anything is flown.
+pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, StairsError> {
+    let p = s.params.build::<f64>().map_err(|e| StairsError::Setting(e.to_string()))?;
+    if s.steps != 1 {
+        return Err(StairsError::Setting(format!("steps must be 1 for now (the stair's terrain has one edge and its top face), got {}", s.steps)));
+    }
+    let stair = Stair::new(&p, s.rise, s.run).map_err(|e| StairsError::Setting(e.to_string()))?;
+    // The planner's verdict first: a stair this robot cannot climb is refused before the run.
+    let planned = sb_control::planner::plan(&p, &stair, &crate::floating::staircase::plan_settings()).map_err(|e| StairsError::NoClimb(e.to_string()))?;
+    if !planned.feasible() {
+        return Err(StairsError::NoClimb(format!("worst torque margin {:.3} ({}) at w* = {:.4} m, alpha* = {:.1} deg", planned.worst_margin, planned.binding.name(), planned.worst_at.0, planned.worst_at.1.to_degrees())));
+    }
+    let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
+    let scene = crate::scene::Scene::new(p, Some(stair.rise));
+    let mut stream = match log {
+        Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| StairsError::Setting(format!("cannot write {}: {e}", path.display())))?),
+        None => None,
+    };
+    let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
+    let flight = fly_step(&p, &p, &stair, s.approach, s.times, sensing, record).map_err(StairsError::Setting)?;
+    let end = match flight.progress {
+        sb_control::sequence::Progress::Safe(why) => format!("the sequence stopped ({why:?}), motors off; then: {}", flight.run.end),
+        sb_control::sequence::Progress::Running { phase } if !flight.on_the_face => format!("in phase {} ({}) at the end: {}", phase, PHASE_NAMES[usize::from(phase)], flight.run.end),
+        _ => flight.run.end.to_string(),
+    };
+    let logged = match (stream, log) {
+        (Some(stream), Some(path)) => {
+            let mut meta = std::collections::BTreeMap::new();
+            meta.insert("scenario".to_string(), "stairs".to_string());
+            meta.insert("steps".to_string(), s.steps.to_string());
+            meta.insert("rise_m".to_string(), format!("{:?}", stair.rise));
+            meta.insert("run_m".to_string(), format!("{:?}", stair.run));
+            meta.insert("approach_m".to_string(), format!("{:?}", s.approach));
+            meta.insert("ideal_sensors".to_string(), s.ideal_sensors.to_string());
+            meta.insert("seed".to_string(), s.seed.to_string());
+            meta.insert("normal_force".to_string(), format!("{:?}", s.params.normal_force).to_lowercase());
+            meta.insert("progress".to_string(), format!("{:?}", flight.progress));
+            for (k, name) in PHASE_NAMES.iter().enumerate().take(PHASES) {
+                if let Some(t) = flight.entered[k] {
+                    meta.insert(format!("phase.{k}.{name}_s"), format!("{t:?}"));
+                }
+            }
+            crate::scenario::insert_params(&mut meta, "param.", &s.params);
+            meta.insert("end".to_string(), end.clone());
+            Some(stream.finish(&flight.run.trace, &flight.run.trace.events, &end, &meta).map_err(|e| StairsError::Setting(format!("cannot finish {}: {e}", path.display())))?)
+        }
+        _ => None,
+    };
+    Ok(StairsOutcome { flight, end, logged })
+}

@@ -1,0 +1,70 @@
+//! `switchblade stairs` (issue 16): one step of the staircase from the command line, its exit
+//! codes and its log.
+
+mod common;
+
+use common::cli;
+
+/// The σ_S = 8 robot with ideal sensors climbs from 2 cm short of the touch to the top face's
+/// perch and exits 0; the log holds the run (the state at 100 Hz for its whole duration, the
+/// scene) and, in its metadata, each phase's entry in order. With the paper's normal force
+/// the swing tips and the sequence stops (exit 1, the reason logged). The Table I robot is refused by
+/// the planner's verdict before anything is flown (exit 1, the margin named); steps other than
+/// one, a stair it cannot span and a bad number exit 2.
+#[test]
+fn stairs_one_step_its_exit_codes_and_its_log() {
+    let dir = std::env::temp_dir().join(format!("sb-stairs-{}", std::process::id()));
+    let out = dir.join("stairs.mcap");
+    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(stdout.contains("hand-overs          climb <-> arc 1, arc <-> top 1"), "{stdout}");
+    let msgs = sb_sim::log::read_messages(&out).unwrap();
+    let states: Vec<_> = msgs.iter().filter(|m| m.topic == "/state").collect();
+    let span = (states.last().unwrap().log_time - states[0].log_time) as f64 * 1e-9;
+    assert!(states.len() > 4000 && (span * 100.0 - (states.len() - 1) as f64).abs() < 1.5, "{} states over {span} s", states.len());
+    assert!(msgs.iter().any(|m| m.topic == "/scene"));
+    let meta = read_metadata(&out);
+    let entered: Vec<f64> = ["drive", "swing", "unload", "climb", "arc", "top"]
+        .iter()
+        .enumerate()
+        .map(|(k, n)| meta.get(&format!("phase.{k}.{n}_s")).unwrap_or_else(|| panic!("phase {k} {n} in {meta:?}")).parse().unwrap())
+        .collect();
+    assert!(entered.windows(2).all(|w| w[0] < w[1]), "{entered:?}");
+    assert!(entered[5] < span, "{entered:?} within {span} s");
+    assert_eq!(meta.get("scenario").map(String::as_str), Some("stairs"));
+
+    // The paper's normal force m g / sin α, ten times the static one at the touch: the swing
+    // tips, the sequence stops in phase 1 with its reason, logged, exit 1.
+    let failed = dir.join("failed.mcap");
+    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--paper-normal-force", "--out", failed.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    assert!(stdout.contains("sequence            Safe(Tracking { phase: 1"), "{stdout}");
+    let meta = read_metadata(&failed);
+    assert!(meta["end"].starts_with("the sequence stopped (Tracking { phase: 1"), "{meta:?}");
+    assert!(!meta.contains_key("phase.3.climb_s"), "{meta:?}");
+    let (code, _, err) = cli(&["stairs", "--static-normal-force", "--paper-normal-force"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = cli(&["stairs", "--ideal-sensors"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot climb this stair: worst torque margin -"), "{err}");
+    let (code, _, err) = cli(&["stairs", "--steps", "3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("steps must be 1"), "{err}");
+    let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--rise", "0.5"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = cli(&["stairs", "--approach", "nan"]);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The MCAP file's metadata records, merged (an independent reader: the mcap crate).
+fn read_metadata(path: &std::path::Path) -> std::collections::BTreeMap<String, String> {
+    let bytes = std::fs::read(path).unwrap();
+    let summary = mcap::read::Summary::read(&bytes).unwrap().expect("a summary section");
+    let mut out = std::collections::BTreeMap::new();
+    for index in &summary.metadata_indexes {
+        let m = mcap::read::metadata(&bytes, index).unwrap();
+        out.extend(m.metadata);
+    }
+    out
+}
