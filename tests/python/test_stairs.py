@@ -3,7 +3,8 @@
 
 - The sigma_S = 8 robot with ideal sensors goes from perched on the idler short of the step to
   perched on its top face, each phase entered once and in order; the log reads back with the
-  same states and animates.
+  same states, the floating base's own sprocket position (from the lower floor to the top face)
+  and the Foxglove frames placed by it, and animates.
 - The paper's normal force (ten times the static one at the touch) tips it in the swing: the
   sequence stops there, motors off, and says so.
 - A stair the planner refuses is a ValueError before the run; bad settings are ValueError /
@@ -40,6 +41,18 @@ def test_one_step_from_the_floor_to_the_top_face(tmp_path):
     meta = log["metadata"]["switchblade"]
     assert meta["scenario"] == "stairs" and meta["normal_force"] == "static"
     assert abs(float(meta["phase.5.top_s"]) - entered[5]) < 1e-12
+    # Where the floating base is (its own p_S, not q's edge-model placement): the idler's axis
+    # r above the lower floor at the start and r above the top face, over it, at the end; the
+    # Foxglove frames follow p_S.
+    p = sb.Params(sigma_S=8.0)
+    p_s = log["/state"]["p_S"]
+    assert p_s.shape == (len(r["t"]), 2)
+    alpha = r["q"][:, 2]
+    idler = p_s + p.tread_length * np.column_stack([np.sin(alpha), np.cos(alpha)])
+    assert abs(idler[0, 1] - (p.rho - 0.178 + p.r)) < 1e-6, idler[0]
+    assert abs(idler[-1, 1] - (p.rho + p.r)) < 1e-4 and idler[-1, 0] < 0.0, idler[-1]
+    last = {f["child_frame_id"]: f["translation"] for f in log["/tf"]["transforms"][-1]}
+    assert np.allclose([last["tread_assembly"]["x"], last["tread_assembly"]["z"]], p_s[-1], atol=1e-12)
     gif = animate(out, tmp_path / "stairs.gif", fps=1, speed=20, width_px=160, height_px=100)
     assert (tmp_path / "stairs.gif").stat().st_size > 0 and gif["frames"] >= 3, gif
 

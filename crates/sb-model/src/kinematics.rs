@@ -49,9 +49,18 @@ pub fn tread_frame<T: Real>(alpha: T) -> (Vector2<T>, Vector2<T>) {
 /// The points of interest at configuration q = (w, φ, α, θ).
 #[must_use]
 pub fn pose<T: Real>(p: &Params<T>, q: &Coords<T>) -> Pose<T> {
-    let (w, alpha, theta) = (q[0], q[2], q[3]);
+    let (w, alpha) = (q[0], q[2]);
     let (n, d) = tread_frame(alpha);
-    let sprocket = n * p.r_rho() - d * w;
+    pose_at(p, n * p.r_rho() - d * w, alpha, q[3])
+}
+
+/// The points of interest of a robot whose sprocket axis is at `sprocket` \[m\] with tread angle
+/// `alpha` and chassis angle `theta` \[rad\], wherever it is: on the edge ([`pose`]'s p_S) or off
+/// it (the floating base's p_S, from its state). `contact` is the point ρ n of the edge circle
+/// that the tread's run faces (its contact point when it touches).
+#[must_use]
+pub fn pose_at<T: Real>(p: &Params<T>, sprocket: Vector2<T>, alpha: T, theta: T) -> Pose<T> {
+    let (n, d) = tread_frame(alpha);
     let tread_com = sprocket + d * p.l_t();
     let (st, ct) = theta.sin_cos();
     let chassis_com = sprocket + Vector2::new(st, ct) * p.l_c();

@@ -325,6 +325,9 @@ fn fly<H: Flown>(
             obs.predict(&cmd.u);
         }
         trace.push(t, &join(&q, &qd), hybrid.contacts(), &x_hat, &r, &cmd, hybrid.energy(), readings.as_ref());
+        if let Some(p) = hybrid.sprocket() {
+            trace.sprocket.push(p);
+        }
         if let Some(e) = extra {
             trace.stuck.push(e.stuck);
             trace.friction_hat.push(e.friction);

@@ -275,6 +275,12 @@ pub trait Flown {
     fn tread_position(&self) -> Option<f64> {
         Some(self.state().0[0])
     }
+    /// The sprocket axis p_S \[m\] in the edge model's frame (origin at the edge's centre, Y up)
+    /// for a plant that is not held to the edge (the floating base: where its state puts it,
+    /// on the edge or off it). Default: `None`, p_S is [`sb_model::kinematics::pose`]'s from q.
+    fn sprocket(&self) -> Option<[f64; 2]> {
+        None
+    }
     /// What the edge contact carried so far, for a plant whose contact has forces (the floating
     /// base). Default: `None`.
     fn edge_load(&self) -> Option<crate::floating::EdgeLoad> {

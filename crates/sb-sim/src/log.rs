@@ -6,7 +6,7 @@
 //!
 //! | topic | fields | when |
 //! |---|---|---|
-//! | `/state` | `t` \[s\], `q` (w, φ, α, θ) [m, rad], `qd` [m/s, rad/s], `mode` ("NS", "T", "C", "TC"), `energy` \[J\] | every control instant |
+//! | `/state` | `t` \[s\], `q` (w, φ, α, θ) [m, rad], `qd` [m/s, rad/s], `mode` ("NS", "T", "C", "TC"), `energy` \[J\]; on the floating base `p_S` (x, y) \[m\], the sprocket axis in the edge's frame (q's w is then measured on the edge's run line, on the edge or off it) | every control instant |
 //! | `/sensors` | `t`, `gyro` [rad/s], `accel` (x, y) [m/s²], `tread_counts`, `tread_velocity` [rad/s], `motor_counts`, `motor_velocity` [rad/s], `tread_edges`, `motor_edges` | every control instant (modelled sensors) |
 //! | `/estimate` | `t`, `x` (φ, α, θ, φ̇, α̇, θ̇), `fault` | every control instant |
 //! | `/command` | `t`, `u`, `u_feedback`, `u_friction`, `x_ref`, `u_ref` | every control instant |
@@ -57,7 +57,7 @@ fn schema(topic: &str) -> &'static str {
     match topic {
         SCENE_TOPIC => SCENE_SCHEMA,
         TF_TOPIC => TF_SCHEMA,
-        "/state" => r#"{"type":"object","properties":{"t":{"type":"number"},"q":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"qd":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"mode":{"type":"string","enum":["NS","T","C","TC"]},"energy":{"type":"number"}},"required":["t","q","qd","mode","energy"]}"#,
+        "/state" => r#"{"type":"object","properties":{"t":{"type":"number"},"q":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"qd":{"type":"array","items":{"type":"number"},"minItems":4,"maxItems":4},"mode":{"type":"string","enum":["NS","T","C","TC"]},"energy":{"type":"number"},"p_S":{"type":"array","items":{"type":"number"},"minItems":2,"maxItems":2}},"required":["t","q","qd","mode","energy"]}"#,
         "/sensors" => r#"{"type":"object","properties":{"t":{"type":"number"},"gyro":{"type":"number"},"accel":{"type":"array","items":{"type":"number"}},"tread_counts":{"type":"integer"},"tread_velocity":{"type":"number"},"motor_counts":{"type":"integer"},"motor_velocity":{"type":"number"},"tread_edges":{"type":"integer"},"motor_edges":{"type":"integer"}},"required":["t"]}"#,
         "/estimate" => r#"{"type":"object","properties":{"t":{"type":"number"},"x":{"type":"array","items":{"type":["number","null"]},"minItems":6,"maxItems":6},"fault":{"type":"boolean"}},"required":["t","x","fault"]}"#,
         "/command" => r#"{"type":"object","properties":{"t":{"type":"number"},"u":{"type":"array","items":{"type":"number"}},"u_feedback":{"type":"array","items":{"type":"number"}},"u_friction":{"type":"array","items":{"type":"number"}},"x_ref":{"type":"array","items":{"type":"number"}},"u_ref":{"type":"array","items":{"type":"number"}}},"required":["t","u"]}"#,
@@ -227,6 +227,10 @@ fn instant_messages(tr: &Trace, i: usize, scene: Option<&Scene>, out: &mut Vec<M
     arr(&mut s, &tr.qd[i]);
     let _ = write!(s, r#","mode":"{}","energy":"#, tr.mode[i].name());
     num(&mut s, tr.energy[i]);
+    if let Some(p) = tr.sprocket.get(i) {
+        s.push_str(r#","p_S":"#);
+        arr(&mut s, p);
+    }
     s.push('}');
     push(out, "/state", t, s);
     if let Some(r) = tr.sensors.get(i) {
@@ -238,7 +242,7 @@ fn instant_messages(tr: &Trace, i: usize, scene: Option<&Scene>, out: &mut Vec<M
     let parts = [&tr.u[i][..], &tr.u_feedback[i][..], &tr.u_friction[i][..], &tr.x_ref[i][..], &tr.u_ref[i][..]];
     push(out, "/command", t, command_json(t, parts));
     if let Some(scene) = scene {
-        push(out, TF_TOPIC, t, scene.frame_transforms(t, &tr.q[i]));
+        push(out, TF_TOPIC, t, scene.frame_transforms(t, &tr.q[i], tr.sprocket.get(i)));
     }
 }
 

@@ -24,7 +24,7 @@
 use core::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
 
-use sb_model::kinematics::pose;
+use sb_model::kinematics::{pose, pose_at};
 use sb_model::{Coords, Params};
 
 use crate::log::{num, ns};
@@ -196,10 +196,15 @@ impl Scene {
         s
     }
 
-    /// The `/tf` message at time t for configuration q = (w, φ, α, θ).
+    /// The `/tf` message at time t for configuration q = (w, φ, α, θ), the sprocket axis at
+    /// `sprocket` where the plant gives it (the floating base, on the edge or off it), else where
+    /// q puts it on the edge.
     #[must_use]
-    pub fn frame_transforms(&self, t: f64, q: &[f64; 4]) -> String {
-        let pose = pose(&self.params, &Coords::from(*q));
+    pub fn frame_transforms(&self, t: f64, q: &[f64; 4], sprocket: Option<&[f64; 2]>) -> String {
+        let pose = match sprocket {
+            Some(s) => pose_at(&self.params, nalgebra::Vector2::new(s[0], s[1]), q[2], q[3]),
+            None => pose(&self.params, &Coords::from(*q)),
+        };
         let at = |v: nalgebra::Vector2<f64>| [v.x, 0.0, v.y];
         let mut s = String::from(r#"{"transforms":["#);
         let frames = [

@@ -214,6 +214,10 @@ pub struct Trace {
     pub friction_hat: Vec<[f64; 2]>,
     /// An encoder watchdog had tripped (modelled sensors only).
     pub watchdog: Vec<bool>,
+    /// The sprocket axis p_S \[m\] in the edge model's frame, for a plant not held to the edge
+    /// (the floating base; empty for the edge model, whose p_S is q's:
+    /// [`sb_model::kinematics::pose`]). What the pictures draw the robot from.
+    pub sprocket: Vec<[f64; 2]>,
     /// Mode changes.
     pub events: Vec<EventRecord>,
     /// Time spent in NS, T, C, TC \[s\].
@@ -319,6 +323,7 @@ impl Trace {
         self.stuck.clear();
         self.friction_hat.clear();
         self.watchdog.clear();
+        self.sprocket.clear();
     }
 
     /// Number of mode changes.

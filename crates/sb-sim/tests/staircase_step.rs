@@ -77,3 +77,39 @@ fn one_step_with_the_modelled_sensors() {
     println!("{} of 10 complete: {done:?}", done.len());
     assert!(done.len() >= 1, "{} of 10", done.len());
 }
+
+/// Where the robot is, from the floating base's own coordinates (the trace's p_S, what the
+/// pictures draw): at the start the idler's axis is r above the lower floor (y = ρ − rise + r)
+/// and the drive brings the sprocket 2 cm toward the riser (−x) before the touch; on the climb
+/// (contact on the run) p_S is the edge model's p_S of q to 1e-9 m (4e-12 measured); at the end the idler's axis
+/// is r above the top face (y = ρ + r) over it (x < 0): the robot stands on the next tread.
+#[test]
+fn from_the_floor_onto_the_top_face_in_the_floating_coordinates() {
+    let p = robot();
+    let stair: Stair<f64> = Stair::residential();
+    let f = fly(Sensing::Ideal);
+    let tr = &f.run.trace;
+    assert_eq!(tr.sprocket.len(), tr.q.len());
+    let idler = |i: usize| {
+        let (_, d) = sb_model::kinematics::tread_frame(tr.q[i][2]);
+        [tr.sprocket[i][0] + d.x * p.tread_length(), tr.sprocket[i][1] + d.y * p.tread_length()]
+    };
+    let at = |t: f64| tr.t.iter().position(|&s| s >= t - 1e-9).unwrap();
+    let touch = at(f.entered[1].unwrap());
+    let (start, end) = (idler(0), idler(tr.q.len() - 1));
+    let drive = tr.sprocket[touch][0] - tr.sprocket[0][0];
+    println!("idler at the start ({:.5}, {:.5}), at the end ({:.5}, {:.5}); the drive moved p_S {drive:+.4} m in x", start[0], start[1], end[0], end[1]);
+    assert!((start[1] - (p.rho() - stair.rise + p.r())).abs() < 1e-6, "{start:?}");
+    assert!((drive + 0.02).abs() < 3e-3, "{drive}");
+    let mut worst: f64 = 0.0;
+    // To half a second before the arc law: the edge leaves the run for the idler's arc a
+    // little before the filter's φ̂ says so (31.07 s against 31.25 s).
+    for i in at(f.entered[3].unwrap() + 1.0)..at(f.entered[4].unwrap() - 0.5) {
+        let on_edge = sb_model::pose(&p, &sb_model::Coords::from(tr.q[i])).sprocket;
+        let e = (on_edge.x - tr.sprocket[i][0]).abs().max((on_edge.y - tr.sprocket[i][1]).abs());
+        worst = worst.max(e);
+    }
+    println!("on the climb |p_S - pose(q).p_S| <= {worst:.2e} m");
+    assert!(worst < 1e-9, "{worst}");
+    assert!((end[1] - (p.rho() + p.r())).abs() < 1e-4 && end[0] < 0.0, "{end:?}");
+}

@@ -6,7 +6,10 @@ and its pulleys, the chassis, the centres of mass and the contact point, frame b
 GIF (Pillow, which matplotlib already needs) or MP4 (ffmpeg, when it is on the PATH), by the
 output's suffix. The robot is drawn from the log's ``/state`` (q = w, φ, α, θ) with the
 geometry of the parameters in its metadata (the plant's, where a robustness run drew them),
-through :func:`switchblade.pose` and the drawing of Fig. 4 (:mod:`switchblade.figures`). Frames
+through :func:`switchblade.pose` and the drawing of Fig. 4 (:mod:`switchblade.figures`); where
+``/state`` carries the sprocket axis ``p_S`` (the floating base, whose tread may be off the edge:
+on the floor before the touch, over the edge and on the top face after the climb) the bodies are
+placed from it rather than from q's w. Frames
 are taken at ``fps`` per second of video; ``speed`` seconds of the run go by per second of video.
 
 Raises ``ValueError`` for a log without ``/state`` (a firmware capture has none: the robot does
@@ -44,6 +47,16 @@ def log_params(metadata: Dict[str, Dict[str, str]]) -> "sb.Params":
     if not values:
         raise ValueError("the log's metadata holds no robot parameters (param.*): not a scenario run")
     return sb.Params(**values)
+
+
+def _placed(pose: Dict[str, np.ndarray], sprocket: np.ndarray) -> Dict[str, Optional[np.ndarray]]:
+    """``pose`` (the robot on the edge at q) moved rigidly so that its sprocket axis is at
+    ``sprocket``; its contact point kept where the run still touches the edge (the shift is
+    under 0.1 mm), else None (on the floor, over the edge, on the top face)."""
+    shift = sprocket - np.asarray(pose["sprocket"], dtype=float)
+    placed: Dict[str, Optional[np.ndarray]] = {k: np.asarray(v, dtype=float) + shift for k, v in pose.items() if k != "contact"}
+    placed["contact"] = np.asarray(pose["contact"], dtype=float) if float(np.hypot(*shift)) < 1e-4 else None
+    return placed
 
 
 def _frames(t: np.ndarray, fps: float, speed: float) -> np.ndarray:
@@ -84,6 +97,9 @@ def animate(
     shown = _frames(t, fps, speed)
 
     poses = [sb.pose(params, q[i]) for i in shown]
+    sprocket = log["/state"].get("p_S")
+    if sprocket is not None:
+        poses = [_placed(pose, np.asarray(sprocket[i], dtype=float)) for pose, i in zip(poses, shown)]
     eqs = [SimpleNamespace(alpha=float(q[i, 2]), theta=float(q[i, 3])) for i in shown]
     idlers = [figures._idler(params, e, p) for e, p in zip(eqs, poses)]
     floor = min(params.rho - DEFAULT_RISE, min(float(c[1]) for c in idlers) - params.r)

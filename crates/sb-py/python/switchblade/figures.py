@@ -189,9 +189,11 @@ def _draw_robot(ax, params: "sb.Params", eq: "sb.Equilibrium", pose: dict) -> No
     # The chassis: a bar from the pivot (sprocket axis) through its centre of mass.
     tip = sprocket + 1.6 * l_c * np.array([math.sin(theta), math.cos(theta)])
     ax.plot([sprocket[0], tip[0]], [sprocket[1], tip[1]], color="C1", lw=5.0, solid_capstyle="round", alpha=0.85)
-    # Balance: the overall centre of mass on the vertical through the contact point (eq 17).
-    ax.plot([pose["contact"][0]] * 2, [pose["contact"][1], pose["com"][1]], color="k", ls=":", lw=0.9)
-    ax.plot(*pose["contact"], marker="x", color="k", ms=6, zorder=6)
+    # Balance: the overall centre of mass on the vertical through the contact point (eq 17);
+    # none drawn where the tread is off the edge (an animation of the floating base).
+    if pose.get("contact") is not None:
+        ax.plot([pose["contact"][0]] * 2, [pose["contact"][1], pose["com"][1]], color="k", ls=":", lw=0.9)
+        ax.plot(*pose["contact"], marker="x", color="k", ms=6, zorder=6)
     # Centres of mass: chassis and tread assemblies as squares, the whole robot as a circle.
     ax.plot(*pose["chassis_com"], marker="s", ms=7, color="C1", mec="k", zorder=7)
     ax.plot(*pose["tread_com"], marker="s", ms=7, color="C0", mec="k", zorder=7)

@@ -303,6 +303,12 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         &self.contacts.joints
     }
 
+    /// z's (x, y), moved to the edge's centre.
+    fn sprocket(&self) -> Option<[f64; 2]> {
+        let e = self.plant.terrain.edge.unwrap_or((0.0, 0.0));
+        Some([self.y[0] - e.0, self.y[1] - e.1])
+    }
+
     /// q̈ in the edge model's coordinates: the angles' from z̈, ẅ the second derivative of
     /// w = −d·p along the motion, α̈ n·p + α̇² d·p + 2 α̇ n·ṗ − d·p̈.
     fn acceleration(&self, u: &Input<f64>) -> Option<Coords<f64>> {
