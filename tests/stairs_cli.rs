@@ -8,9 +8,10 @@ use common::cli;
 /// The σ_S = 8 robot with ideal sensors climbs from 2 cm short of the touch to the top face's
 /// perch and exits 0; the log holds the run (the state at 100 Hz for its whole duration, the
 /// scene) and, in its metadata, each phase's entry in order. With the paper's normal force
-/// the swing tips and the sequence stops (exit 1, the reason logged). The Table I robot is refused by
+/// the swing tips and the sequence stops (exit 1, the reason logged). Three steps: one done,
+/// the second stopped in its swing (exit 1). The Table I robot is refused by
 /// the planner's verdict before anything is flown (exit 1, the margin named); steps other than
-/// one, a stair it cannot span and a bad number exit 2.
+/// 1 to 20, a stair it cannot span and a bad number exit 2.
 #[test]
 fn stairs_one_step_its_exit_codes_and_its_log() {
     let dir = std::env::temp_dir().join(format!("sb-stairs-{}", std::process::id()));
@@ -47,9 +48,15 @@ fn stairs_one_step_its_exit_codes_and_its_log() {
     let (code, _, err) = cli(&["stairs", "--ideal-sensors"]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("cannot climb this stair: worst torque margin -"), "{err}");
-    let (code, _, err) = cli(&["stairs", "--steps", "3"]);
+    let (code, _, err) = cli(&["stairs", "--steps", "0"]);
     assert_eq!(code, 2);
-    assert!(err.contains("steps must be 1"), "{err}");
+    assert!(err.contains("steps must be 1 to 20"), "{err}");
+    // Three steps: the first completes, the second's drive reaches the next edge, its transfer
+    // tips in the swing (issue 16, `floating::steps`): exit 1, the step and the reason said.
+    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--steps", "3"]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    assert!(stdout.contains("steps completed     1 of 3") && stdout.contains("step 1              on the top face"), "{stdout}");
+    assert!(stdout.contains("end                 step 2: the sequence stopped (Tracking { phase: 1"), "{stdout}");
     let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--rise", "0.5"]);
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = cli(&["stairs", "--approach", "nan"]);

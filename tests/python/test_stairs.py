@@ -69,8 +69,8 @@ def test_the_papers_normal_force_tips_it_in_the_swing_and_the_sequence_stops():
 def test_a_stair_the_robot_cannot_climb_and_bad_settings():
     with pytest.raises(ValueError, match="cannot climb this stair: worst torque margin -"):
         sb.simulate("stairs", ideal_sensors=True)
-    with pytest.raises(ValueError, match="steps must be 1"):
-        sb.simulate("stairs", params=sb.Params(sigma_S=8.0), steps=3)
+    with pytest.raises(ValueError, match="steps must be 1 to 20"):
+        sb.simulate("stairs", params=sb.Params(sigma_S=8.0), steps=21)
     with pytest.raises(ValueError):
         sb.simulate("stairs", params=sb.Params(sigma_S=8.0), approach=float("nan"))
     with pytest.raises(ValueError, match="normal_force"):
@@ -81,3 +81,18 @@ def test_a_stair_the_robot_cannot_climb_and_bad_settings():
         sb.simulate("stairs", rise="tall")
     with pytest.raises(TypeError):
         sb.simulate("stairs", ideal_sensors=True, seed=-1)
+
+
+def test_steps_one_after_the_other():
+    """Two steps in one run, the stair repeating: the first done, the second's drive over the
+    top face reaches the next edge (its touch detected 18 s after the switch), where its
+    transfer tips in the swing (issue 16: not yet done); the sprocket axis is in the first
+    step's frame, a run on and a rise up at the second touch."""
+    p = sb.Params(sigma_S=8.0)
+    r = sb.simulate("stairs", params=p, ideal_sensors=True, steps=2)
+    assert not r["completed"] and r["completed_steps"] == 1, r["end"]
+    first, second = r["steps"]
+    assert first["on_the_face"] and first["entered"] == r["entered"]
+    assert second["start"] > first["entered"][5] and second["entered"][0] == second["start"]
+    assert second["entered"][1] is not None and second["progress"].startswith("Safe(Tracking { phase: 1")
+    assert r["end"].startswith("step 2: the sequence stopped")

@@ -8,8 +8,9 @@
 //! `ratio`·|φ̇*| for `confirm` consecutive steps while |φ̇*| ≥ `min_rate` and the estimate is
 //! behind the drive's reference ((φ* − φ̂) sgn φ̇* > 0: a held robot falls behind, one slowing
 //! after a surge is ahead), and only once it has rolled at the pace (φ̇̂ at least
-//! (1 − `ratio`)·|φ̇*| in φ̇*'s direction for `arm` consecutive steps): neither the start from
-//! rest nor a sluggish acceleration counts. The hand-over must be prompt: under the floor
+//! (1 − `ratio`)·|φ̇*| in φ̇*'s direction for `arm` consecutive steps, since the drive's rate
+//! was last under `min_rate`): neither the start from rest nor a sluggish acceleration counts,
+//! after a stop on the way either. The hand-over must be prompt: under the floor
 //! controller, still driving, a gripping belt pressed on the edge climbs it.
 //!
 //! With the modelled sensors the floor perch's speed wanders ±120 % of a 1 cm/s pace
@@ -153,6 +154,10 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
         };
         if self.rolling >= st.arm {
             self.armed = true;
+        }
+        // A drive that stops (|φ̇*| under `min_rate`) and starts again arms anew.
+        if !driven {
+            self.armed = false;
         }
         let behind = (r.x[0] - estimate[0]) * commanded.signum() > T::zero();
         let stopped = self.armed && driven && behind && measured.abs() < st.ratio * commanded.abs();

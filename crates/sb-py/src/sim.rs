@@ -30,6 +30,19 @@ pub(crate) fn rows<'py, const N: usize>(py: Python<'py>, v: &[[f64; N]]) -> Boun
         .unwrap_or_else(|_| numpy::ndarray::Array2::<f64>::zeros((0, N)).to_pyarray(py))
 }
 
+/// A dict with a trace's "t" (n,), "q", "qd" (n, 4), "x_hat", "x_ref" (n, 6), "u" (n, 2): what
+/// every run's result starts with.
+pub(crate) fn trajectory_dict<'py>(py: Python<'py>, tr: &sb_sim::trace::Trace) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_slice(py, &tr.t))?;
+    d.set_item("q", rows(py, &tr.q))?;
+    d.set_item("qd", rows(py, &tr.qd))?;
+    d.set_item("x_hat", rows(py, &tr.x_hat))?;
+    d.set_item("x_ref", rows(py, &tr.x_ref))?;
+    d.set_item("u", rows(py, &tr.u))?;
+    Ok(d)
+}
+
 fn float(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
     if v.is_instance_of::<pyo3::types::PyBool>() {
         return Err(type_error(format!("setting {key} must be a number, got bool")));
@@ -191,12 +204,14 @@ fn apply(s: &mut Scenario, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()>
 ///
 /// `scenario` is "balance", "traverse", "climb" or "descend" (the presets of sb-sim; the
 /// paper's values), or "stairs" (issue 16's whole step on the floating base, as `switchblade
-/// stairs`: settings steps (1 so far), rise, run, approach [m], climb, arc [s], ideal_sensors,
-/// seed, normal_force ("static", the default there, or "paper"); it returns "t", "q", "qd",
-/// "x_hat", "x_ref", "u", "end", "completed" (perched on the top face), "progress" (the
-/// sequence's state), "phase_names", "entered" (each phase's entry [s] or None),
-/// "hand_overs", "peak_u", "plan" {"w", "alpha", "worst_margin"}, "log"; a stair the planner
-/// refuses is a ValueError before the run). Keyword settings override the preset: duration, move_time [s], alpha [rad]
+/// stairs`: settings steps (1 to 20, one after the other), rise, run, approach [m], climb, arc
+/// [s], ideal_sensors, seed, normal_force ("static", the default there, or "paper"); it returns
+/// "t", "q", "qd", "x_hat", "x_ref", "u", "end", "completed" (every step done, perched on the
+/// last top face), "completed_steps", "progress" (the last step's sequence), "phase_names",
+/// "entered" and "hand_overs" (the first step's: each phase's entry [s] or None), "steps"
+/// (each step begun: {"start", "entered", "progress", "hand_overs", "on_the_face"}),
+/// "peak_u", "plan" {"w", "alpha", "worst_margin"}, "log"; a stair the planner refuses is a
+/// ValueError before the run). Keyword settings override the preset: duration, move_time [s], alpha [rad]
 /// or alpha_deg, w_start, w_end, rise [m], pitch0 [rad], start_stuck, calibrate_chassis (the
 /// perch calibration of the chassis moment, on by default), a_S, b_S, a_T, b_T,
 /// compensator (False: a_S = a_T = 0), phi_gain_scale, constant_gain_norm, ideal_sensors,

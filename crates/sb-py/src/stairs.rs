@@ -12,7 +12,7 @@ use sb_sim::stairs_scenario::{StairsScenario, stairs};
 
 use crate::errors::{type_error, value};
 use crate::params::PyParams;
-use crate::sim::rows;
+use crate::sim::trajectory_dict;
 
 /// The settings `simulate("stairs", ...)` takes.
 pub(crate) const SETTINGS: [&str; 9] = ["steps", "rise", "run", "approach", "climb", "arc", "ideal_sensors", "seed", "normal_force"];
@@ -60,27 +60,40 @@ pub(crate) fn simulate_stairs<'py>(py: Python<'py>, params: Option<&Bound<'py, P
         }
     }
     s.params = robot;
+    let s_steps = s.steps as usize;
     let log = out.clone();
     let o = py.detach(move || stairs(&s, log.as_deref())).map_err(|e| value(e.to_string()))?;
     let f = &o.flight;
     let tr = &f.run.trace;
-    let d = PyDict::new(py);
-    d.set_item("t", PyArray1::from_slice(py, &tr.t))?;
-    d.set_item("q", rows(py, &tr.q))?;
-    d.set_item("qd", rows(py, &tr.qd))?;
-    d.set_item("x_hat", rows(py, &tr.x_hat))?;
-    d.set_item("x_ref", rows(py, &tr.x_ref))?;
-    d.set_item("u", rows(py, &tr.u))?;
+    let d = trajectory_dict(py, tr)?;
     d.set_item("end", &o.end)?;
-    d.set_item("completed", f.on_the_face)?;
-    d.set_item("progress", format!("{:?}", f.progress))?;
+    let last = f.steps.last().copied().ok_or_else(|| value("no step flown"))?;
+    d.set_item("completed", f.completed == f.steps.len() && f.steps.len() == s_steps)?;
+    d.set_item("completed_steps", f.completed)?;
+    d.set_item("progress", format!("{:?}", last.progress))?;
     d.set_item("phase_names", PHASE_NAMES.to_vec())?;
+    let per_step = PyList::empty(py);
+    for step in &f.steps {
+        let e = PyDict::new(py);
+        let entered = PyList::empty(py);
+        for t in step.entered {
+            entered.append(t)?;
+        }
+        e.set_item("start", step.start)?;
+        e.set_item("entered", entered)?;
+        e.set_item("progress", format!("{:?}", step.progress))?;
+        e.set_item("hand_overs", step.hand_overs)?;
+        e.set_item("on_the_face", step.on_the_face)?;
+        per_step.append(e)?;
+    }
+    let first = f.steps[0];
     let entered = PyList::empty(py);
-    for t in f.entered {
+    for t in first.entered {
         entered.append(t)?;
     }
     d.set_item("entered", entered)?;
-    d.set_item("hand_overs", f.hand_overs)?;
+    d.set_item("hand_overs", first.hand_overs)?;
+    d.set_item("steps", per_step)?;
     d.set_item("peak_u", PyArray1::from_slice(py, &tr.peak_u()))?;
     let plan = PyDict::new(py);
     plan.set_item("w", PyArray1::from_slice(py, f.plan.path.w()))?;

@@ -3,14 +3,12 @@
 
 use std::path::PathBuf;
 
-use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sb_sim::transfer_scenario::{TransferScenario, transfer as fly};
 
 use crate::errors::value;
 use crate::params::PyParams;
-use crate::sim::rows;
 
 /// The floor → edge transfer on the floating base: standing on the idler with the tread run
 /// against the step edge (the two-contact pose at tread angle `alpha_deg` of the stair's climb
@@ -63,13 +61,7 @@ fn transfer<'py>(
     let log = out.clone();
     let o = py.detach(move || fly(&s, log.as_deref())).map_err(value)?;
     let tr = &o.run.trace;
-    let d = PyDict::new(py);
-    d.set_item("t", PyArray1::from_slice(py, &tr.t))?;
-    d.set_item("q", rows(py, &tr.q))?;
-    d.set_item("qd", rows(py, &tr.qd))?;
-    d.set_item("x_hat", rows(py, &tr.x_hat))?;
-    d.set_item("x_ref", rows(py, &tr.x_ref))?;
-    d.set_item("u", rows(py, &tr.u))?;
+    let d = crate::sim::trajectory_dict(py, tr)?;
     d.set_item("end", &o.end)?;
     d.set_item("completed", o.run.end.completed())?;
     d.set_item("held", o.held)?;

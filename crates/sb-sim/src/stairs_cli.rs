@@ -1,7 +1,8 @@
 //! `switchblade stairs`: the staircase of issue 16 on the floating base
 //! ([`crate::stairs_scenario`]), from perched on the idler short of the first step to perched on
 //! its top face: the approach, the transfer, the planned climb, the arc and the top law, one
-//! law watched as six phases. Exit code 0 when the robot ends perched on the top face, 1 when
+//! law watched as six phases; with `--steps N` the next steps after it
+//! ([`crate::floating::steps`]). Exit code 0 when every step ends perched on its top face, 1 when
 //! the planner refuses the stair (before the run) or the robot fell or the sequence stopped
 //! (the reason printed and logged), 2 for invalid settings.
 //!
@@ -26,7 +27,7 @@ pub struct StairsArgs {
     /// Write the MCAP log (the channels of every run, the Foxglove scene), during the run
     #[arg(long, value_name = "FILE.mcap", help_heading = "Output")]
     pub out: Option<PathBuf>,
-    /// Steps to climb (1 so far: the stair's terrain has one edge and its top face)
+    /// Steps to climb, one after the other (1 to 20)
     #[arg(long, default_value_t = 1)]
     pub steps: u32,
     /// The step's rise (m)
@@ -95,17 +96,22 @@ pub fn run(a: &StairsArgs) -> ExitCode {
     };
     let f = &o.flight;
     let (w, al) = (f.plan.path.w(), f.plan.path.alpha());
-    println!("scenario            stairs ({} step, rise {:.3} m, run {:.3} m, {:.3} m short of the touch)", s.steps, s.rise, s.run, s.approach);
+    println!("scenario            stairs ({} step{}, rise {:.3} m, run {:.3} m, {:.3} m short of the touch)", s.steps, if s.steps == 1 { "" } else { "s" }, s.rise, s.run, s.approach);
     println!("plan                w* {:.4} -> {:.4} m, alpha* {:.1} -> {:.1} deg, worst margin {:.3}", w[0], w[w.len() - 1], al[0].to_degrees(), al[al.len() - 1].to_degrees(), f.plan.worst_margin);
     println!("end                 {}", o.end);
-    println!("sequence            {:?}", f.progress);
-    let phases: Vec<String> = PHASE_NAMES.iter().zip(f.entered).map(|(n, t)| t.map_or(format!("{n} -"), |t| format!("{n} {t:.2} s"))).collect();
-    println!("phases entered      {}", phases.join(", "));
-    println!("hand-overs          climb <-> arc {}, arc <-> top {}", f.hand_overs.0, f.hand_overs.1);
+    println!("steps completed     {} of {}", f.completed, s.steps);
+    for (k, step) in f.steps.iter().enumerate() {
+        let label = if f.steps.len() == 1 { String::new() } else { format!("step {} ", k + 1) };
+        println!("{label:<20}{}", if step.on_the_face { "on the top face" } else { "not done" });
+        println!("sequence            {:?}", step.progress);
+        let phases: Vec<String> = PHASE_NAMES.iter().zip(step.entered).map(|(n, t)| t.map_or(format!("{n} -"), |t| format!("{n} {t:.2} s"))).collect();
+        println!("phases entered      {}", phases.join(", "));
+        println!("hand-overs          climb <-> arc {}, arc <-> top {}", step.hand_overs.0, step.hand_overs.1);
+    }
     let peak = f.run.trace.peak_u();
     println!("peak u              {:.3} {:.3}", peak[0], peak[1]);
     if let (Some(path), Some(n)) = (&a.out, o.logged) {
         println!("log                 {} ({n} messages)", path.display());
     }
-    if f.on_the_face { ExitCode::SUCCESS } else { ExitCode::from(1) }
+    if f.completed == f.steps.len() && f.steps.len() == s.steps as usize { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }

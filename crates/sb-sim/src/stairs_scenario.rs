@@ -2,16 +2,16 @@
 //! ([`crate::floating::staircase`]) with its MCAP log. What `switchblade stairs`
 //! ([`crate::stairs_cli`]) runs.
 //!
-//! One step so far: the floating plant's terrain has one edge and its top face, so a flight
-//! ends perched on the top face; `steps` above 1 is refused until the next step's edge is
-//! modelled.
+//! `steps` successive steps ([`crate::floating::steps`]): the stair repeats, each step's
+//! maneuver starting where the last one left the robot, perched on its top face.
 
 use std::path::Path;
 
 use sb_model::{ParamsBuilder, Stair};
 
 use crate::closed_loop::Sensing;
-use crate::floating::staircase::{PHASE_NAMES, PHASES, StepFlight, StepTimes, fly_step};
+use crate::floating::staircase::{PHASE_NAMES, PHASES, StepTimes};
+use crate::floating::steps::{StairsFlight, fly_stairs};
 use crate::floating::transfer::Recording;
 use crate::trace::Retention;
 
@@ -20,7 +20,7 @@ use crate::trace::Retention;
 pub struct StairsScenario {
     /// The robot (see [`StairsScenario::default`] on its normal-force law).
     pub params: ParamsBuilder,
-    /// Steps to climb (1 so far).
+    /// Steps to climb (1 to [`MAX_STEPS`]).
     pub steps: u32,
     /// The step's rise and run \[m\].
     pub rise: f64,
@@ -47,10 +47,13 @@ impl Default for StairsScenario {
     }
 }
 
+/// The most steps a flight takes.
+pub const MAX_STEPS: u32 = 20;
+
 /// A flight up the stairs.
 pub struct StairsOutcome {
-    /// The step flown.
-    pub flight: StepFlight,
+    /// The steps flown.
+    pub flight: StairsFlight,
     /// How it ended, in words (the sequence's reason first when it stopped).
     pub end: String,
     /// Messages written to the log, if one was.
@@ -81,13 +84,13 @@ impl std::error::Error for StairsError {}
 /// what was written).
 ///
 /// # Errors
-/// [`StairsError::Setting`] for a bad setting (steps other than 1, a stair the robot cannot
-/// span, non-positive times or distance), [`StairsError::NoClimb`] when the planner's verdict
+/// [`StairsError::Setting`] for a bad setting (steps outside 1 to [`MAX_STEPS`], a stair the
+/// robot cannot span, non-positive times or distance), [`StairsError::NoClimb`] when the planner's verdict
 /// refuses the stair, before anything is flown.
 pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, StairsError> {
     let p = s.params.build::<f64>().map_err(|e| StairsError::Setting(e.to_string()))?;
-    if s.steps != 1 {
-        return Err(StairsError::Setting(format!("steps must be 1 for now (the stair's terrain has one edge and its top face), got {}", s.steps)));
+    if !(1..=MAX_STEPS).contains(&s.steps) {
+        return Err(StairsError::Setting(format!("steps must be 1 to {MAX_STEPS}, got {}", s.steps)));
     }
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| StairsError::Setting(e.to_string()))?;
     // The planner's verdict first: a stair this robot cannot climb is refused before the run.
@@ -102,10 +105,12 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
         None => None,
     };
     let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
-    let flight = fly_step(&p, &p, &stair, s.approach, s.times, sensing, record).map_err(StairsError::Setting)?;
-    let end = match flight.progress {
-        sb_control::sequence::Progress::Safe(why) => format!("the sequence stopped ({why:?}), motors off; then: {}", flight.run.end),
-        sb_control::sequence::Progress::Running { phase } if !flight.on_the_face => format!("in phase {} ({}) at the end: {}", phase, PHASE_NAMES[usize::from(phase)], flight.run.end),
+    let flight = fly_stairs(&p, &p, &stair, s.steps as usize, s.approach, s.times, sensing, record).map_err(StairsError::Setting)?;
+    let last = flight.steps.last().copied().ok_or_else(|| StairsError::Setting("no step flown".to_string()))?;
+    let step = if s.steps > 1 { format!("step {}: ", flight.steps.len()) } else { String::new() };
+    let end = match last.progress {
+        sb_control::sequence::Progress::Safe(why) => format!("{step}the sequence stopped ({why:?}), motors off; then: {}", flight.run.end),
+        sb_control::sequence::Progress::Running { phase } if !last.on_the_face => format!("{step}in phase {} ({}) at the end: {}", phase, PHASE_NAMES[usize::from(phase)], flight.run.end),
         _ => flight.run.end.to_string(),
     };
     let logged = match (stream, log) {
@@ -119,10 +124,14 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
             meta.insert("ideal_sensors".to_string(), s.ideal_sensors.to_string());
             meta.insert("seed".to_string(), s.seed.to_string());
             meta.insert("normal_force".to_string(), format!("{:?}", s.params.normal_force).to_lowercase());
-            meta.insert("progress".to_string(), format!("{:?}", flight.progress));
-            for (k, name) in PHASE_NAMES.iter().enumerate().take(PHASES) {
-                if let Some(t) = flight.entered[k] {
-                    meta.insert(format!("phase.{k}.{name}_s"), format!("{t:?}"));
+            meta.insert("progress".to_string(), format!("{:?}", last.progress));
+            meta.insert("completed_steps".to_string(), flight.completed.to_string());
+            for (j, step) in flight.steps.iter().enumerate() {
+                let prefix = if j == 0 { String::new() } else { format!("step.{}.", j + 1) };
+                for (k, name) in PHASE_NAMES.iter().enumerate().take(PHASES) {
+                    if let Some(t) = step.entered[k] {
+                        meta.insert(format!("{prefix}phase.{k}.{name}_s"), format!("{t:?}"));
+                    }
                 }
             }
             crate::scenario::insert_params(&mut meta, "param.", &s.params);

@@ -660,11 +660,14 @@ def simulate(
     """The staircase (issue 16, ``switchblade stairs``): one step on the floating base, from
     ``approach`` m (0.02) short of the touch perched on the idler, through the approach, the
     floor -> edge transfer, the planned climb, the arc and the top law, to the top face's
-    perch; ``steps`` is 1 so far. The robot's tread friction takes the static normal force
-    unless ``normal_force="paper"`` (at the touch's 162 deg the paper's m g / sin alpha is ten
-    times it). Returns {"t", "q", "qd", "x_hat", "x_ref", "u", "end", "completed" (on the top
-    face), "progress" (the sequence's state), "phase_names", "entered" (each phase's entry [s]
-    or None), "hand_overs", "peak_u", "plan" {"w", "alpha", "worst_margin"}, "log"}.
+    perch; ``steps`` (1 to 20) steps one after the other, the stair repeating. The robot's
+    tread friction takes the static normal force unless ``normal_force="paper"`` (at the
+    touch's 162 deg the paper's m g / sin alpha is ten times it). Returns {"t", "q", "qd",
+    "x_hat", "x_ref", "u", "end", "completed" (every step done), "completed_steps",
+    "progress" (the last step's sequence), "phase_names", "entered" and "hand_overs" (the
+    first step's: each phase's entry [s] or None), "steps" (each step begun: {"start",
+    "entered", "progress", "hand_overs", "on_the_face"}), "peak_u", "plan" {"w", "alpha",
+    "worst_margin"}, "log"}.
     ValueError for a stair the planner refuses (before the run) or bad settings, TypeError for
     unknown settings or wrong types."""
 

@@ -96,6 +96,11 @@ pub struct FloatingHybrid<'a> {
     integrator: Integrator,
     /// The joints' mode changes so far (as the edge model's).
     pub events: Vec<EventRecord>,
+    /// A staircase's periods moved so far ([`super::Terrain::period`]): the robot's place in
+    /// the first period's frame is z + `offset` (x, y) \[m\].
+    pub offset: (f64, f64),
+    /// When each period shift was made \[s\].
+    pub shifts: Vec<f64>,
     /// The stair contacts' changes so far.
     pub touches: Vec<TouchEvent>,
     /// The part of the belt the closed edge contact was latched to at each part change or
@@ -168,6 +173,8 @@ impl<'a> FloatingHybrid<'a> {
             t: 0.0,
             integrator: Integrator::new(tol)?,
             events: Vec::new(),
+            offset: (0.0, 0.0),
+            shifts: Vec::new(),
             touches: Vec::new(),
             edge_parts: Vec::new(),
             mode_time: [0.0; 4],
@@ -208,6 +215,15 @@ impl<'a> FloatingHybrid<'a> {
     ) -> Result<usize, AdvanceError> {
         let plant = self.plant;
         let mut count = 0;
+        let (z, zd) = fb_split(&self.y);
+        if let Some((dx, dy)) = plant.period_shift(&self.contacts, &z, &zd) {
+            // One period back: the face under the robot becomes the floor, the next edge this one.
+            self.y[0] += dx;
+            self.y[1] += dy;
+            self.offset = (self.offset.0 - dx, self.offset.1 - dy);
+            self.shifts.push(self.t);
+            self.integrator.forget_step();
+        }
         let before = self.contacts;
         if plant.settle(&mut self.contacts, &mut self.y, u) > 0 {
             if before.joints.mode != self.contacts.joints.mode {
@@ -303,10 +319,10 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         &self.contacts.joints
     }
 
-    /// z's (x, y), moved to the edge's centre.
+    /// z's (x, y), moved to the edge's centre (of the first period, on a staircase).
     fn sprocket(&self) -> Option<[f64; 2]> {
         let e = self.plant.terrain.edge.unwrap_or((0.0, 0.0));
-        Some([self.y[0] - e.0, self.y[1] - e.1])
+        Some([self.y[0] + self.offset.0 - e.0, self.y[1] + self.offset.1 - e.1])
     }
 
     /// q̈ in the edge model's coordinates: the angles' from z̈, ẅ the second derivative of
@@ -333,9 +349,10 @@ impl crate::hybrid::Flown for FloatingHybrid<'_> {
         chassis_acceleration(self.plant.params(), &z, &zd, &e.zdd)
     }
 
+    /// T + V, V from the first period's frame on a staircase (continuous over its shifts).
     fn energy(&self) -> f64 {
         let (z, zd) = fb_split(&self.y);
-        self.plant.energy(&z, &zd)
+        self.plant.energy(&z, &zd) + self.plant.params().m() * self.plant.params().g() * self.offset.1
     }
 
     fn work(&self) -> [f64; 3] {

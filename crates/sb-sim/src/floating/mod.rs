@@ -12,7 +12,9 @@
 //! - [`step`]: the step from the edge onto the top face, the idler rolling over the edge
 //!   cylinder: its move, law (arc perches, then the top law), references and filter;
 //! - [`staircase`]: one step of the staircase, the whole maneuver (approach, transfer, climb,
-//!   arc, top) as one law watched as six phases.
+//!   arc, top) as one law watched as six phases;
+//! - [`steps`]: successive steps in one run, the plant's stair repeating
+//!   ([`Terrain::period`]), each step's maneuver the next one's start.
 //!
 //! The closed loop ([`crate::closed_loop::run_flown`]) flies either plant with the same
 //! controller, observer and sensor models; `tests/floating_edge.rs` holds the two to each other.
@@ -22,6 +24,7 @@ pub mod hybrid;
 pub mod plant;
 pub mod staircase;
 pub mod step;
+pub mod steps;
 pub mod transfer;
 
 pub use hybrid::{ContactLoad, EdgeLoad, FloatingHybrid, StairRecord, TouchEvent};

@@ -155,7 +155,19 @@ pub struct Terrain {
     /// keeps its state; its Coulomb coefficient is `mu_floor` on the face, `mu_edge` on the
     /// edge). Only with an edge.
     pub top_face: bool,
+    /// A staircase of identical steps (run, rise) \[m\]: the stair repeats with this edge and
+    /// top face one period up and back. [`super::FloatingHybrid`] keeps the robot in this
+    /// period's frame: once it stands on the top face alone past [`PERIOD_SHIFT`], it moves the
+    /// robot one period (x + run, y − rise), so that the top face it stands on is this floor
+    /// and the next step's edge is this edge. Only with an edge, its top face and a floor a rise
+    /// below it.
+    pub period: Option<(f64, f64)>,
 }
+
+/// How far past the top face's end (toward the step, −x) or above the face each round part
+/// must be, the robot on the top face alone, before a staircase's plant moves it one period
+/// \[m\] ([`Terrain::period`], [`FloatingPlant::period_shift`]).
+pub const PERIOD_SHIFT: f64 = 0.05;
 
 /// The normal force N of the treads' Coulomb friction, μ N r (eq 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -311,13 +323,13 @@ impl FloatingPlant {
     /// A plant on the edge at the origin (the edge model's frame), no floor.
     #[must_use]
     pub fn new(params: Params<f64>) -> Self {
-        Self { params, terrain: Terrain { edge: Some((0.0, 0.0)), floor: None, top_face: false }, model: ContactModel::default() }
+        Self { params, terrain: Terrain { edge: Some((0.0, 0.0)), floor: None, top_face: false, period: None }, model: ContactModel::default() }
     }
 
     /// A plant over the floor at height `floor` \[m\], no edge.
     #[must_use]
     pub fn on_floor(params: Params<f64>, floor: f64) -> Self {
-        Self { params, terrain: Terrain { edge: None, floor: Some(floor), top_face: false }, model: ContactModel::default() }
+        Self { params, terrain: Terrain { edge: None, floor: Some(floor), top_face: false, period: None }, model: ContactModel::default() }
     }
 
     /// Robot parameters.
@@ -364,6 +376,27 @@ impl FloatingPlant {
     pub fn top_face_end(&self) -> Option<(f64, f64)> {
         let e = self.terrain.edge.filter(|_| self.terrain.top_face)?;
         Some((e.0, e.1 + self.params.rho()))
+    }
+
+    /// Whether a staircase's robot in contact state `c` at z is to be moved one period
+    /// ([`Terrain::period`]): the edge contact open, every closed part on the top face, and
+    /// every round part (the two sprockets, the chassis wheel) either [`PERIOD_SHIFT`] past the
+    /// face's end or [`PERIOD_SHIFT`] above the face: nothing near the edge, which the next
+    /// period does not have behind it. The shift it makes, (run, −rise).
+    #[must_use]
+    pub fn period_shift(&self, c: &FbContacts, z: &FbCoords<f64>, zd: &FbCoords<f64>) -> Option<(f64, f64)> {
+        let (run, rise) = self.terrain.period?;
+        let (x_end, top) = self.top_face_end()?;
+        let floor_ok = self.terrain.floor.is_some_and(|f| (f - (top - rise)).abs() < 1e-12);
+        if !floor_ok || c.touch[EDGE].closed() {
+            return None;
+        }
+        let clear = ROUND_PARTS.iter().all(|&part| {
+            let f = face_contact(&self.params, &self.model.wheel, part, top, z, zd);
+            f.x < x_end - PERIOD_SHIFT || f.gap > PERIOD_SHIFT
+        });
+        let on_top = (1..POINTS).filter(|&i| c.touch[i].closed()).all(|i| self.face_height(ROUND_PARTS[i - 1], true, z, zd) == Some(top));
+        (clear && on_top && (1..POINTS).any(|i| c.touch[i].closed())).then_some((run, -rise))
     }
 
     /// Height of the face round part `part` touches or would touch \[m\]: with a top face, an

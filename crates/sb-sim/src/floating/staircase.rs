@@ -193,6 +193,25 @@ pub struct StepManeuver {
     pub duration: f64,
 }
 
+/// Where a step's maneuver starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    /// Perched on the idler at rest `back` m short of the touch: the first step.
+    Rest {
+        /// \[m\]
+        back: f64,
+    },
+    /// Perched on the idler on the floor (the last step's top face) with the estimate `x`, about
+    /// `back` m short of the touch: a step after the first ([`super::steps`]). The drive starts
+    /// from the estimate ([`super::transfer::approach_from`]); `back` sets its deadline.
+    Estimate {
+        /// The estimate (φ̂, α̂, θ̂, φ̂̇, α̂̇, θ̂̇).
+        x: sb_model::State<f64>,
+        /// \[m\]
+        back: f64,
+    },
+}
+
 /// The maneuver for the robot `model` on `plant`'s stair (`stair`), `back` m short of the touch,
 /// with `times`; filters when `sensing` is the modelled sensors with the Kalman filter.
 ///
@@ -200,7 +219,18 @@ pub struct StepManeuver {
 /// No plan (the planner's verdict, e.g. no path from the touch), no pose, design or filter on
 /// the way.
 pub fn maneuver(model: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepTimes, sensing: Sensing) -> Result<StepManeuver, String> {
+    maneuver_from(model, stair, Start::Rest { back }, times, sensing)
+}
+
+/// [`maneuver`] from `start`.
+///
+/// # Errors
+/// As [`maneuver`].
+pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, times: StepTimes, sensing: Sensing) -> Result<StepManeuver, String> {
     let p = *model;
+    let back = match start {
+        Start::Rest { back } | Start::Estimate { back, .. } => back,
+    };
     for (v, what) in [(times.swing, "swing"), (times.unload, "unload"), (times.climb, "climb"), (times.arc, "arc"), (times.at_the_end, "at_the_end"), (times.on_the_face, "on_the_face"), (times.slack, "slack")] {
         if !(v.is_finite() && v >= 0.0) || (v == 0.0 && !matches!(what, "at_the_end" | "on_the_face")) {
             return Err(format!("{what} must be positive and finite, got {v}"));
@@ -235,14 +265,23 @@ pub fn maneuver(model: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepT
         })
     };
     let family = transfer_family(&p, &pose, |at, _| Ok(Transfer::new(transfer_table::<TABLE_POINTS>(&plant, at)?, settings, Boxed(Box::new(balance)), after())))?;
-    let start = ApproachStart { back, ..ApproachStart::DEFAULT };
+    let rest = ApproachStart { back, ..ApproachStart::DEFAULT };
     if !(back.is_finite() && back > 0.0) {
         return Err(format!("the approach needs a positive distance, got {back} m"));
     }
-    let (z0, zd0, floor, drive) = approach_start(&plant, &pose, start)?;
-    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, Box::new(drive) as Drive, sb_control::approach::ApproachSettings { h: settings.h, ..start.settings });
+    let (z0, zd0, floor, drive) = approach_start(&plant, &pose, rest)?;
+    let (floor, drive, timeout) = match start {
+        Start::Rest { .. } => (floor, Box::new(drive) as Drive, rest.settings.timeout),
+        Start::Estimate { x, .. } => {
+            let (floor, drive) = super::transfer::approach_from(&plant, &pose, &x, back, rest.speed)?;
+            (floor, Box::new(drive) as Drive, (back / rest.speed + 2.0 + super::transfer::SETTLE_TIME + times.slack).max(rest.settings.timeout))
+        }
+    };
+    let start_kind = start;
+    let start = rest;
+    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, drive, sb_control::approach::ApproachSettings { h: settings.h, timeout, ..start.settings });
     // Deadlines from the start: each phase's planned end plus the slack.
-    let drive_time = back / start.speed + 1.0;
+    let drive_time = back / start.speed + 1.0 + if matches!(start_kind, Start::Estimate { .. }) { 1.0 + super::transfer::SETTLE_TIME } else { 0.0 };
     let handed = drive_time + times.swing + times.unload;
     let climbed = handed + arc_start;
     let s = times.slack;

@@ -480,6 +480,86 @@ pub fn approach_start(
     Ok((z0, zd0, floor, drive))
 }
 
+/// The approach of a step after the first ([`super::steps`]): the robot already perched on the
+/// idler on the floor (the last step's top face) with the estimate `x` = (φ̂, α̂, θ̂, …), the
+/// floor perch at the pose's α, and the drive's reference from where the estimate is, `back`
+/// m short of the touch. φ* from φ̂: a drive of `back` − [`ApproachStart::DEFAULT`]'s distance
+/// at `speed` (eased in and out over 1 s each), a hold of [`SETTLE_TIME`], then
+/// [`approach_start`]'s drive (eased in over 1 s, then `speed`) on to the touch: the robot
+/// arrives as the first step's does, from rest 2 cm back (driving at a steady pace it leans
+/// ~1° in θ against the tread friction and the back-EMF, and the transfer started from that
+/// tips in the swing). α* and θ* go from α̂, θ̂ to the perch's along a smoothstep over
+/// [`BLEND_TIME`] (the last step's face perch is at 164°, the touch's at 162°).
+///
+/// # Errors
+/// No balance on the idler at the pose's α.
+#[allow(clippy::type_complexity)]
+pub fn approach_from(
+    plant: &FloatingPlant,
+    pose: &TransferPose,
+    x: &sb_model::State<f64>,
+    back: f64,
+    speed: f64,
+) -> Result<(super::floor_perch::FloorPerch, impl FnMut(f64) -> sb_control::Reference<f64> + Copy + use<>), String> {
+    let p = *plant.params();
+    let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
+    let (z_touch, _) = two_contact_state(plant, pose, pose.theta_floor);
+    let toward = -z_touch[0].signum();
+    let (phi0, alpha0, theta0, rate, ramp) = (x[0], x[1], x[2], toward * speed / p.r(), 1.0);
+    // The first drive's length in φ and its end (eased in and out: ω (T₁ − 1) = Φ₁).
+    let far = (back - ApproachStart::DEFAULT.back).max(0.0);
+    let phi1 = toward * far / p.r();
+    let t1 = if far > 0.0 { phi1 / rate + ramp } else { 0.0 };
+    let t2 = t1 + if far > 0.0 { SETTLE_TIME } else { 0.0 };
+    let eq = floor.equilibrium;
+    // Distance covered by a smoothstep ease of the rate over `ramp` after σ of it.
+    let eased = move |sigma: f64| rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
+    let drive = move |tau: f64| {
+        let (phi, phid) = if tau < t1 {
+            if tau < ramp {
+                let s = tau / ramp;
+                (phi0 + eased(s), rate * s * s * (3.0 - 2.0 * s))
+            } else if tau < t1 - ramp {
+                (phi0 + rate * (tau - 0.5 * ramp), rate)
+            } else {
+                let s = (t1 - tau) / ramp;
+                (phi0 + phi1 - eased(s), rate * s * s * (3.0 - 2.0 * s))
+            }
+        } else if tau < t2 {
+            (phi0 + phi1, 0.0)
+        } else {
+            let t = tau - t2;
+            let s = (t / ramp).clamp(0.0, 1.0);
+            if t < ramp { (phi0 + phi1 + eased(s), rate * s * s * (3.0 - 2.0 * s)) } else { (phi0 + phi1 + rate * (t - 0.5 * ramp), rate) }
+        };
+        let b = (tau / BLEND_TIME).clamp(0.0, 1.0);
+        let (s, ds) = (b * b * (3.0 - 2.0 * b), if tau < BLEND_TIME { 6.0 * b * (1.0 - b) / BLEND_TIME } else { 0.0 });
+        let mut r = sb_control::Reference::from(eq);
+        r.x[0] = phi;
+        r.x[3] = phid;
+        r.x[1] = alpha0 + (eq.alpha - alpha0) * s;
+        r.x[4] = (eq.alpha - alpha0) * ds;
+        r.x[2] = theta0 + (eq.theta - theta0) * s;
+        r.x[5] = (eq.theta - theta0) * ds;
+        r
+    };
+    Ok((floor, drive))
+}
+
+/// How long [`approach_from`] holds the robot still before its last 2 cm \[s\].
+pub const SETTLE_TIME: f64 = 3.0;
+
+/// How long [`approach_from`] takes α* and θ* from the estimate to the floor perch's \[s\].
+pub const BLEND_TIME: f64 = 6.0;
+
+/// Where the idler's axis is at the touch, x \[m\] in the edge's frame: the pose's (the
+/// two-contact state at the floor perch's θ₀).
+#[must_use]
+pub fn touch_idler_x(plant: &FloatingPlant, pose: &TransferPose) -> f64 {
+    let (z, _) = two_contact_state(plant, pose, pose.theta_floor);
+    z[0] + plant.params().tread_length() * z[2].sin()
+}
+
 /// R_C's scale in the floor perch's design for the approach: 3. With the paper's weights
 /// (scale 1) the floor law and the modelled sensors chatter at half the control rate (the
 /// sprocket's rate steps ±0.4 rad/s, RMS step-to-step change 0.22–0.54 rad/s from 0.5 s to the

@@ -1,0 +1,70 @@
+//! Successive steps in one run (issue 16, `sb_sim::floating::steps`): the stair repeating in
+//! the plant, each step's maneuver the next one's start.
+
+mod step;
+
+use sb_control::sequence::Progress;
+use sb_model::{Params, Stair};
+use sb_sim::closed_loop::Sensing;
+use sb_sim::floating::staircase::{StepTimes, fly_step};
+use sb_sim::floating::steps::{fly_stairs, next_back};
+use sb_sim::floating::transfer::Recording;
+
+/// Table I with σ_S = 8, eq (2)'s static normal force (the staircase's robot).
+fn robot() -> Params<f64> {
+    let mut b = step::static_builder();
+    b.sigma_s = 8.0;
+    b.build().unwrap()
+}
+
+/// The plant's period shift changes nothing the robot or its law can tell: flown for two steps
+/// with ideal sensors, the first step is the one-step flight's bit for bit to its end (64 s:
+/// the robot is moved one period, x + run, y − rise, only once the second step's drive has
+/// taken every round part 5 cm past the face's end); from the shift to the second touch the
+/// sprocket axis in the first step's frame and T + V (V from that frame) are continuous (no
+/// step in either above what the drive moves in 10 ms), and q's w — the edge model's
+/// coordinate, measured on the next edge's run line after the shift — is the only thing that
+/// jumps, once. The second step's law takes over at
+/// 64 s and drives the robot over the top face (the next step's floor) to the next edge, whose
+/// touch it detects with the run on that edge at the transfer's two-contact pose (w within
+/// 1 mm of the first touch's, the sprocket axis a rise higher and a run further than there).
+/// Its transfer then tips in the swing (module docs of `floating::steps`): not asserted.
+#[test]
+fn the_period_shift_is_invisible_and_the_next_approach_reaches_the_next_edge() {
+    let p = robot();
+    let stair: Stair<f64> = Stair::residential();
+    let one = fly_step(&p, &p, &stair, 0.02, StepTimes::default(), Sensing::Ideal, Recording::memory()).unwrap();
+    let two = fly_stairs(&p, &p, &stair, 2, 0.02, StepTimes::default(), Sensing::Ideal, Recording::memory()).unwrap();
+    let (a, b) = (&one.run.trace, &two.run.trace);
+    let n = a.t.len() - 1;
+    assert!(b.t.len() > n + 1000, "the second step flew on: {} instants", b.t.len());
+    for i in 0..n {
+        assert_eq!((a.t[i], a.q[i], a.qd[i], a.u[i], a.energy[i], a.sprocket[i]), (b.t[i], b.q[i], b.qd[i], b.u[i], b.energy[i], b.sprocket[i]), "the first step, t = {}", a.t[i]);
+    }
+    let jumps: Vec<usize> = (1..b.t.len()).filter(|&i| (b.q[i][0] - b.q[i - 1][0]).abs() > 0.1).collect();
+    assert_eq!(jumps.len(), 1, "q's w jumps once: {jumps:?}");
+    let shift = jumps[0];
+    let touch_i = b.t.iter().position(|&s| s >= two.steps[1].entered[1].unwrap_or(f64::INFINITY) - 1e-9).unwrap_or(b.t.len() - 1);
+    let mut dp: f64 = 0.0;
+    for i in n..touch_i {
+        dp = dp.max((b.sprocket[i][0] - b.sprocket[i - 1][0]).hypot(b.sprocket[i][1] - b.sprocket[i - 1][1]));
+    }
+    let de = b.energy[shift] - b.energy[shift - 1];
+    let (ra, rb) = (a.energy_residual(), b.energy_residual());
+    println!("the shift at {:.2} s; from 64 s to the second touch |dp_S| <= {dp:.2e} m a period; T + V {de:+.2e} J over the shift's period; energy balance residual {ra:.2e} J (one step), {rb:.2e} J (two)", b.t[shift]);
+    assert!(shift > n && shift < touch_i && dp < 1e-3, "{shift} {dp}");
+    assert!(de.abs() < 1e-2 && rb.abs() < 1e-6, "{de} {rb}");
+    assert!(two.steps[0].on_the_face && two.steps[0].entered == one.entered, "{:?}", two.steps[0]);
+    let second = two.steps[1];
+    println!("second step {second:?}; {}", two.run.end);
+    assert!((second.start - 64.0).abs() < 1e-9 && second.entered[0] == Some(second.start));
+    let touch = second.entered[1].expect("the second touch detected");
+    let back = next_back(&p, &stair, 162f64.to_radians()).unwrap();
+    println!("the second touch {touch:.2} s, {:.1} s after the switch; the next approach {back:.4} m", touch - second.start);
+    let at = |f: &sb_sim::trace::Trace, t: f64| f.t.iter().position(|&s| s >= t - 1e-9).unwrap();
+    let (i1, i2) = (at(a, one.entered[1].unwrap()), at(b, touch));
+    assert!((b.q[i2][0] - a.q[i1][0]).abs() < 1e-3, "w at the touches {} and {}", a.q[i1][0], b.q[i2][0]);
+    let (dx, dy) = (b.sprocket[i2][0] - a.sprocket[i1][0], b.sprocket[i2][1] - a.sprocket[i1][1]);
+    assert!((dx + stair.run).abs() < 2e-3 && (dy - stair.rise).abs() < 1e-3, "the second touch one period on: ({dx:.4}, {dy:.4}) m");
+    assert!(matches!(second.progress, Progress::Safe(_) | Progress::Running { .. }));
+}
