@@ -108,6 +108,9 @@ pub fn run(a: &StairsArgs) -> ExitCode {
         println!("phases entered      {}", phases.join(", "));
         println!("hand-overs          climb <-> arc {}, arc <-> top {}", step.hand_overs.0, step.hand_overs.1);
     }
+    if let Some(e) = &f.error {
+        println!("next step           not made: {e}");
+    }
     let peak = f.run.trace.peak_u();
     println!("peak u              {:.3} {:.3}", peak[0], peak[1]);
     if let (Some(path), Some(n)) = (&a.out, o.logged) {

@@ -75,7 +75,7 @@ fn one_step_with_the_modelled_sensors() {
         }
     }
     println!("{} of 10 complete: {done:?}", done.len());
-    assert!(done.len() >= 1, "{} of 10", done.len());
+    assert!(!done.is_empty(), "{} of 10", done.len());
 }
 
 /// Where the robot is, from the floating base's own coordinates (the trace's p_S, what the

@@ -173,6 +173,7 @@ pub struct StairsFlight {
 ///
 /// # Errors
 /// As [`super::staircase::maneuver`]; no steps; the closed loop's settings.
+#[allow(clippy::too_many_arguments)]
 pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, steps: usize, back: f64, times: StepTimes, sensing: Sensing, record: super::transfer::Recording<'_>) -> Result<StairsFlight, String> {
     if steps == 0 {
         return Err("at least one step".to_string());
@@ -194,7 +195,7 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
         Some(p) => p,
         None => &mut quiet,
     };
-    let plan = m.plan.clone();
+    let plan = m.plan;
     let first_duration = m.duration;
     let mut law = Successive::new(*model, *stair, times, steps, m.law, first_duration, back_next);
     let estimator = m.filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
