@@ -53,14 +53,23 @@ fn stairs_one_step_its_exit_codes_and_its_log() {
     assert!(err.contains("steps must be 1 to 20"), "{err}");
     // Three steps: the first completes, the second's drive reaches the next edge, its transfer
     // tips in the swing (issue 16, `floating::steps`): exit 1, the step and the reason said.
-    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--steps", "3"]);
+    let three = dir.join("three.mcap");
+    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--steps", "3", "--out", three.to_str().unwrap()]);
     assert_eq!(code, 1, "{stdout}{err}");
     assert!(stdout.contains("steps completed     1 of 3") && stdout.contains("step 1              on the top face"), "{stdout}");
     assert!(stdout.contains("end                 step 2: the sequence stopped (Tracking { phase: 1"), "{stdout}");
+    // The scene draws the three steps: three edge cylinders and the two sprockets (one step: 1 + 2).
+    let scene_cylinders = |path: &std::path::Path| sb_sim::log::read_messages(path).unwrap().iter().find(|m| m.topic == "/scene").unwrap().data.matches("\"bottom_scale\"").count();
+    assert_eq!((scene_cylinders(&out), scene_cylinders(&three)), (3, 5));
+    let meta = read_metadata(&three);
+    assert!(meta.contains_key("step.2.phase.1.swing_s") && !meta.contains_key("step.2.phase.2.unload_s") && meta["completed_steps"] == "1", "{meta:?}");
     let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--rise", "0.5"]);
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = cli(&["stairs", "--approach", "nan"]);
     assert_eq!(code, 2, "{err}");
+    let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--climb", "1e300"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("control instants in memory"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

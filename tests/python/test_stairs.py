@@ -83,16 +83,30 @@ def test_a_stair_the_robot_cannot_climb_and_bad_settings():
         sb.simulate("stairs", ideal_sensors=True, seed=-1)
 
 
-def test_steps_one_after_the_other():
+def test_steps_one_after_the_other(tmp_path):
     """Two steps in one run, the stair repeating: the first done, the second's drive over the
-    top face reaches the next edge (its touch detected 18 s after the switch), where its
-    transfer tips in the swing (issue 16: not yet done); the sprocket axis is in the first
-    step's frame, a run on and a rise up at the second touch."""
+    top face reaches the next edge (its touch detected 18 s after the switch: 13.5 cm at 1 cm/s,
+    the eases and a 3 s hold), where its transfer tips in the swing (issue 16: not yet done)."""
     p = sb.Params(sigma_S=8.0)
-    r = sb.simulate("stairs", params=p, ideal_sensors=True, steps=2)
+    r = sb.simulate("stairs", params=p, ideal_sensors=True, steps=2, out=tmp_path / "two.mcap")
     assert not r["completed"] and r["completed_steps"] == 1, r["end"]
     first, second = r["steps"]
     assert first["on_the_face"] and first["entered"] == r["entered"]
     assert second["start"] > first["entered"][5] and second["entered"][0] == second["start"]
     assert second["entered"][1] is not None and second["progress"].startswith("Safe(Tracking { phase: 1")
+    assert 16.0 < second["entered"][1] - second["start"] < 20.0, second
+    # In the log's p_S (the first step's frame) the second touch is a run on and a rise up.
+    log = sb.read_log(tmp_path / "two.mcap")
+    t, p_s = log["/state"]["t"], log["/state"]["p_S"]
+    i1, i2 = (int(np.searchsorted(t, e - 1e-9)) for e in (first["entered"][1], second["entered"][1]))
+    assert np.allclose(p_s[i2] - p_s[i1], [-0.279, 0.178], atol=2e-3), p_s[i2] - p_s[i1]
+    gif = animate(tmp_path / "two.mcap", tmp_path / "two.gif", fps=1, speed=40, width_px=160, height_px=100)
+    assert gif["frames"] >= 3, gif
     assert r["end"].startswith("step 2: the sequence stopped")
+
+
+def test_times_too_long_for_memory_are_refused():
+    with pytest.raises(ValueError, match="control instants in memory"):
+        sb.simulate("stairs", params=sb.Params(sigma_S=8.0), climb=1e300)
+    with pytest.raises(ValueError, match="control instants in memory"):
+        sb.simulate("stairs", params=sb.Params(sigma_S=8.0), arc=1e7, ideal_sensors=True)

@@ -156,3 +156,48 @@ fn no_touch_within_the_timeout_or_a_non_finite_estimate_is_the_safe_state() {
         Input::zeros()
     );
 }
+
+/// A drive that stops on the way and starts again (the later steps' approach:
+/// `sb_sim::floating::transfer::approach_from`) arms anew: armed by 2 s at the pace, a stop of
+/// the commanded rate disarms it, so a robot lagging the restart (behind the drive, under a
+/// third of its rate) is no touch until it has rolled at the pace again for `arm` steps; then a
+/// stall is.
+#[test]
+fn a_drive_that_stops_and_starts_again_arms_anew() {
+    // 0.15 rad/s eased in over 1 s, to 2 s; stopped 2-3 s; eased in again over 1 s from 3 s.
+    let stop_and_go = |tau: f64| {
+        let mut r = drive(tau.min(2.0));
+        if tau >= 2.0 {
+            r.x[3] = 0.0;
+        }
+        if tau >= 3.0 {
+            let again = drive(tau - 3.0);
+            r.x[0] += again.x[0];
+            r.x[3] = again.x[3];
+        }
+        r
+    };
+    let mut law = Approach::new(Constant(0.2), Constant(-0.5), stop_and_go, SETTINGS);
+    let follow = |k: usize| {
+        let r = stop_and_go(k as f64 * 0.01);
+        at(r.x[0], r.x[3])
+    };
+    for k in 0..300 {
+        law.step(&follow(k), &loop_reference());
+    }
+    // The restart: the robot lags at a fifth of the commanded rate behind the drive for 1 s.
+    for k in 300..400 {
+        let r = stop_and_go(k as f64 * 0.01);
+        law.step(&at(r.x[0] + 0.01, 0.2 * r.x[3]), &loop_reference());
+        assert_eq!(law.phase(), ApproachPhase::Driving, "step {k}: a lagging restart is no touch");
+    }
+    // At the pace again for `arm` steps, then stalled: the touch, confirmed after 3 steps.
+    for k in 400..400 + 5 {
+        law.step(&follow(k), &loop_reference());
+    }
+    let held = follow(404)[0];
+    for _ in 0..3 {
+        law.step(&at(held, 0.0), &loop_reference());
+    }
+    assert_eq!(law.phase(), ApproachPhase::Handed);
+}

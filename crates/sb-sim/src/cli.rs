@@ -457,10 +457,10 @@ pub enum Command {
     /// The floor -> edge transfer on the floating base (issue 16): from standing on the idler
     /// with the run against the edge to balancing on the edge (exit 1 if it falls or gives up)
     Transfer(crate::transfer_cli::TransferArgs),
-    /// One step of the staircase on the floating base (issue 16): perched on the idler short of
-    /// the step, the approach, the transfer, the planned climb, the arc onto the top face, one
-    /// law watched as six phases (exit 1 if the planner refuses the stair, it falls or the
-    /// sequence stops)
+    /// The staircase on the floating base (issue 16): perched on the idler short of the step,
+    /// the approach, the transfer, the planned climb, the arc onto the top face, one law watched
+    /// as six phases, and with --steps N the next steps after it (exit 1 if the planner refuses
+    /// the stair, it falls, a sequence stops or a step is not done)
     Stairs(crate::stairs_cli::StairsArgs),
     /// Decode a firmware telemetry capture (144-byte frames, e.g. a UART dump) into an MCAP
     /// log with the simulator's channels; exit 1 if it holds no good frame

@@ -19,7 +19,9 @@
 //!
 //! In `world`: the step, a block whose top face is y = ρ for x ≤ 0 and whose riser is x = ρ
 //! for y ≤ 0, the edge cylinder of radius ρ between them, and the lower floor at y = ρ − rise
-//! (rise: the scenario's, or [`DEFAULT_RISE`]).
+//! (rise: the scenario's, or [`DEFAULT_RISE`]); for a staircase ([`Scene::with_stairs`]) each
+//! further step the same, a run back and a rise up. A floating-base run's frames follow its
+//! sprocket axis in the first step's frame (`p_S`), so the robot climbs the drawn stairs.
 
 use core::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
@@ -45,6 +47,9 @@ pub struct Scene {
     pub params: Params<f64>,
     /// Step rise \[m\].
     pub rise: f64,
+    /// A staircase: (run \[m\], steps) — the step repeated a run back (−x) and a rise up
+    /// (`switchblade stairs --steps N`); `None`: one step.
+    pub stairs: Option<(f64, u32)>,
 }
 
 fn time(s: &mut String, t: f64) {
@@ -156,7 +161,13 @@ impl Scene {
     /// [`DEFAULT_RISE`]).
     #[must_use]
     pub fn new(params: Params<f64>, rise: Option<f64>) -> Self {
-        Self { params, rise: rise.filter(|r| r.is_finite() && *r > 0.0).unwrap_or(DEFAULT_RISE) }
+        Self { params, rise: rise.filter(|r| r.is_finite() && *r > 0.0).unwrap_or(DEFAULT_RISE), stairs: None }
+    }
+
+    /// The same scene with `steps` steps of run `run` \[m\] (one for `steps` ≤ 1).
+    #[must_use]
+    pub fn with_stairs(self, run: f64, steps: u32) -> Self {
+        Self { stairs: (steps > 1 && run.is_finite() && run > 0.0).then_some((run, steps)), ..self }
     }
 
     /// The `/scene` message (at t = 0): the step in `world`, the bodies in their frames.
@@ -171,7 +182,18 @@ impl Scene {
         let top = ([-0.3, 0.0, 0.5 * (rho + floor)], [0.6, 0.6, rho - floor], STEP);
         let riser = ([0.5 * rho, 0.0, 0.5 * floor], [rho, 0.6, -floor.min(0.0)], STEP);
         let lower = ([rho + 0.5, 0.0, floor - 0.005], [1.0, 0.6, 0.01], STEP);
-        entity(&mut s, "step", "world", false, &[top, riser, lower], &[], &[([0.0, 0.0, 0.0], 2.0 * rho, STEP)]);
+        let mut blocks = vec![top, riser, lower];
+        let mut edges = vec![([0.0, 0.0, 0.0], 2.0 * rho, STEP)];
+        let (run, steps) = self.stairs.unwrap_or((0.0, 1));
+        for k in 1..steps {
+            // Step k: its edge a run back and a rise up per step, the block under its top face
+            // down to the lower floor, the block behind its riser.
+            let (cx, cy) = (-f64::from(k) * run, f64::from(k) * self.rise);
+            blocks.push(([cx - 0.3, 0.0, 0.5 * (cy + rho + floor)], [0.6, 0.6, cy + rho - floor], STEP));
+            blocks.push(([cx + 0.5 * rho, 0.0, cy + 0.5 * floor], [rho, 0.6, -floor.min(0.0)], STEP));
+            edges.push(([cx, 0.0, cy], 2.0 * rho, STEP));
+        }
+        entity(&mut s, "step", "world", false, &blocks, &[], &edges);
         s.push(',');
         // Tread assembly: belt box, sprockets at both ends, centre of mass.
         let belt = ([0.5 * len, 0.0, 0.0], [len, DEPTH, 2.0 * r], TREAD);

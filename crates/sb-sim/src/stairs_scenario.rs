@@ -2,7 +2,7 @@
 //! ([`crate::floating::staircase`]) with its MCAP log. What `switchblade stairs`
 //! ([`crate::stairs_cli`]) runs.
 //!
-//! `steps` successive steps ([`crate::floating::steps`]): the stair repeats, each step's
+//! `steps` successive steps (the Foxglove scene and the animation draw them all) ([`crate::floating::steps`]): the stair repeats, each step's
 //! maneuver starting where the last one left the robot, perched on its top face.
 
 use std::path::Path;
@@ -99,7 +99,7 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
         return Err(StairsError::NoClimb(format!("worst torque margin {:.3} ({}) at w* = {:.4} m, alpha* = {:.1} deg", planned.worst_margin, planned.binding.name(), planned.worst_at.0, planned.worst_at.1.to_degrees())));
     }
     let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
-    let scene = crate::scene::Scene::new(p, Some(stair.rise));
+    let scene = crate::scene::Scene::new(p, Some(stair.rise)).with_stairs(stair.run, s.steps);
     let mut stream = match log {
         Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| StairsError::Setting(format!("cannot write {}: {e}", path.display())))?),
         None => None,

@@ -3,7 +3,6 @@
 
 mod step;
 
-use sb_control::sequence::Progress;
 use sb_model::{Params, Stair};
 use sb_sim::closed_loop::Sensing;
 use sb_sim::floating::staircase::{StepTimes, fly_step};
@@ -20,11 +19,12 @@ fn robot() -> Params<f64> {
 /// The plant's period shift changes nothing the robot or its law can tell: flown for two steps
 /// with ideal sensors, the first step is the one-step flight's bit for bit to its end (64 s:
 /// the robot is moved one period, x + run, y − rise, only once the second step's drive has
-/// taken every round part 5 cm past the face's end); from the shift to the second touch the
-/// sprocket axis in the first step's frame and T + V (V from that frame) are continuous (no
-/// step in either above what the drive moves in 10 ms), and q's w — the edge model's
-/// coordinate, measured on the next edge's run line after the shift — is the only thing that
-/// jumps, once. The second step's law takes over at
+/// taken every round part 5 cm past the face's end); the sprocket axis in the first step's
+/// frame moves less than 1 mm a control period from the switch to the second touch (the drive
+/// moves it 0.15 mm; the shift, 0.36 m, would show), T + V changes by 2e-7 J over the shift's
+/// period (m g rise is 9.7 J), the energy balance of the whole run closes to 1e-6 J, and q's w —
+/// the edge model's coordinate, measured on the next edge's run line after the shift — is the
+/// only thing that jumps, once. The second step's law takes over at
 /// 64 s and drives the robot over the top face (the next step's floor) to the next edge, whose
 /// touch it detects with the run on that edge at the transfer's two-contact pose (w within
 /// 1 mm of the first touch's, the sprocket axis a rise higher and a run further than there).
@@ -66,5 +66,5 @@ fn the_period_shift_is_invisible_and_the_next_approach_reaches_the_next_edge() {
     assert!((b.q[i2][0] - a.q[i1][0]).abs() < 1e-3, "w at the touches {} and {}", a.q[i1][0], b.q[i2][0]);
     let (dx, dy) = (b.sprocket[i2][0] - a.sprocket[i1][0], b.sprocket[i2][1] - a.sprocket[i1][1]);
     assert!((dx + stair.run).abs() < 2e-3 && (dy - stair.rise).abs() < 1e-3, "the second touch one period on: ({dx:.4}, {dy:.4}) m");
-    assert!(matches!(second.progress, Progress::Safe(_) | Progress::Running { .. }));
+    assert!(!second.on_the_face && two.completed == 1);
 }

@@ -49,14 +49,34 @@ def log_params(metadata: Dict[str, Dict[str, str]]) -> "sb.Params":
     return sb.Params(**values)
 
 
-def _placed(pose: Dict[str, np.ndarray], sprocket: np.ndarray) -> Dict[str, Optional[np.ndarray]]:
+def _placed(pose: Dict[str, np.ndarray], sprocket: np.ndarray, period: Optional[Tuple[float, float]] = None) -> Dict[str, Optional[np.ndarray]]:
     """``pose`` (the robot on the edge at q) moved rigidly so that its sprocket axis is at
-    ``sprocket``; its contact point kept where the run still touches the edge (the shift is
-    under 0.1 mm), else None (on the floor, over the edge, on the top face)."""
+    ``sprocket``; its contact point kept where the run still touches an edge (the shift is a
+    whole number of the staircase's ``period`` (run, rise), or zero, to 0.1 mm: q is measured
+    from the edge it is on), else None (on the floor, over the edge, on the top face)."""
     shift = sprocket - np.asarray(pose["sprocket"], dtype=float)
     placed: Dict[str, Optional[np.ndarray]] = {k: np.asarray(v, dtype=float) + shift for k, v in pose.items() if k != "contact"}
-    placed["contact"] = np.asarray(pose["contact"], dtype=float) if float(np.hypot(*shift)) < 1e-4 else None
+    k = round(float(shift[1]) / period[1]) if period else 0
+    edge = np.array([-k * period[0], k * period[1]]) if period else np.zeros(2)
+    placed["contact"] = np.asarray(pose["contact"], dtype=float) + edge if float(np.hypot(*(shift - edge))) < 1e-4 else None
     return placed
+
+
+def _draw_stairs(ax, rho: float, rise: float, run: float, steps: int) -> None:
+    """``steps`` steps of ``rise`` and ``run`` in the frame of Fig. 2: the first edge's cylinder
+    (radius rho) about the origin, the k-th's a run back (−x) and a rise up, the lower floor
+    at y = rho − rise."""
+    arc = np.linspace(0.0, math.pi / 2, 30)
+    floor = rho - rise
+    xs, ys = [0.5, 0.5], [floor - 0.05, floor]
+    for k in range(steps):
+        cx, cy = -k * run, k * rise
+        xs += [cx + rho, cx + rho] + list(cx + rho * np.cos(arc))
+        ys += [cy + floor, cy] + list(cy + rho * np.sin(arc))
+    top = (steps - 1) * rise + rho
+    xs += [-(steps - 1) * run - 0.2, -(steps - 1) * run - 0.2]
+    ys += [top, floor - 0.05]
+    ax.fill(xs, ys, color="0.88", ec="0.35", lw=1.0, zorder=0)
 
 
 def _frames(t: np.ndarray, fps: float, speed: float) -> np.ndarray:
@@ -97,12 +117,16 @@ def animate(
     shown = _frames(t, fps, speed)
 
     poses = [sb.pose(params, q[i]) for i in shown]
+    meta = log.get("metadata", {}).get("switchblade", {})
+    rise = float(meta.get("rise_m", DEFAULT_RISE))
+    run, steps = float(meta.get("run_m", figures.STEP_RUN)), int(meta.get("steps", 1))
     sprocket = log["/state"].get("p_S")
     if sprocket is not None:
-        poses = [_placed(pose, np.asarray(sprocket[i], dtype=float)) for pose, i in zip(poses, shown)]
+        period = (run, rise) if steps > 1 else None
+        poses = [_placed(pose, np.asarray(sprocket[i], dtype=float), period) for pose, i in zip(poses, shown)]
     eqs = [SimpleNamespace(alpha=float(q[i, 2]), theta=float(q[i, 3])) for i in shown]
     idlers = [figures._idler(params, e, p) for e, p in zip(eqs, poses)]
-    floor = min(params.rho - DEFAULT_RISE, min(float(c[1]) for c in idlers) - params.r)
+    floor = min(params.rho - rise, min(float(c[1]) for c in idlers) - params.r)
     points = np.array([p[k] for p in poses for k in ("sprocket", "chassis_com", "com")] + idlers)
     tips = np.array([p["sprocket"] + 1.6 * params.L_C * np.array([math.sin(e.theta), math.cos(e.theta)]) for e, p in zip(eqs, poses)])
     allp = np.vstack([points, tips, [[0.0, floor]]])
@@ -133,7 +157,10 @@ def animate(
             ax.set_ylim(lo[1], hi[1])
             ax.set_aspect("equal")
             ax.axis("off")
-            figures._draw_step(ax, params.rho, floor)
+            if steps > 1:
+                _draw_stairs(ax, params.rho, rise, run, steps)
+            else:
+                figures._draw_step(ax, params.rho, floor)
             figures._draw_robot(ax, params, eqs[n], poses[n])
             mode = f"  mode {modes[i]}" if modes is not None else ""
             ax.text(0.02, 0.96, f"{scenario}  t = {t[i]:5.2f} s{mode}", transform=ax.transAxes, va="top", family="monospace", fontsize=9)

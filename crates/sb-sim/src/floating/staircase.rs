@@ -271,7 +271,8 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     }
     let (z0, zd0, floor, drive) = approach_start(&plant, &pose, rest)?;
     let (floor, drive, timeout) = match start {
-        Start::Rest { .. } => (floor, Box::new(drive) as Drive, rest.settings.timeout),
+        // The touch comes back / speed + 0.5 s in: time enough for a longer approach.
+        Start::Rest { .. } => (floor, Box::new(drive) as Drive, (back / rest.speed + 1.0 + times.slack).max(rest.settings.timeout)),
         Start::Estimate { x, .. } => {
             let (floor, drive) = super::transfer::approach_from(&plant, &pose, &x, back, rest.speed)?;
             (floor, Box::new(drive) as Drive, (back / rest.speed + 2.0 + super::transfer::SETTLE_TIME + times.slack).max(rest.settings.timeout))

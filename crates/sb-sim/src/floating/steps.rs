@@ -183,6 +183,11 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
     // The later steps' nominal duration: the first's with the longer drive.
     let later = m.duration + (back_next - back) / ApproachStart::DEFAULT.speed + 1.0 + super::transfer::SETTLE_TIME;
     let duration = m.duration + later * (steps - 1) as f64;
+    let instants = (duration / sb_control::design::SAMPLE_TIME).round() + 1.0;
+    let bytes = instants * crate::scenario::bytes_per_instant() as f64;
+    if record.retention == crate::trace::Retention::All && !(bytes <= crate::scenario::MAX_TRACE_BYTES as f64) {
+        return Err(format!("a {duration:.4e} s flight would keep {instants:.3e} control instants in memory, above the bound of {} GiB: shorter times", crate::scenario::MAX_TRACE_BYTES >> 30));
+    }
     let mut plant = step_plant(*flown, stair);
     plant.terrain.period = (steps > 1).then_some((stair.run, stair.rise));
     let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
@@ -201,9 +206,16 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
     let estimator = m.filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = run_flown(h, &mut law, estimator, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
     let face = m.arc.face_perch()?.equilibrium;
-    let at_face = run.trace.q.last().is_some_and(|q| (q[2] - face.alpha).abs() < 0.05 && (q[3] - face.theta).abs() < 0.1);
-    let last_ok = run.end.completed() && law.current().progress() == (Progress::Running { phase: (PHASES - 1) as u8 }) && at_face && law.records(false).len() == steps;
-    let records = law.records(last_ok);
+    // On the face perch (α within 0.05 rad, θ within 0.1 rad, as `fly_step` judges it): each step
+    // left for the next at the instant of the switch, the last at the run's end.
+    let tr = &run.trace;
+    let at_face = |t: f64| tr.t.iter().position(|&s| s >= t - 1e-9).or(tr.t.len().checked_sub(1)).is_some_and(|i| (tr.q[i][2] - face.alpha).abs() < 0.05 && (tr.q[i][3] - face.theta).abs() < 0.1);
+    let last_ok = run.end.completed() && law.current().progress() == (Progress::Running { phase: (PHASES - 1) as u8 }) && at_face(f64::INFINITY);
+    let mut records = law.records(last_ok);
+    for k in 0..records.len() - 1 {
+        let switch = records[k + 1].start;
+        records[k].on_the_face = at_face(switch);
+    }
     let completed = records.iter().filter(|r| r.on_the_face).count();
     Ok(StairsFlight { run, steps: records, completed, plan, error: law.error.clone() })
 }

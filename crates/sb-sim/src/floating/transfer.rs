@@ -505,32 +505,34 @@ pub fn approach_from(
     let floor = super::floor_perch::FloorPerch::new(*plant, pose.alpha)?;
     let (z_touch, _) = two_contact_state(plant, pose, pose.theta_floor);
     let toward = -z_touch[0].signum();
-    let (phi0, alpha0, theta0, rate, ramp) = (x[0], x[1], x[2], toward * speed / p.r(), 1.0);
+    let (phi0, alpha0, theta0, rate, ramp) = (x[0], x[1], x[2], toward * speed / p.r(), 1.0_f64);
     // The first drive's length in φ and its end (eased in and out: ω (T₁ − 1) = Φ₁).
     let far = (back - ApproachStart::DEFAULT.back).max(0.0);
     let phi1 = toward * far / p.r();
-    let t1 = if far > 0.0 { phi1 / rate + ramp } else { 0.0 };
+    // The first drive's ease in and out, each r1 ≤ 1 s: under 1 cm it never reaches the pace.
+    let r1 = ramp.min(far / speed);
+    let t1 = if far > 0.0 { phi1 / rate + r1 } else { 0.0 };
     let t2 = t1 + if far > 0.0 { SETTLE_TIME } else { 0.0 };
     let eq = floor.equilibrium;
-    // Distance covered by a smoothstep ease of the rate over `ramp` after σ of it.
-    let eased = move |sigma: f64| rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
+    // Distance covered by a smoothstep ease of the rate over `len` after σ of it.
+    let eased = move |sigma: f64, len: f64| rate * len * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
     let drive = move |tau: f64| {
         let (phi, phid) = if tau < t1 {
-            if tau < ramp {
-                let s = tau / ramp;
-                (phi0 + eased(s), rate * s * s * (3.0 - 2.0 * s))
-            } else if tau < t1 - ramp {
-                (phi0 + rate * (tau - 0.5 * ramp), rate)
+            if tau < r1 && tau < t1 - r1 {
+                let s = tau / r1;
+                (phi0 + eased(s, r1), rate * s * s * (3.0 - 2.0 * s))
+            } else if tau < t1 - r1 {
+                (phi0 + rate * (tau - 0.5 * r1), rate)
             } else {
-                let s = (t1 - tau) / ramp;
-                (phi0 + phi1 - eased(s), rate * s * s * (3.0 - 2.0 * s))
+                let s = (t1 - tau) / r1;
+                (phi0 + phi1 - eased(s, r1), rate * s * s * (3.0 - 2.0 * s))
             }
         } else if tau < t2 {
             (phi0 + phi1, 0.0)
         } else {
             let t = tau - t2;
             let s = (t / ramp).clamp(0.0, 1.0);
-            if t < ramp { (phi0 + phi1 + eased(s), rate * s * s * (3.0 - 2.0 * s)) } else { (phi0 + phi1 + rate * (t - 0.5 * ramp), rate) }
+            if t < ramp { (phi0 + phi1 + eased(s, ramp), rate * s * s * (3.0 - 2.0 * s)) } else { (phi0 + phi1 + rate * (t - 0.5 * ramp), rate) }
         };
         let b = (tau / BLEND_TIME).clamp(0.0, 1.0);
         let (s, ds) = (b * b * (3.0 - 2.0 * b), if tau < BLEND_TIME { 6.0 * b * (1.0 - b) / BLEND_TIME } else { 0.0 });
