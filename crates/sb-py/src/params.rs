@@ -13,7 +13,7 @@ fn normal_force_name(n: NormalForce) -> &'static str {
     }
 }
 
-fn parse_normal_force(s: &str) -> PyResult<NormalForce> {
+pub(crate) fn parse_normal_force(s: &str) -> PyResult<NormalForce> {
     match s {
         "paper" => Ok(NormalForce::Paper),
         "static" => Ok(NormalForce::Static),

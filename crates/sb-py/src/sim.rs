@@ -43,14 +43,14 @@ pub(crate) fn trajectory_dict<'py>(py: Python<'py>, tr: &sb_sim::trace::Trace) -
     Ok(d)
 }
 
-fn float(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+pub(crate) fn float(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
     if v.is_instance_of::<pyo3::types::PyBool>() {
         return Err(type_error(format!("setting {key} must be a number, got bool")));
     }
     v.extract::<f64>().map_err(|_| type_error(format!("setting {key} must be a number, got {}", type_name(v))))
 }
 
-fn flag(key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+pub(crate) fn flag(key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
     v.extract::<bool>().map_err(|_| type_error(format!("setting {key} must be a bool, got {}", type_name(v))))
 }
 

@@ -12,7 +12,8 @@ use sb_sim::stairs_scenario::{StairsScenario, stairs};
 
 use crate::errors::{type_error, value};
 use crate::params::PyParams;
-use crate::sim::trajectory_dict;
+use crate::params::parse_normal_force;
+use crate::sim::{flag, float, trajectory_dict};
 
 /// The settings `simulate("stairs", ...)` takes.
 pub(crate) const SETTINGS: [&str; 9] = ["steps", "rise", "run", "approach", "climb", "arc", "ideal_sensors", "seed", "normal_force"];
@@ -30,12 +31,7 @@ pub(crate) fn simulate_stairs<'py>(py: Python<'py>, params: Option<&Bound<'py, P
     if let Some(d) = settings {
         for (k, v) in d.iter() {
             let key: String = k.extract().map_err(|_| type_error("setting names must be str"))?;
-            let number = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
-                if v.is_instance_of::<pyo3::types::PyBool>() {
-                    return Err(type_error(format!("setting {key} must be a number, got bool")));
-                }
-                v.extract::<f64>().map_err(|_| type_error(format!("setting {key} must be a number")))
-            };
+            let number = |v: &Bound<'_, PyAny>| float(&key, v);
             match key.as_str() {
                 "steps" => s.steps = v.extract().map_err(|_| type_error("setting steps must be a non-negative int"))?,
                 "rise" => s.rise = number(&v)?,
@@ -43,15 +39,11 @@ pub(crate) fn simulate_stairs<'py>(py: Python<'py>, params: Option<&Bound<'py, P
                 "approach" => s.approach = number(&v)?,
                 "climb" => s.times.climb = number(&v)?,
                 "arc" => s.times.arc = number(&v)?,
-                "ideal_sensors" => s.ideal_sensors = v.extract().map_err(|_| type_error("setting ideal_sensors must be a bool"))?,
+                "ideal_sensors" => s.ideal_sensors = flag(&key, &v)?,
                 "seed" => s.seed = v.extract().map_err(|_| type_error("setting seed must be a non-negative int"))?,
                 "normal_force" => {
                     let name: String = v.extract().map_err(|_| type_error("setting normal_force must be a str: \"static\" or \"paper\""))?;
-                    robot.normal_force = match name.as_str() {
-                        "static" => NormalForce::Static,
-                        "paper" => NormalForce::Paper,
-                        other => return Err(value(format!("normal_force must be \"static\" or \"paper\", got {other:?}"))),
-                    };
+                    robot.normal_force = parse_normal_force(&name)?;
                 }
                 other => {
                     return Err(type_error(format!("simulate(\"stairs\") got an unexpected setting '{other}' (it takes {})", SETTINGS.join(", "))));

@@ -425,6 +425,14 @@ pub struct Recording<'a> {
 /// instants, 7 simulated hours): longer runs must stream to a log with [`Retention::Latest`].
 pub const MAX_TRACE_BYTES: usize = 1 << 30;
 
+/// The control instants of a `duration` s run and the bytes a trace keeping them all holds
+/// ([`bytes_per_instant`] each).
+#[must_use]
+pub fn kept_size(duration: f64) -> (f64, f64) {
+    let instants = (duration / sb_control::design::SAMPLE_TIME).round() + 1.0;
+    (instants, instants * bytes_per_instant() as f64)
+}
+
 /// Bytes one control instant takes in a kept trace (all its columns, modelled sensors).
 #[must_use]
 pub fn bytes_per_instant() -> usize {
@@ -494,8 +502,7 @@ pub fn simulate_with_progress(s: &Scenario, progress: &mut dyn FnMut(f64)) -> Re
 pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording: Recording<'_>) -> Result<Outcome, String> {
     s.validate()?;
     if recording.retention == Retention::All {
-        let instants = (s.duration / sb_control::design::SAMPLE_TIME).round() + 1.0;
-        let bytes = instants * bytes_per_instant() as f64;
+        let (instants, bytes) = kept_size(s.duration);
         if bytes > MAX_TRACE_BYTES as f64 {
             return Err(format!(
                 "a {} s run would keep {instants:.0} control instants (~{:.1} GiB) in memory, above the bound of {} GiB: \

@@ -71,8 +71,7 @@ use sb_model::{Params, Stair};
 use super::FloatingPlant;
 use super::step::{ArcMove, HYSTERESIS};
 use super::transfer::{ApproachStart, TABLE_POINTS, TransferPose, approach_start, floor_controller, floor_observer, transfer_family, transfer_settings, transfer_table};
-use crate::closed_loop::{FallLimits, LoopSettings, Run, Sensing, run_flown};
-use crate::plant::Contacts;
+use crate::closed_loop::{Run, Sensing};
 
 /// The touch's tread angle \[deg\]: the climb starts there (the far end on the floor).
 pub const TOUCH_ALPHA_DEG: f64 = 162.0;
@@ -270,19 +269,19 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
         return Err(format!("the approach needs a positive distance, got {back} m"));
     }
     let (z0, zd0, floor, drive) = approach_start(&plant, &pose, rest)?;
-    let (floor, drive, timeout) = match start {
-        // The touch comes back / speed + 0.5 s in: time enough for a longer approach.
-        Start::Rest { .. } => (floor, Box::new(drive) as Drive, (back / rest.speed + 1.0 + times.slack).max(rest.settings.timeout)),
+    let (floor, drive) = match start {
+        Start::Rest { .. } => (floor, Box::new(drive) as Drive),
         Start::Estimate { x, .. } => {
             let (floor, drive) = super::transfer::approach_from(&plant, &pose, &x, back, rest.speed)?;
-            (floor, Box::new(drive) as Drive, (back / rest.speed + 2.0 + super::transfer::SETTLE_TIME + times.slack).max(rest.settings.timeout))
+            (floor, Box::new(drive) as Drive)
         }
     };
-    let start_kind = start;
-    let start = rest;
-    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, drive, sb_control::approach::ApproachSettings { h: settings.h, timeout, ..start.settings });
+    let drive_time = drive_time(back, matches!(start, Start::Estimate { .. }));
+    // The touch comes about half a second before the drive's nominal end: time enough for a
+    // longer approach than the settings' 10 s.
+    let timeout = (drive_time + times.slack).max(rest.settings.timeout);
+    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, drive, sb_control::approach::ApproachSettings { h: settings.h, timeout, ..rest.settings });
     // Deadlines from the start: each phase's planned end plus the slack.
-    let drive_time = back / start.speed + 1.0 + if matches!(start_kind, Start::Estimate { .. }) { 1.0 + super::transfer::SETTLE_TIME } else { 0.0 };
     let handed = drive_time + times.swing + times.unload;
     let climbed = handed + arc_start;
     let s = times.slack;
@@ -332,30 +331,22 @@ pub struct StepFlight {
 /// # Errors
 /// As [`maneuver`]; the closed loop's settings.
 pub fn fly_step(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepTimes, sensing: Sensing, record: super::transfer::Recording<'_>) -> Result<StepFlight, String> {
-    let mut m = maneuver(model, stair, back, times, sensing)?;
-    let plant = step_plant(*flown, stair);
-    // The contact leaves the run by design: no "left the tread".
-    let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
-    let loop_settings = LoopSettings { duration: m.duration, sensing, limits, retention: record.retention, scene: record.scene, ..Default::default() };
-    let contacts = super::floor_perch::perched_contacts(Contacts::stuck());
-    let h = super::FloatingHybrid::from_state(&plant, &m.z0, &m.zd0, contacts, loop_settings.tolerances).map_err(|e| e.to_string())?;
-    let perch = Reference::from(m.pose.edge);
-    let mut quiet = |_: f64| {};
-    let progress = match record.progress {
-        Some(p) => p,
-        None => &mut quiet,
-    };
-    let estimator = m.filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
-    let run = run_flown(h, &mut *m.law, estimator, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
-    let progress = m.law.progress();
-    let face = m.arc.face_perch()?.equilibrium;
-    // Ended balanced near the face perch (α within 0.05 rad, θ within 0.1 rad: with the
-    // modelled sensors the filter's tilt on the face is off by 0.02–0.04), in the last phase.
-    let at_face = run.trace.q.last().is_some_and(|q| (q[2] - face.alpha).abs() < 0.05 && (q[3] - face.theta).abs() < 0.1);
-    let on_the_face = run.end.completed() && progress == (Progress::Running { phase: (PHASES - 1) as u8 }) && at_face;
-    let flown = m.law.law.next().active();
-    let balance = &flown.balance().0;
-    let hand_overs = (balance.hand_overs(), balance.after.hand_overs());
-    let (entered, transfer) = (m.law.entered(), flown.phase());
-    Ok(StepFlight { run, progress, entered, transfer, on_the_face, face, hand_overs, plan: m.plan })
+    let f = super::steps::fly_stairs(model, flown, stair, 1, back, times, sensing, record)?;
+    let step = f.steps[0];
+    Ok(StepFlight { run: f.run, progress: step.progress, entered: step.entered, transfer: step.transfer, on_the_face: step.on_the_face, face: f.face, hand_overs: step.hand_overs, plan: f.plan })
+}
+
+/// Whether `q` is near the face perch `face`: α within 0.05 rad, θ within 0.1 rad (with the
+/// modelled sensors the filter's tilt on the face is off by 0.02–0.04).
+#[must_use]
+pub fn at_face_perch(q: &[f64; 4], face: &sb_model::Equilibrium<f64>) -> bool {
+    (q[2] - face.alpha).abs() < 0.05 && (q[3] - face.theta).abs() < 0.1
+}
+
+/// How long a step's drive to its touch takes nominally \[s\]: `back` at the approach's pace
+/// and its 1 s ease, and for a step after the first ([`Start::Estimate`]) the first drive's
+/// ease out and [`super::transfer::SETTLE_TIME`]'s hold.
+#[must_use]
+pub fn drive_time(back: f64, after_the_first: bool) -> f64 {
+    back / ApproachStart::DEFAULT.speed + 1.0 + if after_the_first { 1.0 + super::transfer::SETTLE_TIME } else { 0.0 }
 }

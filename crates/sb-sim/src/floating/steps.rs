@@ -38,9 +38,9 @@ use sb_control::Law;
 use sb_control::sequence::Progress;
 use sb_model::{Params, Stair, State};
 
-use super::staircase::{PHASES, StepLaw, StepTimes, Start, maneuver_from, step_plant};
+use super::staircase::{PHASES, StepLaw, StepTimes, Start, at_face_perch, drive_time, maneuver_from, step_plant};
 use super::step::ON_THE_FACE;
-use super::transfer::{ApproachStart, TransferPose, touch_idler_x};
+use super::transfer::{TransferPose, touch_idler_x};
 use crate::closed_loop::{FallLimits, LoopSettings, Run, Sensing, run_flown};
 use crate::plant::Contacts;
 
@@ -59,6 +59,8 @@ pub struct StepRecord {
     /// Whether it ended perched on its top face (the next step taken over from there, or, for
     /// the last, the run ending there).
     pub on_the_face: bool,
+    /// Its transfer's phase at its end (its own reason if it gave up).
+    pub transfer: sb_control::transfer::Phase,
 }
 
 /// The distance from the face perch (the idler [`ON_THE_FACE`] past the cylinder's top) to the
@@ -85,7 +87,6 @@ pub struct Successive {
     start: f64,
     back: f64,
     t: f64,
-    h: f64,
     done: Vec<StepRecord>,
     /// Why the next step's law could not be made, if it could not.
     pub error: Option<String>,
@@ -96,7 +97,7 @@ impl Successive {
     /// each `back` short of its touch, with `times`.
     #[must_use]
     pub fn new(model: Params<f64>, stair: Stair<f64>, times: StepTimes, steps: usize, first: Box<StepLaw>, duration: f64, back: f64) -> Self {
-        Self { model, stair, times, steps, current: first, duration, start: 0.0, back, t: 0.0, h: sb_control::design::SAMPLE_TIME, done: Vec::new(), error: None }
+        Self { model, stair, times, steps, current: first, duration, start: 0.0, back, t: 0.0, done: Vec::new(), error: None }
     }
 
     /// The current step's law.
@@ -110,7 +111,7 @@ impl Successive {
         let entered = law.entered().map(|e| e.map(|t| t + self.start));
         let transfer = law.law.next().active();
         let balance = &transfer.balance().0;
-        StepRecord { start: self.start, entered, progress: law.progress(), hand_overs: (balance.hand_overs(), balance.after.hand_overs()), on_the_face }
+        StepRecord { start: self.start, entered, progress: law.progress(), hand_overs: (balance.hand_overs(), balance.after.hand_overs()), on_the_face, transfer: transfer.phase() }
     }
 
     /// The steps left for the next (each on its face), then the current one, whose
@@ -125,7 +126,8 @@ impl Successive {
 
 impl Law<f64> for Successive {
     fn step(&mut self, estimate: &State<f64>, reference: &sb_control::Reference<f64>) -> sb_control::Command<f64> {
-        let held = self.t - self.start >= self.duration - 0.5 * self.h && self.current.progress() == (Progress::Running { phase: (PHASES - 1) as u8 });
+        let h = sb_control::design::SAMPLE_TIME;
+        let held = self.t - self.start >= self.duration - 0.5 * h && self.current.progress() == (Progress::Running { phase: (PHASES - 1) as u8 });
         if held && self.done.len() + 1 < self.steps && self.error.is_none() {
             match maneuver_from(&self.model, &self.stair, Start::Estimate { x: *estimate, back: self.back }, self.times, Sensing::Ideal) {
                 Ok(m) => {
@@ -137,7 +139,7 @@ impl Law<f64> for Successive {
                 Err(e) => self.error = Some(e),
             }
         }
-        self.t += self.h;
+        self.t += h;
         self.current.step(estimate, reference)
     }
 
@@ -164,6 +166,8 @@ pub struct StairsFlight {
     pub completed: usize,
     /// The first step's plan (every step's).
     pub plan: sb_control::planner::Plan,
+    /// The face perch each step ends at.
+    pub face: sb_model::Equilibrium<f64>,
     /// Why a next step's law could not be made, if it could not.
     pub error: Option<String>,
 }
@@ -181,15 +185,15 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
     let mut m = maneuver_from(model, stair, Start::Rest { back }, times, sensing)?;
     let back_next = next_back(model, stair, m.pose.alpha)?;
     // The later steps' nominal duration: the first's with the longer drive.
-    let later = m.duration + (back_next - back) / ApproachStart::DEFAULT.speed + 1.0 + super::transfer::SETTLE_TIME;
+    let later = m.duration - drive_time(back, false) + drive_time(back_next, true);
     let duration = m.duration + later * (steps - 1) as f64;
-    let instants = (duration / sb_control::design::SAMPLE_TIME).round() + 1.0;
-    let bytes = instants * crate::scenario::bytes_per_instant() as f64;
+    let (instants, bytes) = crate::scenario::kept_size(duration);
     if record.retention == crate::trace::Retention::All && !(bytes <= crate::scenario::MAX_TRACE_BYTES as f64) {
         return Err(format!("a {duration:.4e} s flight would keep {instants:.3e} control instants in memory, above the bound of {} GiB: shorter times", crate::scenario::MAX_TRACE_BYTES >> 30));
     }
     let mut plant = step_plant(*flown, stair);
     plant.terrain.period = (steps > 1).then_some((stair.run, stair.rise));
+    // The contact leaves the run by design: no "left the tread".
     let limits = FallLimits { tread_margin: f64::INFINITY, ..Default::default() };
     let loop_settings = LoopSettings { duration, sensing, limits, retention: record.retention, scene: record.scene, ..Default::default() };
     let contacts = super::floor_perch::perched_contacts(Contacts::stuck());
@@ -206,10 +210,10 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
     let estimator = m.filters.as_mut().map(|f| f as &mut dyn sb_control::Estimator<f64>);
     let run = run_flown(h, &mut law, estimator, &mut |_| Ok(perch), &loop_settings, progress, record.sink).map_err(|e| e.to_string())?;
     let face = m.arc.face_perch()?.equilibrium;
-    // On the face perch (α within 0.05 rad, θ within 0.1 rad, as `fly_step` judges it): each step
-    // left for the next at the instant of the switch, the last at the run's end.
+    // On the face perch: each step left for the next at the instant of the switch, the last at
+    // the run's end.
     let tr = &run.trace;
-    let at_face = |t: f64| tr.t.iter().position(|&s| s >= t - 1e-9).or(tr.t.len().checked_sub(1)).is_some_and(|i| (tr.q[i][2] - face.alpha).abs() < 0.05 && (tr.q[i][3] - face.theta).abs() < 0.1);
+    let at_face = |t: f64| tr.t.iter().position(|&s| s >= t - 1e-9).or(tr.t.len().checked_sub(1)).is_some_and(|i| at_face_perch(&tr.q[i], &face));
     let last_ok = run.end.completed() && law.current().progress() == (Progress::Running { phase: (PHASES - 1) as u8 }) && at_face(f64::INFINITY);
     let mut records = law.records(last_ok);
     for k in 0..records.len() - 1 {
@@ -217,5 +221,5 @@ pub fn fly_stairs(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, 
         records[k].on_the_face = at_face(switch);
     }
     let completed = records.iter().filter(|r| r.on_the_face).count();
-    Ok(StairsFlight { run, steps: records, completed, plan, error: law.error.clone() })
+    Ok(StairsFlight { run, steps: records, completed, plan, face, error: law.error.clone() })
 }

@@ -466,18 +466,26 @@ pub fn approach_start(
     let (phi0, rate, ramp) = (z0[3], toward * start.speed / p.r(), 1.0);
     let eq = floor.equilibrium;
     let drive = move |tau: f64| {
-        let sigma = (tau / ramp).clamp(0.0, 1.0);
-        let (phi, phid) = if tau < ramp {
-            (phi0 + rate * ramp * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma), rate * sigma * sigma * (3.0 - 2.0 * sigma))
-        } else {
-            (phi0 + rate * (tau - 0.5 * ramp), rate)
-        };
+        let (phi, phid) = eased_in(tau, phi0, rate, ramp);
         let mut r = sb_control::Reference::from(eq);
         r.x[0] = phi;
         r.x[3] = phid;
         r
     };
     Ok((z0, zd0, floor, drive))
+}
+
+/// The distance φ − φ₀ a rate eased in from 0 to `rate` by a smoothstep over `len` has covered
+/// σ of the way in \[rad\].
+fn eased_distance(sigma: f64, rate: f64, len: f64) -> f64 {
+    rate * len * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma)
+}
+
+/// (φ, φ̇) at τ of a drive from φ₀ whose rate eases in from 0 to `rate` by a smoothstep over
+/// `ramp` s, then holds.
+fn eased_in(tau: f64, phi0: f64, rate: f64, ramp: f64) -> (f64, f64) {
+    let sigma = (tau / ramp).clamp(0.0, 1.0);
+    if tau < ramp { (phi0 + eased_distance(sigma, rate, ramp), rate * sigma * sigma * (3.0 - 2.0 * sigma)) } else { (phi0 + rate * (tau - 0.5 * ramp), rate) }
 }
 
 /// The approach of a step after the first ([`super::steps`]): the robot already perched on the
@@ -514,25 +522,17 @@ pub fn approach_from(
     let t1 = if far > 0.0 { phi1 / rate + r1 } else { 0.0 };
     let t2 = t1 + if far > 0.0 { SETTLE_TIME } else { 0.0 };
     let eq = floor.equilibrium;
-    // Distance covered by a smoothstep ease of the rate over `len` after σ of it.
-    let eased = move |sigma: f64, len: f64| rate * len * (sigma * sigma * sigma - 0.5 * sigma * sigma * sigma * sigma);
     let drive = move |tau: f64| {
-        let (phi, phid) = if tau < t1 {
-            if tau < r1 && tau < t1 - r1 {
-                let s = tau / r1;
-                (phi0 + eased(s, r1), rate * s * s * (3.0 - 2.0 * s))
-            } else if tau < t1 - r1 {
-                (phi0 + rate * (tau - 0.5 * r1), rate)
-            } else {
-                let s = (t1 - tau) / r1;
-                (phi0 + phi1 - eased(s, r1), rate * s * s * (3.0 - 2.0 * s))
-            }
+        let (phi, phid) = if tau < t1 - r1 {
+            // Eased in over r1, then the pace (the ease out mirrors the ease in).
+            eased_in(tau, phi0, rate, r1)
+        } else if tau < t1 {
+            let s = (t1 - tau) / r1;
+            (phi0 + phi1 - eased_distance(s, rate, r1), rate * s * s * (3.0 - 2.0 * s))
         } else if tau < t2 {
             (phi0 + phi1, 0.0)
         } else {
-            let t = tau - t2;
-            let s = (t / ramp).clamp(0.0, 1.0);
-            if t < ramp { (phi0 + phi1 + eased(s, ramp), rate * s * s * (3.0 - 2.0 * s)) } else { (phi0 + phi1 + rate * (t - 0.5 * ramp), rate) }
+            eased_in(tau - t2, phi0 + phi1, rate, ramp)
         };
         let b = (tau / BLEND_TIME).clamp(0.0, 1.0);
         let (s, ds) = (b * b * (3.0 - 2.0 * b), if tau < BLEND_TIME { 6.0 * b * (1.0 - b) / BLEND_TIME } else { 0.0 });
