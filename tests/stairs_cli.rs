@@ -8,8 +8,8 @@ use common::cli;
 /// The σ_S = 8 robot with ideal sensors climbs from 2 cm short of the touch to the top face's
 /// perch and exits 0; the log holds the run (the state at 100 Hz for its whole duration, the
 /// scene) and, in its metadata, each phase's entry in order. With the paper's normal force
-/// the swing tips and the sequence stops (exit 1, the reason logged). Three steps: one done,
-/// the second stopped in its swing (exit 1). The Table I robot is refused by
+/// the swing tips and the sequence stops (exit 1, the reason logged). Three steps, one after
+/// the other, all done (exit 0; each re-homes φ at its touch). The Table I robot is refused by
 /// the planner's verdict before anything is flown (exit 1, the margin named); steps other than
 /// 1 to 20, a stair it cannot span and a bad number exit 2.
 #[test]
@@ -51,18 +51,17 @@ fn stairs_one_step_its_exit_codes_and_its_log() {
     let (code, _, err) = cli(&["stairs", "--steps", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("steps must be 1 to 20"), "{err}");
-    // Three steps: the first completes, the second's drive reaches the next edge, its transfer
-    // tips in the swing (issue 16, `floating::steps`): exit 1, the step and the reason said.
+    // Three steps, each from where the last left the robot (issue 16, `floating::steps`): all
+    // three on their top faces, exit 0.
     let three = dir.join("three.mcap");
     let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--steps", "3", "--out", three.to_str().unwrap()]);
-    assert_eq!(code, 1, "{stdout}{err}");
-    assert!(stdout.contains("steps completed     1 of 3") && stdout.contains("step 1              on the top face"), "{stdout}");
-    assert!(stdout.contains("end                 step 2: the sequence stopped (Tracking { phase: 1"), "{stdout}");
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(stdout.contains("steps completed     3 of 3") && stdout.contains("step 3              on the top face"), "{stdout}");
     // The scene draws the three steps: three edge cylinders and the two sprockets (one step: 1 + 2).
     let scene_cylinders = |path: &std::path::Path| sb_sim::log::read_messages(path).unwrap().iter().find(|m| m.topic == "/scene").unwrap().data.matches("\"bottom_scale\"").count();
     assert_eq!((scene_cylinders(&out), scene_cylinders(&three)), (3, 5));
     let meta = read_metadata(&three);
-    assert!(meta.contains_key("step.2.phase.1.swing_s") && !meta.contains_key("step.2.phase.2.unload_s") && meta["completed_steps"] == "1", "{meta:?}");
+    assert!(meta.contains_key("step.3.phase.5.top_s") && meta["completed_steps"] == "3", "{meta:?}");
     let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--rise", "0.5"]);
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = cli(&["stairs", "--approach", "nan"]);

@@ -85,15 +85,16 @@ def test_a_stair_the_robot_cannot_climb_and_bad_settings():
 
 def test_steps_one_after_the_other(tmp_path):
     """Two steps in one run, the stair repeating: the first done, the second's drive over the
-    top face reaches the next edge (its touch detected 18 s after the switch: 13.5 cm at 1 cm/s,
-    the eases and a 3 s hold), where its transfer tips in the swing (issue 16: not yet done)."""
+    top face reaches the next edge (its touch detected 18.5 s after the switch: 13.5 cm at 1 cm/s,
+    the eases and a 3 s hold), and the second step done too, every phase in order."""
     p = sb.Params(sigma_S=8.0)
     r = sb.simulate("stairs", params=p, ideal_sensors=True, steps=2, out=tmp_path / "two.mcap")
-    assert not r["completed"] and r["completed_steps"] == 1, r["end"]
+    assert r["completed"] and r["completed_steps"] == 2, r["end"]
     first, second = r["steps"]
     assert first["on_the_face"] and first["entered"] == r["entered"]
     assert second["start"] > first["entered"][5] and second["entered"][0] == second["start"]
-    assert second["entered"][1] is not None and second["progress"].startswith("Safe(Tracking { phase: 1")
+    assert second["on_the_face"] and second["progress"] == "Running { phase: 5 }", second
+    assert all(a < b for a, b in zip(second["entered"], second["entered"][1:])), second
     assert 16.0 < second["entered"][1] - second["start"] < 20.0, second
     # In the log's p_S (the first step's frame) the second touch is a run on and a rise up.
     log = sb.read_log(tmp_path / "two.mcap")
@@ -102,7 +103,7 @@ def test_steps_one_after_the_other(tmp_path):
     assert np.allclose(p_s[i2] - p_s[i1], [-0.279, 0.178], atol=2e-3), p_s[i2] - p_s[i1]
     gif = animate(tmp_path / "two.mcap", tmp_path / "two.gif", fps=1, speed=40, width_px=160, height_px=100)
     assert gif["frames"] >= 3, gif
-    assert r["end"].startswith("step 2: the sequence stopped")
+    assert r["end"] == "completed", r["end"]
 
 
 def test_times_too_long_for_memory_are_refused():

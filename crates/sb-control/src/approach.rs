@@ -46,6 +46,10 @@ pub struct ApproachSettings<T: Real> {
     pub arm: u32,
     /// Longest drive before giving up \[s\].
     pub timeout: T,
+    /// The floor law's last u₁ must push toward the step by at least this, u₁ sgn φ̇* ≥
+    /// `min_push`, for a stop to count as the touch (≤ 0: any): the robot is held by the edge,
+    /// not by its own treads' stiction short of it.
+    pub min_push: T,
 }
 
 /// Why the approach gave up.
@@ -86,6 +90,8 @@ pub struct Approach<T: Real, F, N, D> {
     last: Reference<T>,
     /// Time of the hand-over since the start \[s\].
     handed_at: Option<T>,
+    /// The floor law's last u₁.
+    push: T,
 }
 
 impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, N, D> {
@@ -107,6 +113,7 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Approach<T, F, 
             armed: false,
             last,
             handed_at: None,
+            push: T::zero(),
         }
     }
 
@@ -160,7 +167,8 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
             self.armed = false;
         }
         let behind = (r.x[0] - estimate[0]) * commanded.signum() > T::zero();
-        let stopped = self.armed && driven && behind && measured.abs() < st.ratio * commanded.abs();
+        let pushing = st.min_push <= T::zero() || self.push * commanded.signum() >= st.min_push;
+        let stopped = self.armed && driven && behind && pushing && measured.abs() < st.ratio * commanded.abs();
         self.stopped = if stopped { self.stopped + 1 } else { 0 };
         if self.stopped >= st.confirm {
             self.phase = ApproachPhase::Handed;
@@ -173,7 +181,9 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
         }
         self.last = r;
         self.tau += st.h;
-        self.floor.step(estimate, &r)
+        let command = self.floor.step(estimate, &r);
+        self.push = command.u[0];
+        command
     }
 
     /// The drive's reference while driving, the next law's after.
@@ -183,6 +193,10 @@ impl<T: Real, F: Law<T>, N: Law<T>, D: FnMut(T) -> Reference<T>> Law<T> for Appr
 
     fn anchor(&mut self) -> Option<State<T>> {
         if self.phase == ApproachPhase::Handed { self.next.anchor() } else { None }
+    }
+
+    fn rehome(&mut self) -> Option<T> {
+        if self.phase == ApproachPhase::Handed { self.next.rehome() } else { None }
     }
 
     /// The floor until the hand-over (and in the safe state, still perched), the next law's

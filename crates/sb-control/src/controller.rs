@@ -113,6 +113,16 @@ pub trait Law<T: Real> {
         None
     }
 
+    /// Once, when the law re-homes the sprocket angle φ: by how much \[rad\] the sensors' φ
+    /// less the law's grows from this step on (the loop subtracts the sum from the tread
+    /// encoder's φ − α before the state estimator, and from an ideal sensor's φ). Eq (7) ties φ
+    /// to the contact's place w on the run of the edge the robot stands on; the belt's travel
+    /// over a floor moves that relation, so successive perching re-homes φ at each edge's touch
+    /// ([`crate::transfer`]). Asked once after each step, like [`Law::anchor`]. Default: never.
+    fn rehome(&mut self) -> Option<T> {
+        None
+    }
+
     /// What the robot stands on after the last step, i.e. whose model the state estimator runs
     /// ([`crate::estimator`]). Default: the edge.
     fn support(&self) -> crate::estimator::Support {

@@ -191,6 +191,10 @@ impl<T: Real, A: Bumpless<T>, B: Bumpless<T>> Law<T> for HandOver<T, A, B> {
         self.active_mut().anchor()
     }
 
+    fn rehome(&mut self) -> Option<T> {
+        self.active_mut().rehome()
+    }
+
     fn support(&self) -> Support {
         self.active().support()
     }
@@ -231,6 +235,10 @@ impl<T: Real, L: Law<T>> Law<T> for OnSupport<L> {
 
     fn anchor(&mut self) -> Option<State<T>> {
         self.law.anchor()
+    }
+
+    fn rehome(&mut self) -> Option<T> {
+        self.law.rehome()
     }
 
     fn support(&self) -> Support {

@@ -92,6 +92,11 @@ impl<T: Real, L: Law<T>, const M: usize> Law<T> for Nearest<T, L, M> {
         self.laws[i].anchor()
     }
 
+    fn rehome(&mut self) -> Option<T> {
+        let i = self.chosen.unwrap_or(self.default);
+        self.laws[i].rehome()
+    }
+
     fn support(&self) -> Support {
         self.active().support()
     }

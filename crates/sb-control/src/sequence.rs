@@ -274,6 +274,10 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
         self.law.anchor()
     }
 
+    fn rehome(&mut self) -> Option<T> {
+        self.law.rehome()
+    }
+
     fn support(&self) -> Support {
         self.law.support()
     }

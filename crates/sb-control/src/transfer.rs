@@ -112,6 +112,11 @@ pub struct TransferSettings<T: Real> {
     pub lift_off: T,
     /// How far past `unload_u1` u₁ may keep ramping while the idler has not lifted.
     pub overshoot: T,
+    /// Re-home the sprocket angle at the touch ([`Law::rehome`]): at its first step the law
+    /// takes the two contacts' φ − α (the table's) for the tread encoder's, so that the edge
+    /// controller's φ (eq 7: where on the run the edge is) holds on this edge however far the
+    /// belt has rolled before (the steps after the first, issue 16).
+    pub rehome: bool,
 }
 
 /// What the transfer is doing.
@@ -166,6 +171,10 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     belt0: T,
     /// The phase it gave up in (meaningful once [`Phase::Safe`]).
     given_up_in: Phase,
+    /// Whether the first step has been taken (the touch: where φ is re-homed).
+    started: bool,
+    /// The re-homing for the loop, set at the first step until [`Law::rehome`] takes it.
+    rehome: Option<T>,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -184,7 +193,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None };
         law.last = law.reference();
         law
     }
@@ -247,6 +256,18 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
             return self.give_up(Abort::NonFinite);
         }
         let st = self.settings;
+        let mut estimate = *estimate;
+        if !self.started {
+            self.started = true;
+            if st.rehome {
+                // At the touch the two contacts hold the belt at the table's φ − α: the law's
+                // φ from here on is the encoder's less the difference (this step's estimate too).
+                let d = (estimate[0] - estimate[1]) - (self.table.phi - self.table.alpha);
+                estimate[0] -= d;
+                self.rehome = Some(d);
+            }
+        }
+        let estimate = &estimate;
         let theta1 = self.table.theta[N - 1];
         // On two contacts the assembly is held at the table's α: θ = α − (α − θ), the chassis
         // encoder's relative angle, with none of the inertial estimate's errors.
@@ -305,6 +326,12 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// estimate): the estimator's model was the edge's, not the held assembly's, until now.
     fn anchor(&mut self) -> Option<State<T>> {
         self.anchor.take()
+    }
+
+    /// Once, at the touch, with [`TransferSettings::rehome`]: the tread encoder's φ − α less
+    /// the two contacts' (the table's) \[rad\].
+    fn rehome(&mut self) -> Option<T> {
+        self.rehome.take()
     }
 
     /// The reference of the last step (once given up, the last one before: a fall is judged

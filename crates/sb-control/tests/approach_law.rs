@@ -28,6 +28,7 @@ const SETTINGS: ApproachSettings<f64> = ApproachSettings {
     confirm: 3,
     arm: 5,
     timeout: 5.0,
+    min_push: 0.0,
 };
 
 /// A drive whose commanded sprocket rate eases from 0 to −0.15 rad/s over 1 s (φ* its integral).
@@ -200,4 +201,23 @@ fn a_drive_that_stops_and_starts_again_arms_anew() {
         law.step(&at(held, 0.0), &loop_reference());
     }
     assert_eq!(law.phase(), ApproachPhase::Handed);
+}
+
+/// `min_push` (the staircase's later steps): a robot stopped behind the drive while the floor
+/// law pushes it toward the step with u₁ = −0.03 (its treads' stiction holds it short of the
+/// edge) is no touch with `min_push` 0.1, and is one without; pushing with −0.2 (held by the
+/// edge), it is a touch either way. (The drive's φ̇* < 0: u₁ < 0 pushes toward the step.)
+#[test]
+fn a_stop_under_a_weak_push_is_not_a_touch() {
+    for (push, min_push, touch) in [(-0.03, 0.1, false), (-0.03, 0.0, true), (-0.2, 0.1, true), (0.2, 0.1, false)] {
+        let mut law = Approach::new(Constant(push), Constant(-0.5), drive, ApproachSettings { min_push, ..SETTINGS });
+        for k in 0..200 {
+            law.step(&following(k), &loop_reference());
+        }
+        let held = following(199)[0];
+        for _ in 0..50 {
+            law.step(&at(held, 0.0), &loop_reference());
+        }
+        assert_eq!(law.phase() == ApproachPhase::Handed, touch, "push {push}, min_push {min_push}: {:?}", law.phase());
+    }
 }

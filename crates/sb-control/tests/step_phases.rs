@@ -24,7 +24,7 @@ fn table<T: Real>(alpha: f64) -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1) }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false }
 }
 
 /// φ* = −0.5 τ, φ̇* = −0.5 rad/s on a floor perch at α 2.86, θ 0.8.
@@ -40,7 +40,7 @@ fn step_law<T: Real>() -> Step<T> {
     let member = |alpha: f64| Transfer::new(table::<T>(alpha), settings::<T>(), edge, loop_reference as fn(T, &Reference<T>) -> Reference<T>);
     let family = Nearest::new([member(2.86), member(2.87)], [T::lit(2.86), T::lit(2.87)], 1, 0);
     let floor = Controller::new(GainSchedule::constant(nalgebra::SMatrix::zeros()), ControllerSettings::default());
-    let settings = ApproachSettings { h: T::lit(0.01), min_rate: T::lit(0.1), ratio: T::lit(0.2), confirm: 5, arm: 20, timeout: T::lit(3.0) };
+    let settings = ApproachSettings { h: T::lit(0.01), min_rate: T::lit(0.1), ratio: T::lit(0.2), confirm: 5, arm: 20, timeout: T::lit(3.0), min_push: T::zero() };
     Approach::new(floor, family, drive::<T> as fn(T) -> Reference<T>, settings)
 }
 

@@ -30,7 +30,7 @@ fn table<T: Real>() -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1) }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false }
 }
 
 #[test]
@@ -187,4 +187,44 @@ fn an_idler_that_never_lifts_times_out_to_the_safe_state() {
         law.step(&x, &r0);
     }
     assert!(matches!(law.phase(), Phase::Safe(Abort::Timeout { error }) if error == 0.0), "{:?}", law.phase());
+}
+
+/// Re-homing at the touch (`TransferSettings::rehome`, issue 16's later steps): the belt has
+/// rolled 5.94 rad since the encoder was homed, so the estimate's φ − α is the table's + 5.94.
+/// With `rehome` the law hands the loop that difference once, at its first step, and works in
+/// the re-homed φ: as the loop then takes it off the estimate, the lift-off's anchor puts φ at
+/// the table's φ plus the belt's travel since the unloading began. Without it: no re-homing,
+/// and the anchor carries the 5.94 rad (the edge controller's φ off its schedule).
+#[test]
+fn the_touch_rehomes_the_sprocket_angle() {
+    let rolled = 5.94;
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    for rehome in [true, false] {
+        let mut law = Transfer::new(table::<f64>(), TransferSettings { lift_off: 0.02, rehome, ..settings::<f64>() }, Echo(0), loop_reference);
+        let (mut offset, mut handed, mut travel) = (0.0, Vec::new(), 0.0);
+        for _ in 0..300 {
+            let mut x = law.tracking(&r0).x;
+            if law.phase() == Phase::Unload {
+                travel += 0.001; // the belt creeps on its assembly: the idler lifts after 20 steps
+            }
+            x[0] = table::<f64>().phi + rolled + travel - offset;
+            x[1] = table::<f64>().alpha;
+            law.step(&x, &r0);
+            if let Some(d) = law.rehome() {
+                handed.push(d);
+                offset += d;
+            }
+            if let Some(a) = law.anchor() {
+                let expected = table::<f64>().phi + travel + if rehome { 0.0 } else { rolled };
+                assert!((a[0] - expected).abs() < 1e-9, "rehome {rehome}: anchor phi {} against {expected}", a[0]);
+                assert_eq!(law.phase(), Phase::Balance);
+                assert_eq!(handed.len(), usize::from(rehome), "{handed:?}");
+                if rehome {
+                    assert!((handed[0] - rolled).abs() < 1e-12, "{handed:?}");
+                }
+                break;
+            }
+        }
+        assert_eq!(law.phase(), Phase::Balance, "rehome {rehome}: handed over");
+    }
 }

@@ -271,6 +271,9 @@ fn fly<H: Flown>(
     let watchdog = EncoderWatchdog::new(settings.watchdog_steps).map_err(|_| LoopError::Setting("watchdog_steps must be > 0"))?;
     let mut watchdogs = [watchdog; 2];
     let mut end = EndReason::Completed;
+    // The sensors' φ less the law's ([`Law::rehome`]): taken off the tread encoder's φ − α
+    // (or an ideal sensor's φ) before the estimate, added back to what the trace records.
+    let mut phi_offset = 0.0;
     'control: for k in 0..=steps {
         let t = k as f64 * settings.h;
         progress(k as f64 / steps.max(1) as f64);
@@ -285,18 +288,25 @@ fn fly<H: Flown>(
         let r_observed = controller.tracking(&r);
         // Sense and estimate.
         let x_true = reduced_state(&q, &qd);
-        let (x_hat, readings, safe, extra) = match sensors.as_mut() {
-            None => (x_true, None, false, None),
+        let (mut x_hat, readings, safe, extra) = match sensors.as_mut() {
+            None => {
+                let mut x = x_true;
+                x[0] -= phi_offset;
+                (x, None, false, None)
+            }
             Some(chain) => {
                 let motion = hybrid.chassis_motion(&u_prev);
                 // The paper's chain runs only when its x̂ is the estimate.
-                let (m, readings, x_paper) = if observer.is_some() {
+                let (mut m, readings, x_paper) = if observer.is_some() {
                     let (m, readings) = chain.measure_for_observer(t, &q, &qd, motion);
                     (m, readings, None)
                 } else {
                     let sensed = chain.measure(t, &q, &qd, motion);
-                    (sensed.measurement, sensed.readings, Some(sensed.x))
+                    let mut x = sensed.x;
+                    x[0] -= phi_offset;
+                    (sensed.measurement, sensed.readings, Some(x))
                 };
+                m.tread_angle -= phi_offset;
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(readings.tread_shaft.edges, driven(0))
                     | watchdogs[1].update(readings.tread_motor.edges, driven(1));
@@ -314,16 +324,26 @@ fn fly<H: Flown>(
         };
         // Decide.
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
-        let r = controller.tracking(&r);
+        let mut r = controller.tracking(&r);
+        let rehome = controller.rehome();
         if let Some(obs) = observer.as_deref_mut() {
             let switched = obs.select(controller.support(), &r);
-            if let Some(x) = controller.anchor() {
+            // The law's anchor, or, re-homed without one, this estimate in the law's new φ.
+            let anchor = controller.anchor().or_else(|| rehome.map(|d| State::from_fn(|i, _| if i == 0 { x_hat[0] - d } else { x_hat[i] })));
+            if let Some(x) = anchor {
                 // Relative to the reference the filter was corrected with, or, just switched,
                 // to the one the new filter starts from.
                 obs.anchor(&x, if switched { &r } else { &r_observed });
             }
             obs.predict(&cmd.u);
         }
+        // Recorded in the sensors' φ (the plant's, q's): x̂ in this step's, the reference in
+        // the next's.
+        x_hat[0] += phi_offset;
+        if let Some(d) = rehome {
+            phi_offset += d;
+        }
+        r.x[0] += phi_offset;
         trace.push(t, &join(&q, &qd), hybrid.contacts(), &x_hat, &r, &cmd, hybrid.energy(), readings.as_ref());
         if let Some(p) = hybrid.sprocket() {
             trace.sprocket.push(p);

@@ -57,7 +57,7 @@ fn one_step_with_ideal_sensors() {
 }
 
 /// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
-/// completes: **3 of 10** (seeds 1, 5, 6; of seeds 1–20: 3). 14 of the 17 failures of seeds
+/// completes: **4 of 10** (seeds 1, 5, 6, 8; of seeds 1–20: 4). 14 of the 17 failures of seeds
 /// 1–20 are the same: the idler lands on the floor again 0.5–1.5 s after the hand-over and the
 /// edge controller, whose model is the edge's, throws the chassis back (u₂ = −1) and tips it
 /// (module docs of `sb_sim::floating::staircase`); one tips in the approach, two in the swing.

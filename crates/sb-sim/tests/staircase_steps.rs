@@ -27,8 +27,8 @@ fn robot() -> Params<f64> {
 /// only thing that jumps, once. The second step's law takes over at
 /// 64 s and drives the robot over the top face (the next step's floor) to the next edge, whose
 /// touch it detects with the run on that edge at the transfer's two-contact pose (w within
-/// 1 mm of the first touch's, the sprocket axis a rise higher and a run further than there).
-/// Its transfer then tips in the swing (module docs of `floating::steps`): not asserted.
+/// 1 mm of the first touch's, the sprocket axis a rise higher and a run further than there),
+/// and, φ re-homed at that touch, climbs it onto its top face: both steps done.
 #[test]
 fn the_period_shift_is_invisible_and_the_next_approach_reaches_the_next_edge() {
     let p = robot();
@@ -66,5 +66,5 @@ fn the_period_shift_is_invisible_and_the_next_approach_reaches_the_next_edge() {
     assert!((b.q[i2][0] - a.q[i1][0]).abs() < 1e-3, "w at the touches {} and {}", a.q[i1][0], b.q[i2][0]);
     let (dx, dy) = (b.sprocket[i2][0] - a.sprocket[i1][0], b.sprocket[i2][1] - a.sprocket[i1][1]);
     assert!((dx + stair.run).abs() < 2e-3 && (dy - stair.rise).abs() < 1e-3, "the second touch one period on: ({dx:.4}, {dy:.4}) m");
-    assert!(!second.on_the_face && two.completed == 1);
+    assert!(second.on_the_face && two.completed == 2, "{second:?}");
 }

@@ -36,8 +36,9 @@
 //!
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
-//! at the face perch. With the modelled sensors it seldom does: 3 of seeds 1–10 (1, 5, 6), 3 of
-//! 1–20. 14 of the 17 failures are one mechanism: the balance at w_S(α) has no clearance below
+//! at the face perch. With the modelled sensors it seldom does: 4 of seeds 1–10 (1, 5, 6, 8), 4
+//! of 1–20 (3 and 3, seeds 1, 5, 6, before φ was re-homed at the touch: the chaos of the
+//! hand-over reshuffles which seeds pass at any rounding change). 14 of the 17 failures are one mechanism: the balance at w_S(α) has no clearance below
 //! it, and 0.5–1.5 s after the hand-over the belt swings back and the idler lands on the floor
 //! again, where the edge controller, on the edge's model, drives the chassis back (u₂ = −1) and
 //! tips the robot before the sequence's tracking limit sees it (the estimate diverges with the
@@ -79,6 +80,12 @@ pub const TOUCH_ALPHA_DEG: f64 = 162.0;
 pub const END_ALPHA_MIN_DEG: f64 = 146.0;
 /// The edge's Coulomb coefficient: the paper's gripping edge.
 pub const MU_EDGE: f64 = 1e6;
+/// The floor law's push on the edge that a touch needs (`ApproachSettings::min_push`): a
+/// robot stopped short of the edge by its treads' stiction under a weak command is not held by
+/// it (the second step's approach came to rest 0.5 mm short, with u₁ 0.03 toward the step,
+/// and the transfer's squeeze then spun the belt it did not hold); one pressed on it builds the
+/// push in 0.1–0.2 s (u₁ 0.27 at the first step's touch).
+pub const MIN_PUSH: f64 = 0.1;
 /// Points of the climb's gain schedule.
 pub const CLIMB_POINTS: usize = 17;
 /// The phases of [`StepLaw`].
@@ -154,6 +161,9 @@ impl<L: sb_control::Law<f64>> sb_control::Law<f64> for Boxed<L> {
     }
     fn anchor(&mut self) -> Option<sb_model::State<f64>> {
         self.0.anchor()
+    }
+    fn rehome(&mut self) -> Option<f64> {
+        self.0.rehome()
     }
     fn support(&self) -> sb_control::Support {
         self.0.support()
@@ -251,7 +261,8 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     let end = path.at(&p, 1.0).map_err(|e| e.to_string())?;
     let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
     let balance: Balance = HandOver::new(edge, arc.law()?, end.phi, HYSTERESIS, Direction::Decreasing).map_err(|e| e.to_string())?;
-    let settings = transfer_settings(&p, times.swing, times.unload, 10.0);
+    // Re-homed at each touch: the steps after the first start with the belt rolled on.
+    let settings = sb_control::transfer::TransferSettings { rehome: true, ..transfer_settings(&p, times.swing, times.unload, 10.0) };
     let arc_start = times.climb + times.at_the_end;
     let arc_time = times.arc;
     let after = move || -> After {
@@ -280,7 +291,7 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     // The touch comes about half a second before the drive's nominal end: time enough for a
     // longer approach than the settings' 10 s.
     let timeout = (drive_time + times.slack).max(rest.settings.timeout);
-    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, drive, sb_control::approach::ApproachSettings { h: settings.h, timeout, ..rest.settings });
+    let approach = sb_control::approach::Approach::new(floor_controller(&floor)?, family, drive, sb_control::approach::ApproachSettings { h: settings.h, timeout, min_push: MIN_PUSH, ..rest.settings });
     // Deadlines from the start: each phase's planned end plus the slack.
     let handed = drive_time + times.swing + times.unload;
     let climbed = handed + arc_start;

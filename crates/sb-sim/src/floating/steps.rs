@@ -18,21 +18,27 @@
 //! Simulation only: the next step's law is designed when it is needed (on the host; a
 //! firmware would hold the one law and restart it).
 //!
+//! **φ re-homed at each touch** ([`sb_control::Law::rehome`], `TransferSettings::rehome`):
+//! eq (7) ties the sprocket angle φ to where on the run the edge is, and the belt's roll over
+//! the top face moves that relation by the drive's length (−5.94 rad from one step to the
+//! next). At each touch the two contacts hold the belt at the transfer table's φ − α, so the
+//! transfer's first step takes that for the tread encoder's reading; the loop subtracts the
+//! sum from then on (its trace keeps the sensors' φ). Without it the second step's edge
+//! controller and its filter ran 5.94 rad off their schedules and handed to the arc law at
+//! once. The approach's touch also needs the floor law's push (`staircase::MIN_PUSH`): the
+//! second drive came to rest 0.5 mm short of the edge under a weak command, held by its
+//! treads' stiction, and the swing's squeeze then spun a belt no edge held.
+//!
 //! **Measured** (`crates/sb-sim/tests/staircase_steps.rs`, σ_S = 8, ideal sensors): the first
 //! step of a two-step flight is the one-step flight bit for bit; the shift comes in the second
-//! step's drive (every round part 5 cm onto the face, 66.4 s), the energy balance closes to
-//! 1.6e-7 J over both (1.1e-7 for one), and the drive reaches the next edge: the touch seen 18 s
-//! after the switch with the run at the two-contact pose, a run on and a rise up. **The second
-//! transfer tips in its swing** (0.2 s in, the sequence's tracking limit in phase 1): the robot
-//! arrives as it does not at the first step, out of the floor perch's stick–slip hunt at rest
-//! (|α − 162°| up to 0.14°, θ 0.3° low, the modes cycling C, NS, T, TC through the 3 s hold:
-//! the first step starts at the perch's exact equilibrium), rebounds 0.5 mm off the edge after
-//! the touch, and the swing's squeeze (u₁ = −0.5, the table's on two contacts) spins a belt no
-//! edge holds. Without the hold (the drive straight on, leaning ~1° in θ at the pace) it tips
-//! the same way. With the modelled sensors (seeds 1, 5, 6, whose first step completes) the
-//! second approach hands over 1.8–4.0 s into its 13.5 cm drive (a false touch) and the transfer
-//! tips. What it needs: a transfer that starts from wherever the touch leaves the robot (a
-//! squeeze from the sensed contact, not the table's), and an approach test for a long drive.
+//! step's drive (every round part 5 cm onto the face), the energy balance closes to 2.5e-7 J
+//! over both (1.1e-7 for one), and the drive reaches the next edge: the touch seen 18.5 s after the switch with
+//! the run at the two-contact pose, a run on and a rise up, and the second step completes.
+//! `switchblade stairs --param sigma_S=8 --ideal-sensors --steps 3`: 3 of 3 (touches 2.55,
+//! 82.48, 162.00 s; 64.0 s for the first step, 79.5 s for each after; peak |u| 0.731, 0.479).
+//! With the modelled sensors (seeds 1–10) the first step completes in 4 (1, 5, 6, 8) and in
+//! each of those the second step's approach and transfer complete and it tips 0.2–1.0 s after
+//! its hand-over to the climb, the first step's failure (`staircase`'s module docs).
 
 use sb_control::Law;
 use sb_control::sequence::Progress;
@@ -149,6 +155,10 @@ impl Law<f64> for Successive {
 
     fn anchor(&mut self) -> Option<State<f64>> {
         self.current.anchor()
+    }
+
+    fn rehome(&mut self) -> Option<f64> {
+        self.current.rehome()
     }
 
     fn support(&self) -> sb_control::Support {

@@ -196,6 +196,7 @@ pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, ome
         timeout: 2.0,
         lift_off: LIFT_OFF,
         overshoot: 0.1,
+        rehome: false,
     }
 }
 
@@ -323,7 +324,7 @@ impl ApproachStart {
     pub const DEFAULT: Self = Self {
         back: 0.02,
         speed: 0.01,
-        settings: ApproachSettings { h: 0.01, min_rate: 0.1, ratio: 0.2, confirm: 5, arm: 20, timeout: 10.0 },
+        settings: ApproachSettings { h: 0.01, min_rate: 0.1, ratio: 0.2, confirm: 5, arm: 20, timeout: 10.0, min_push: 0.0 },
     };
 }
 
