@@ -9,7 +9,8 @@ use common::cli;
 /// perch and exits 0; the log holds the run (the state at 100 Hz for its whole duration, the
 /// scene) and, in its metadata, each phase's entry in order. With the paper's normal force
 /// the swing tips and the sequence stops (exit 1, the reason logged). Three steps, one after
-/// the other, all done (exit 0; each re-homes φ at its touch). The Table I robot is refused by
+/// the other, all done (exit 0; each re-homes φ at its touch). `--seeds 1-2`: the completion
+/// table, one seed done and one not (exit 1). The Table I robot is refused by
 /// the planner's verdict before anything is flown (exit 1, the margin named); steps other than
 /// 1 to 20, a stair it cannot span and a bad number exit 2.
 #[test]
@@ -62,6 +63,15 @@ fn stairs_one_step_its_exit_codes_and_its_log() {
     assert_eq!((scene_cylinders(&out), scene_cylinders(&three)), (3, 5));
     let meta = read_metadata(&three);
     assert!(meta.contains_key("step.3.phase.5.top_s") && meta["completed_steps"] == "3", "{meta:?}");
+    // The completion table over seeds: seed 1 completes the step, seed 2 tips in the climb (both
+    // rows said, the rate, exit 1); a reversed range, or seeds with ideal sensors, exit 2.
+    let (code, stdout, err) = cli(&["stairs", "--param", "sigma_S=8", "--seeds", "1-2"]);
+    assert_eq!(code, 1, "{stdout}{err}");
+    let row = |seed: &str| stdout.lines().find(|l| l.split_whitespace().next() == Some(seed)).unwrap_or_else(|| panic!("no row {seed}: {stdout}")).to_string();
+    assert!(row("1").contains(" 1/1 ") && row("2").contains(" 0/1 ") && row("2").contains("tipped"), "{stdout}");
+    assert!(stdout.contains("completed           1 of 2 (step 1 1 of 2)"), "{stdout}");
+    assert_eq!(cli(&["stairs", "--seeds", "3-1"]).0, 2);
+    assert_eq!(cli(&["stairs", "--seeds", "2", "--ideal-sensors"]).0, 2);
     let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--rise", "0.5"]);
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = cli(&["stairs", "--approach", "nan"]);

@@ -4,7 +4,9 @@
 //! law watched as six phases; with `--steps N` the next steps after it
 //! ([`crate::floating::steps`]). Exit code 0 when every step ends perched on its top face, 1 when
 //! the planner refuses the stair (before the run) or the robot fell or the sequence stopped
-//! (the reason printed and logged), 2 for invalid settings.
+//! (the reason printed and logged), 2 for invalid settings. `--seeds A-B` flies every seed
+//! (the modelled sensors' noise) in parallel and prints the completion table instead
+//! ([`crate::stairs_scenario::stairs_over_seeds`]); exit 0 only if every seed completes.
 //!
 //! The robot's tread friction takes the static normal force (eq 2 with m g sin α,
 //! `--static-normal-force` of the other commands) unless `--paper-normal-force` is given: at the
@@ -46,12 +48,17 @@ pub struct StairsArgs {
     #[arg(long, value_name = "S", value_parser = number, default_value_t = StepTimes::default().arc)]
     pub arc: f64,
     /// Ideal sensors (x̂ = x) instead of the modelled ones and the Kalman filter (with the
-    /// modelled sensors the step completes in 3 of seeds 1-20: issue 16)
+    /// modelled sensors the step completes in 4 of seeds 1-20: issue 16)
     #[arg(long)]
     pub ideal_sensors: bool,
     /// Seed of the sensor noise
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Fly every seed from A to B (or 1 to N) with the modelled sensors, in parallel, and print
+    /// the completion table (steps done, each step's time, peak torques, how each ended)
+    /// instead of one run's report; no log. Exit 0 only if every seed completes every step
+    #[arg(long, value_name = "A-B|N", value_parser = seed_range, conflicts_with_all = ["out", "seed", "ideal_sensors"])]
+    pub seeds: Option<(u64, u64)>,
     /// The tread friction with the paper's normal force m g / sin α (eq 2) instead of the
     /// static m g sin α that this command flies by default
     #[arg(long, conflicts_with = "static_normal_force")]
@@ -59,6 +66,44 @@ pub struct StairsArgs {
     /// The robot
     #[command(flatten)]
     pub robot: RobotArgs,
+}
+
+/// `A-B` (A ≤ B) or `N` (1 to N, N ≥ 1).
+fn seed_range(v: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("expected A-B (A <= B) or N >= 1, got {v:?}");
+    let number = |s: &str| s.trim().parse::<u64>().map_err(|_| bad());
+    let (a, b) = match v.split_once('-') {
+        Some((a, b)) => (number(a)?, number(b)?),
+        None => (1, number(v)?),
+    };
+    if a > b { Err(bad()) } else { Ok((a, b)) }
+}
+
+/// The completion table of `--seeds`: one row a seed, then the rates.
+fn table(s: &StairsScenario, (first, last): (u64, u64)) -> ExitCode {
+    let rows = match crate::stairs_scenario::stairs_over_seeds(s, first..=last) {
+        Ok(rows) => rows,
+        Err(e @ StairsError::NoClimb(_)) => {
+            eprintln!("switchblade: {e}");
+            return ExitCode::from(1);
+        }
+        Err(e) => {
+            eprintln!("switchblade: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let n = rows.len();
+    println!("scenario            stairs ({} step{}, rise {:.3} m, run {:.3} m, {:.3} m short of the touch), modelled sensors, seeds {first}-{last}", s.steps, if s.steps == 1 { "" } else { "s" }, s.rise, s.run, s.approach);
+    println!("{:<6}{:<7}{:<24}{:<16}end", "seed", "steps", "step times (s)", "peak |u1| |u2|");
+    for r in &rows {
+        let times: Vec<String> = r.step_times.iter().map(|t| format!("{t:.1}")).collect();
+        let times = if times.is_empty() { "-".to_string() } else { times.join(" ") };
+        println!("{:<6}{:<7}{:<24}{:<16}{}", r.seed, format!("{}/{}", r.completed, s.steps), times, r.peak_u.map_or("-".to_string(), |u| format!("{:.3} {:.3}", u[0], u[1])), r.end);
+    }
+    let per_step: Vec<String> = (1..=s.steps as usize).map(|k| format!("step {k} {} of {n}", rows.iter().filter(|r| r.completed >= k).count())).collect();
+    let all = rows.iter().filter(|r| r.completed == s.steps as usize).count();
+    println!("completed           {all} of {n} ({}); peak |u| over the steps done", per_step.join(", "));
+    if all == n { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }
 
 /// Runs `stairs`.
@@ -83,6 +128,9 @@ pub fn run(a: &StairsArgs) -> ExitCode {
         ideal_sensors: a.ideal_sensors,
         seed: a.seed,
     };
+    if let Some(range) = a.seeds {
+        return table(&s, range);
+    }
     let o = match stairs(&s, a.out.as_deref()) {
         Ok(o) => o,
         Err(e @ StairsError::NoClimb(_)) => {

@@ -142,3 +142,48 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
     };
     Ok(StairsOutcome { flight, end, logged })
 }
+
+/// One seed's flight in a completion table ([`stairs_over_seeds`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedRow {
+    /// The sensor noise's seed.
+    pub seed: u64,
+    /// Steps ended on their top faces, in order.
+    pub completed: usize,
+    /// Each completed step's time \[s\]: from its start to the next step's (the last one's to
+    /// the run's end, its hold on the face included).
+    pub step_times: Vec<f64>,
+    /// The largest |u₁| and |u₂| over the completed steps (`None` without one).
+    pub peak_u: Option<[f64; 2]>,
+    /// How it ended ([`StairsOutcome::end`]).
+    pub end: String,
+}
+
+/// Flies `s` once for each seed of `seeds` with the modelled sensors, in parallel (rayon), with
+/// no log: the completion table of a staircase over seeds (issue 16).
+///
+/// # Errors
+/// As [`stairs`] (the first seed's error: the settings are every seed's), and
+/// [`StairsError::Setting`] for ideal sensors (a seed changes nothing there) or no seeds.
+pub fn stairs_over_seeds(s: &StairsScenario, seeds: std::ops::RangeInclusive<u64>) -> Result<Vec<SeedRow>, StairsError> {
+    use rayon::prelude::*;
+    if s.ideal_sensors {
+        return Err(StairsError::Setting("seeds are the modelled sensors' noise: not with ideal sensors".to_string()));
+    }
+    if seeds.is_empty() {
+        return Err(StairsError::Setting(format!("no seeds in {}-{}", seeds.start(), seeds.end())));
+    }
+    seeds
+        .into_par_iter()
+        .map(|seed| {
+            let o = stairs(&StairsScenario { seed, ..*s }, None)?;
+            let f = &o.flight;
+            let t_end = f.run.trace.t.last().copied().unwrap_or(0.0);
+            let step_times: Vec<f64> = (0..f.completed).map(|k| f.steps.get(k + 1).map_or(t_end, |next| next.start) - f.steps[k].start).collect();
+            let done_by = step_times.iter().sum::<f64>();
+            let tr = &f.run.trace;
+            let peak_u = (f.completed > 0).then(|| tr.t.iter().zip(&tr.u).filter(|(t, _)| **t <= done_by + 1e-9).fold([0.0f64; 2], |m, (_, u)| [m[0].max(u[0].abs()), m[1].max(u[1].abs())]));
+            Ok(SeedRow { seed, completed: f.completed, step_times, peak_u, end: o.end })
+        })
+        .collect()
+}
