@@ -24,15 +24,19 @@
 //! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
 //!    at zero) with the reference `after` gives from the time since the hand-over (the edge
 //!    perch, or the climb's path from it). The state estimator takes the pose the two contacts
-//!    held there ([`Law::anchor`]).
+//!    held there ([`Law::anchor`]). With [`TransferSettings::reland`], an idler that lands on
+//!    the floor again early in this phase sends the law back to the unloading ([`Reland`]).
+//!
+//! With [`TransferSettings::rehome`] the first step re-homes φ ([`Law::rehome`]): the steps of a
+//! staircase after the first reach their edge with the belt rolled on.
 //!
 //! On two contacts the law reads θ as α (the table's, held) − (α − θ) (the chassis encoder's
 //! relative angle in the estimate), not the inertial estimate: the estimator's model is the edge
 //! model's, whose assembly is not held.
 //!
 //! Safe state ([`Phase::Safe`], u = 0, with its [`Abort`] reason): a non-finite estimate, a
-//! tracking error beyond `max_error` in the swing or unload, or a swing that does not reach θ₁
-//! within `timeout` after its time is up.
+//! tracking error beyond `max_error` in the swing or unload, a swing that does not reach θ₁
+//! within `timeout` after its time is up, or an idler that keeps landing ([`Abort::Relanded`]).
 //!
 //! No allocation, no panic path; generic over the scalar (f32 on the firmware).
 
@@ -117,6 +121,37 @@ pub struct TransferSettings<T: Real> {
     /// controller's φ (eq 7: where on the run the edge is) holds on this edge however far the
     /// belt has rolled before (the steps after the first, issue 16).
     pub rehome: bool,
+    /// Watch for the idler landing on the floor again after the hand-over, and go back to the
+    /// unloading when it does ([`Reland`]; `None`: never).
+    pub reland: Option<Reland<T>>,
+}
+
+/// The idler landing on the floor again early in the balance phase: the edge controller's
+/// model is the edge alone, and on two contacts its chassis command (u₂ moving the chassis to
+/// balance an assembly the floor now holds) throws the chassis back (issue 16: 14 of 17
+/// modelled-sensor failures). The law reads the idler's clearance c above the floor from its
+/// estimate, c ≈ ∂c/∂φ (φ̂ − φ_S) + ∂c/∂α (α̂ − α_S) about the table's two-contact pose
+/// (φ_S, α_S), where c = 0 (the encoders give φ − α to a count and the filter's α̂ is good to
+/// a few 0.1 mrad on the edge: c to ~0.1 mm), and when c < `below` within `window` s of the
+/// hand-over it goes back to [`Phase::Unload`] `settle` s before the ramp's end (θ held at θ₁
+/// by the chassis encoder, u₁ ramping on to the end and on until the belt's travel from there
+/// says the idler lifted again), at most
+/// `retries` times; the next landing gives up ([`Abort::Relanded`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reland<T: Real> {
+    /// ∂c/∂φ at the two-contact pose \[m/rad\].
+    pub per_phi: T,
+    /// ∂c/∂α at the two-contact pose \[m/rad\].
+    pub per_alpha: T,
+    /// The clearance under which the idler counts as landed \[m\].
+    pub below: T,
+    /// How long after each hand-over the law watches \[s\].
+    pub window: T,
+    /// Returns to the unloading at most this many times.
+    pub retries: u32,
+    /// Each return re-enters the unloading's ramp this long before its end, and no lift-off
+    /// counts before the end \[s\]: the robot settles on both contacts first.
+    pub settle: T,
 }
 
 /// What the transfer is doing.
@@ -149,6 +184,11 @@ pub enum Abort {
         /// |θ̂ − θ₁| at the swing's timeout, the belt's travel at the unloading's \[rad\].
         error: f64,
     },
+    /// The idler landed on the floor again after [`Reland::retries`] returns to the unloading.
+    Relanded {
+        /// The returns made.
+        times: u32,
+    },
 }
 
 /// The transfer law: the phases above around the edge controller `balance`, whose reference
@@ -175,6 +215,10 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     started: bool,
     /// The re-homing for the loop, set at the first step until [`Law::rehome`] takes it.
     rehome: Option<T>,
+    /// Returns to the unloading so far ([`Reland`]).
+    relands: u32,
+    /// Back in the unloading after a landing, until the ramp's end: no lift-off counts yet.
+    settling: bool,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -193,7 +237,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None, relands: 0, settling: false };
         law.last = law.reference();
         law
     }
@@ -232,6 +276,13 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     #[must_use]
     pub fn balance(&self) -> &L {
         &self.balance
+    }
+
+    /// How many times the idler landed again and the law went back to the unloading
+    /// ([`Reland`]).
+    #[must_use]
+    pub fn relands(&self) -> u32 {
+        self.relands
     }
 
     /// The phase it gave up in (`Swing`, `Unload` or `Balance`), once in [`Phase::Safe`].
@@ -283,9 +334,14 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
                 return self.give_up(Abort::Timeout { error: error.to_f64() });
             }
         }
+        if self.phase == Phase::Unload && self.settling && self.tau >= st.unload_time {
+            // Settled on two contacts again: the next lift-off's travel counts from here.
+            self.settling = false;
+            self.belt0 = belt;
+        }
         if self.phase == Phase::Unload {
             let travel = (belt - self.belt0).abs();
-            let lifted = if st.lift_off > T::zero() { travel >= st.lift_off } else { self.tau >= st.unload_time };
+            let lifted = !self.settling && if st.lift_off > T::zero() { travel >= st.lift_off } else { self.tau >= st.unload_time };
             if lifted {
                 self.phase = Phase::Balance;
                 self.tau = T::zero();
@@ -294,6 +350,21 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
                 self.anchor = Some(State::new(t.alpha + belt, t.alpha, theta, estimate[3] - estimate[4], T::zero(), estimate[5]));
             } else if self.tau >= st.unload_time + st.timeout {
                 return self.give_up(Abort::Timeout { error: travel.to_f64() });
+            }
+        }
+        if let (Phase::Balance, Some(g)) = (self.phase, st.reland) {
+            let t = &self.table;
+            let clearance = g.per_phi * (estimate[0] - t.phi) + g.per_alpha * (estimate[1] - t.alpha);
+            if self.tau < g.window && clearance < g.below {
+                if self.relands >= g.retries {
+                    return self.give_up(Abort::Relanded { times: self.relands });
+                }
+                // Back on two contacts: the unloading's law from the ramp's end, the belt's
+                // travel counted from here for the next lift-off.
+                self.relands += 1;
+                self.phase = Phase::Unload;
+                self.tau = (st.unload_time - g.settle).max(T::zero());
+                self.settling = true;
             }
         }
         if self.phase == Phase::Balance {

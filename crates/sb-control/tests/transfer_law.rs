@@ -30,7 +30,7 @@ fn table<T: Real>() -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false, reland: None }
 }
 
 #[test]
@@ -227,4 +227,80 @@ fn the_touch_rehomes_the_sprocket_angle() {
         }
         assert_eq!(law.phase(), Phase::Balance, "rehome {rehome}: handed over");
     }
+}
+
+/// The re-land guard (`TransferSettings::reland`): after the hand-over, an estimate whose
+/// idler clearance (per_phi (φ̂ − φ_S) + per_alpha (α̂ − α_S)) falls under `below` within
+/// `window` sends the law back to the unloading, `settle` s before the ramp's end, with no
+/// lift-off counted before that end; the belt's travel from there hands over again (a second
+/// anchor); after `retries` returns the next landing gives up (`Abort::Relanded`). Past the
+/// window a landing is not watched.
+#[test]
+fn a_landing_after_the_hand_over_goes_back_to_the_unloading() {
+    use sb_control::transfer::Reland;
+    let t = table::<f64>();
+    let guard = Reland { per_phi: -0.06, per_alpha: -0.04, below: 2e-4, window: 0.5, retries: 1, settle: 0.2 };
+    let mut law = Transfer::new(t, TransferSettings { lift_off: 0.02, reland: Some(guard), ..settings::<f64>() }, Echo(0), loop_reference);
+    let r0 = Reference { x: State::zeros(), u: Input::zeros() };
+    // The belt's travel on its assembly, φ − α − (φ_S − α_S): negative is up the edge (clearance
+    // −0.06 per rad of φ: positive).
+    let mut belt = 0.0;
+    let mut step = |law: &mut Transfer<f64, 3, Echo, _>, belt: f64| {
+        let mut x = law.tracking(&r0).x;
+        if law.phase() != Phase::Swing {
+            x[2] = t.theta[2]; // the chassis held at θ₁
+        }
+        x[1] = t.alpha;
+        x[0] = t.phi + belt;
+        law.step(&x, &r0);
+        law.anchor().is_some()
+    };
+    let mut anchors = 0;
+    // Swing (1 s), then the unloading until the belt has travelled 0.02 rad up.
+    for _ in 0..150 {
+        if law.phase() == Phase::Unload {
+            belt -= 0.001;
+        }
+        anchors += usize::from(step(&mut law, belt));
+        if law.phase() == Phase::Balance {
+            break;
+        }
+    }
+    assert_eq!((law.phase(), anchors), (Phase::Balance, 1));
+    // Clear of the floor (0.02 rad up: 1.2 mm): balance goes on.
+    for _ in 0..10 {
+        step(&mut law, belt);
+    }
+    assert_eq!((law.phase(), law.relands()), (Phase::Balance, 0));
+    // Back down to the two-contact pose: back to the unloading, no lift-off before the ramp's end
+    // even as the belt creeps up again.
+    step(&mut law, 0.0);
+    assert_eq!((law.phase(), law.relands()), (Phase::Unload, 1));
+    belt = 0.0;
+    let mut k = 0;
+    while law.phase() == Phase::Unload && k < 100 {
+        belt -= 0.001;
+        anchors += usize::from(step(&mut law, belt));
+        k += 1;
+    }
+    // 0.2 s of settling (20 steps), then 0.02 rad of travel from there (20 more).
+    assert_eq!((law.phase(), anchors), (Phase::Balance, 2));
+    assert!((39..=42).contains(&k), "handed over again after {k} steps");
+    // The next landing within the window: no retries left, the safe state.
+    step(&mut law, 0.0);
+    assert_eq!(law.phase(), Phase::Safe(Abort::Relanded { times: 1 }));
+    // Past the window a landing is not watched.
+    let mut law = Transfer::new(t, TransferSettings { lift_off: 0.02, reland: Some(guard), ..settings::<f64>() }, Echo(0), loop_reference);
+    let mut belt = 0.0;
+    while law.phase() != Phase::Balance {
+        if law.phase() == Phase::Unload {
+            belt -= 0.001;
+        }
+        step(&mut law, belt);
+    }
+    for _ in 0..60 {
+        step(&mut law, belt);
+    }
+    step(&mut law, 0.0);
+    assert_eq!((law.phase(), law.relands()), (Phase::Balance, 0));
 }

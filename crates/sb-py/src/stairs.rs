@@ -76,6 +76,7 @@ pub(crate) fn simulate_stairs<'py>(py: Python<'py>, params: Option<&Bound<'py, P
         e.set_item("progress", format!("{:?}", step.progress))?;
         e.set_item("hand_overs", step.hand_overs)?;
         e.set_item("on_the_face", step.on_the_face)?;
+        e.set_item("relands", step.relands)?;
         per_step.append(e)?;
     }
     let first = f.steps[0];

@@ -48,7 +48,7 @@ pub struct StairsArgs {
     #[arg(long, value_name = "S", value_parser = number, default_value_t = StepTimes::default().arc)]
     pub arc: f64,
     /// Ideal sensors (x̂ = x) instead of the modelled ones and the Kalman filter (with the
-    /// modelled sensors the step completes in 4 of seeds 1-20: issue 16)
+    /// modelled sensors the step completes in 5 of seeds 1-20: issue 16)
     #[arg(long)]
     pub ideal_sensors: bool,
     /// Seed of the sensor noise
@@ -154,7 +154,7 @@ pub fn run(a: &StairsArgs) -> ExitCode {
         println!("sequence            {:?}", step.progress);
         let phases: Vec<String> = PHASE_NAMES.iter().zip(step.entered).map(|(n, t)| t.map_or(format!("{n} -"), |t| format!("{n} {t:.2} s"))).collect();
         println!("phases entered      {}", phases.join(", "));
-        println!("hand-overs          climb <-> arc {}, arc <-> top {}", step.hand_overs.0, step.hand_overs.1);
+        println!("hand-overs          climb <-> arc {}, arc <-> top {}; the idler landed again {} time{}", step.hand_overs.0, step.hand_overs.1, step.relands, if step.relands == 1 { "" } else { "s" });
     }
     if let Some(e) = &f.error {
         println!("next step           not made: {e}");

@@ -57,25 +57,36 @@ fn one_step_with_ideal_sensors() {
 }
 
 /// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
-/// completes: **4 of 10** (seeds 1, 5, 6, 8; of seeds 1–20: 4). 14 of the 17 failures of seeds
-/// 1–20 are the same: the idler lands on the floor again 0.5–1.5 s after the hand-over and the
-/// edge controller, whose model is the edge's, throws the chassis back (u₂ = −1) and tips it
-/// (module docs of `sb_sim::floating::staircase`); one tips in the approach, two in the swing.
-/// With the IMU noiseless 10 of 10 complete, at 0.3 of its noise 3 of 10. Guarded here, not
-/// robust (issue 16).
+/// completes: **5 of 10** (seeds 1, 4, 5, 6, 8; of seeds 1–20: 5), seed 4 after one landing and
+/// a second lift-off; only seed 2 falls under the law (7 of 10 before the re-land guard: the
+/// idler landing on the floor again 0.5–1.5 s after the hand-over, where the edge controller,
+/// whose model is the edge's, threw the chassis back). With the guard those landings return to
+/// the unloading and, when the lift-offs keep landing, end in the sequence's safe state (module
+/// docs of `sb_sim::floating::staircase`). Guarded here, not robust (issue 16).
 #[test]
 fn one_step_with_the_modelled_sensors() {
-    let mut done = Vec::new();
+    let (mut done, mut fell, mut relanded) = (Vec::new(), Vec::new(), Vec::new());
     for seed in 1..=10u64 {
         let f = fly(Sensing::Models(sb_sim::sensors::SensorSettings { seed, ..Default::default() }));
         let last = f.run.trace.q.last().unwrap();
-        println!("seed {seed}: {}; {:?}; hand-overs {:?}; entered {:?}; end (alpha, theta) errors ({:+.4}, {:+.4})", f.run.end, f.progress, f.hand_overs, f.entered, last[2] - f.face.alpha, last[3] - f.face.theta);
+        println!("seed {seed}: {}; {:?}; hand-overs {:?}; re-landed {}; entered {:?}; end (alpha, theta) errors ({:+.4}, {:+.4})", f.run.end, f.progress, f.hand_overs, f.relands, f.entered, last[2] - f.face.alpha, last[3] - f.face.theta);
         if f.on_the_face {
             done.push(seed);
         }
+        // Fell while the law still ran (not after the sequence stopped in the safe state).
+        if matches!(f.run.end, sb_sim::trace::EndReason::Tipped { .. }) && matches!(f.progress, Progress::Running { .. }) {
+            fell.push(seed);
+        }
+        if f.relands > 0 {
+            relanded.push(seed);
+        }
     }
-    println!("{} of 10 complete: {done:?}", done.len());
+    println!("{} of 10 complete: {done:?}; fell under the law {fell:?}; the idler landed again in {relanded:?}", done.len());
     assert!(!done.is_empty(), "{} of 10", done.len());
+    // Without the re-land guard 7 of these 10 fell under the law (the edge controller throwing
+    // the chassis back on two contacts); with it the landings end in the unloading's law and,
+    // after its retries, the sequence's safe state.
+    assert!(fell.len() <= 3 && relanded.len() >= 4, "fell {fell:?}, re-landed {relanded:?}");
 }
 
 /// Where the robot is, from the floating base's own coordinates (the trace's p_S, what the

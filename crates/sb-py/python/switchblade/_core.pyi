@@ -666,7 +666,7 @@ def simulate(
     "x_hat", "x_ref", "u", "end", "completed" (every step done), "completed_steps",
     "progress" (the last step's sequence), "phase_names", "entered" and "hand_overs" (the
     first step's: each phase's entry [s] or None), "steps" (each step begun: {"start",
-    "entered", "progress", "hand_overs", "on_the_face"}), "peak_u", "plan" {"w", "alpha",
+    "entered", "progress", "hand_overs", "on_the_face", "relands"}), "peak_u", "plan" {"w", "alpha",
     "worst_margin"}, "log"}.
     ValueError for a stair the planner refuses (before the run) or bad settings, TypeError for
     unknown settings or wrong types."""

@@ -36,14 +36,34 @@
 //!
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
-//! at the face perch. With the modelled sensors it seldom does: 4 of seeds 1–10 (1, 5, 6, 8), 4
-//! of 1–20 (3 and 3, seeds 1, 5, 6, before φ was re-homed at the touch: the chaos of the
-//! hand-over reshuffles which seeds pass at any rounding change). 14 of the 17 failures are one mechanism: the balance at w_S(α) has no clearance below
+//! at the face perch. With the modelled sensors it seldom does: 5 of seeds 1–10 (1, 4, 5, 6, 8),
+//! 5 of 1–20, 12 of 1–50 (`switchblade stairs --param sigma_S=8 --seeds 1-50`; 3 of 10 before
+//! φ was re-homed at the touch and the re-land guard below: the chaos of the hand-over
+//! reshuffles which seeds pass at any rounding change). **The re-land guard**
+//! ([`reland_guard`], [`sb_control::transfer::Reland`]): the idler's clearance read from the
+//! estimate (its slopes in φ and α at the two-contact pose, [`idler_clearance`]); under
+//! [`RELAND_BELOW`] within [`RELAND_WINDOW`] of a hand-over the transfer goes back to its
+//! unloading (θ held by the chassis encoder) and lifts again, at most [`RELAND_RETRIES`] times,
+//! the sequence's deadline on the unloading stopping it too. Of seeds 1–50, 7 fall under the law
+//! (39 without the guard), 31 stop in the safe state on both contacts (10 of them tip later with
+//! the motors off), 12 complete (one, seed 4, after a landing and a second lift-off). Before the
+//! guard, 14 of the 17 failures of seeds 1–20 are one mechanism: the balance at w_S(α) has no clearance below
 //! it, and 0.5–1.5 s after the hand-over the belt swings back and the idler lands on the floor
 //! again, where the edge controller, on the edge's model, drives the chassis back (u₂ = −1) and
 //! tips the robot before the sequence's tracking limit sees it (the estimate diverges with the
-//! model). The others: one tips in the approach, two in the swing. With the IMU noiseless 10 of
-//! 10 complete, at 0.3 of its noise 3 of 10.
+//! model). The others: one tipped in the approach, two in the swing. With the IMU noiseless 10 of
+//! 10 completed, at 0.3 of its noise 3 of 10. The landings are the edge controller's to avoid,
+//! not the guard's: the path starts at the two-contact pose, zero clearance, the balance there
+//! holds w to 1.6 mm RMS with the modelled sensors (the edge model's traverse at 162°), and the
+//! paper's compensator, a_S / sin α = 0.19 where the belt's Coulomb friction is 0.03 (static
+//! normal force), drives a period-2 belt oscillation (RMS φ̇ 0.34 rad/s ideal, 0.62 modelled;
+//! 0.04 and 0.20 without it). Tried with the guard off, seeds 1–50 (baseline 11): the
+//! compensator's line 3× less steep (10), a_S 0.01–0.03 (9–12), chassis compensation a_T
+//! 0.02–0.1 (3–5), a_S sized for the static friction with a_T (2–7), a direction feed-forward
+//! instead (0–5), the climb's reference lifted 2–7 mm off the floor over 0.5–3 s (0: θ* moves
+//! 2.6° a cm of w there), climbs of 10–40 s (3–10), approaches of 1–5 cm (2–8), no anchor at
+//! the hand-over (0); with the guard, α on two contacts from the belt and the contacts'
+//! geometry instead of the table's (11 against 12).
 //!
 //! Against the transfer scenario's own flight (`floating::transfer::fly_transfer`, the lift 2 cm
 //! in 2 s then a hold, the gain and the filter at the lifted perch) on this plant, seeds 1–10:
@@ -262,7 +282,7 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
     let balance: Balance = HandOver::new(edge, arc.law()?, end.phi, HYSTERESIS, Direction::Decreasing).map_err(|e| e.to_string())?;
     // Re-homed at each touch: the steps after the first start with the belt rolled on.
-    let settings = sb_control::transfer::TransferSettings { rehome: true, ..transfer_settings(&p, times.swing, times.unload, 10.0) };
+    let settings = sb_control::transfer::TransferSettings { rehome: true, reland: Some(reland_guard(&p, stair, &pose)), ..transfer_settings(&p, times.swing, times.unload, 10.0) };
     let arc_start = times.climb + times.at_the_end;
     let arc_time = times.arc;
     let after = move || -> After {
@@ -315,6 +335,39 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     Ok(StepManeuver { plan: planned, pose, arc, law, filters, z0, zd0, duration: climbed + times.arc + times.on_the_face })
 }
 
+/// The idler's clearance over the lower floor on the edge model at sprocket angle φ and tread
+/// angle α \[m\]: its axis's height less r over the floor (the sprocket's place by eq 7 and the
+/// pose, then 2 L_T along the run); 0 at the transfer's two-contact pose.
+#[must_use]
+pub fn idler_clearance(p: &Params<f64>, stair: &Stair<f64>, phi: f64, alpha: f64) -> f64 {
+    let w = sb_model::reduced::tread_position(p, phi, alpha);
+    let sprocket = sb_model::pose(p, &sb_model::Coords::new(w, phi, alpha, 0.0)).sprocket;
+    let (_, d) = sb_model::kinematics::tread_frame(alpha);
+    sprocket.y + d.y * p.tread_length() - (p.rho() - stair.rise + p.r())
+}
+
+/// The transfer's watch for the idler landing again ([`sb_control::transfer::Reland`]): the
+/// clearance's slopes at the two-contact pose by central differences of [`idler_clearance`],
+/// landed under [`RELAND_BELOW`], watched for [`RELAND_WINDOW`] after each hand-over, at most
+/// [`RELAND_RETRIES`] returns.
+#[must_use]
+pub fn reland_guard(p: &Params<f64>, stair: &Stair<f64>, pose: &TransferPose) -> sb_control::transfer::Reland<f64> {
+    let h = 1e-6;
+    let c = |phi: f64, alpha: f64| idler_clearance(p, stair, phi, alpha);
+    let per_phi = (c(pose.phi + h, pose.alpha) - c(pose.phi - h, pose.alpha)) / (2.0 * h);
+    let per_alpha = (c(pose.phi, pose.alpha + h) - c(pose.phi, pose.alpha - h)) / (2.0 * h);
+    sb_control::transfer::Reland { per_phi, per_alpha, below: RELAND_BELOW, window: RELAND_WINDOW, retries: RELAND_RETRIES, settle: RELAND_SETTLE }
+}
+
+/// The clearance under which the idler counts as landed again \[m\].
+pub const RELAND_BELOW: f64 = 0.0002;
+/// How long after each hand-over the transfer watches for a landing \[s\].
+pub const RELAND_WINDOW: f64 = 5.0;
+/// How long each return settles on two contacts before the ramp's end \[s\].
+pub const RELAND_SETTLE: f64 = 1.0;
+/// Returns to the unloading before the transfer gives up.
+pub const RELAND_RETRIES: u32 = 5;
+
 /// A flown step.
 pub struct StepFlight {
     /// The run.
@@ -332,6 +385,8 @@ pub struct StepFlight {
     pub face: sb_model::Equilibrium<f64>,
     /// The hand-overs climb ↔ arc and arc ↔ top of the law that flew.
     pub hand_overs: (u32, u32),
+    /// How often the idler landed again after a hand-over ([`sb_control::transfer::Reland`]).
+    pub relands: u32,
     /// The climb's plan.
     pub plan: Plan,
 }
@@ -344,7 +399,7 @@ pub struct StepFlight {
 pub fn fly_step(model: &Params<f64>, flown: &Params<f64>, stair: &Stair<f64>, back: f64, times: StepTimes, sensing: Sensing, record: super::transfer::Recording<'_>) -> Result<StepFlight, String> {
     let f = super::steps::fly_stairs(model, flown, stair, 1, back, times, sensing, record)?;
     let step = f.steps[0];
-    Ok(StepFlight { run: f.run, progress: step.progress, entered: step.entered, transfer: step.transfer, on_the_face: step.on_the_face, face: f.face, hand_overs: step.hand_overs, plan: f.plan })
+    Ok(StepFlight { run: f.run, progress: step.progress, entered: step.entered, transfer: step.transfer, on_the_face: step.on_the_face, face: f.face, hand_overs: step.hand_overs, relands: step.relands, plan: f.plan })
 }
 
 /// Whether `q` is near the face perch `face`: α within 0.05 rad, θ within 0.1 rad (with the

@@ -36,9 +36,10 @@
 //! the run at the two-contact pose, a run on and a rise up, and the second step completes.
 //! `switchblade stairs --param sigma_S=8 --ideal-sensors --steps 3`: 3 of 3 (touches 2.55,
 //! 82.48, 162.00 s; 64.0 s for the first step, 79.5 s for each after; peak |u| 0.731, 0.479).
-//! With the modelled sensors (seeds 1–10) the first step completes in 4 (1, 5, 6, 8) and in
-//! each of those the second step's approach and transfer complete and it tips 0.2–1.0 s after
-//! its hand-over to the climb, the first step's failure (`staircase`'s module docs).
+//! With the modelled sensors (seeds 1–10) the first step completes in 5 (1, 4, 5, 6, 8) and in
+//! each of those the second step's approach and transfer complete and its lift-offs keep landing
+//! until the sequence's deadline stops it in the safe state: the first step's failure
+//! (`staircase`'s module docs).
 
 use sb_control::Law;
 use sb_control::sequence::Progress;
@@ -67,6 +68,9 @@ pub struct StepRecord {
     pub on_the_face: bool,
     /// Its transfer's phase at its end (its own reason if it gave up).
     pub transfer: sb_control::transfer::Phase,
+    /// How often the idler landed on the floor again after a hand-over and the transfer went
+    /// back to its unloading ([`sb_control::transfer::Reland`]).
+    pub relands: u32,
 }
 
 /// The distance from the face perch (the idler [`ON_THE_FACE`] past the cylinder's top) to the
@@ -117,7 +121,7 @@ impl Successive {
         let entered = law.entered().map(|e| e.map(|t| t + self.start));
         let transfer = law.law.next().active();
         let balance = &transfer.balance().0;
-        StepRecord { start: self.start, entered, progress: law.progress(), hand_overs: (balance.hand_overs(), balance.after.hand_overs()), on_the_face, transfer: transfer.phase() }
+        StepRecord { start: self.start, entered, progress: law.progress(), hand_overs: (balance.hand_overs(), balance.after.hand_overs()), on_the_face, transfer: transfer.phase(), relands: transfer.relands() }
     }
 
     /// The steps left for the next (each on its face), then the current one, whose

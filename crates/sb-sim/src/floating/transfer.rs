@@ -197,6 +197,7 @@ pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, ome
         lift_off: LIFT_OFF,
         overshoot: 0.1,
         rehome: false,
+        reland: None,
     }
 }
 
