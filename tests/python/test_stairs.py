@@ -94,6 +94,7 @@ def test_steps_one_after_the_other(tmp_path):
     assert first["on_the_face"] and first["entered"] == r["entered"]
     assert second["start"] > first["entered"][5] and second["entered"][0] == second["start"]
     assert second["on_the_face"] and second["progress"] == "Running { phase: 5 }", second
+    assert first["relands"] == 0 and second["relands"] == 0, r["steps"]  # ideal sensors: no landing
     assert all(a < b for a, b in zip(second["entered"], second["entered"][1:])), second
     assert 16.0 < second["entered"][1] - second["start"] < 20.0, second
     # In the log's p_S (the first step's frame) the second touch is a run on and a rise up.

@@ -7,7 +7,9 @@
 //! held on two contacts and φ̇ stops: the touch is declared when |φ̇̂| stays below
 //! `ratio`·|φ̇*| for `confirm` consecutive steps while |φ̇*| ≥ `min_rate` and the estimate is
 //! behind the drive's reference ((φ* − φ̂) sgn φ̇* > 0: a held robot falls behind, one slowing
-//! after a surge is ahead), and only once it has rolled at the pace (φ̇̂ at least
+//! after a surge is ahead) and the floor law's last u₁ pushes toward the step by `min_push`
+//! (u₁ sgn φ̇* ≥ `min_push`: a robot stopped short of the edge by its own treads' stiction under a
+//! weak command is not held by the edge), and only once it has rolled at the pace (φ̇̂ at least
 //! (1 − `ratio`)·|φ̇*| in φ̇*'s direction for `arm` consecutive steps, since the drive's rate
 //! was last under `min_rate`): neither the start from rest nor a sluggish acceleration counts,
 //! after a stop on the way either. The hand-over must be prompt: under the floor

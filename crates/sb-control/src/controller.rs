@@ -123,6 +123,11 @@ pub trait Law<T: Real> {
         None
     }
 
+    /// Back to how it starts, for a law handed the robot again (the transfer's balance law after
+    /// the idler landed and lifted again): an integral state zero, a hand-over chain on its
+    /// first law. Default: nothing to reset.
+    fn restart(&mut self) {}
+
     /// What the robot stands on after the last step, i.e. whose model the state estimator runs
     /// ([`crate::estimator`]). Default: the edge.
     fn support(&self) -> crate::estimator::Support {
@@ -133,6 +138,11 @@ pub trait Law<T: Real> {
 impl<T: Real, const N: usize> Law<T> for Controller<T, N> {
     fn step(&mut self, estimate: &State<T>, reference: &Reference<T>) -> Command<T> {
         Controller::step(self, estimate, reference)
+    }
+
+    /// ξ = 0.
+    fn restart(&mut self) {
+        self.xi = Vector2::zeros();
     }
 }
 

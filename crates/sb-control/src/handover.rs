@@ -195,6 +195,13 @@ impl<T: Real, A: Bumpless<T>, B: Bumpless<T>> Law<T> for HandOver<T, A, B> {
         self.active_mut().rehome()
     }
 
+    /// Both laws restarted, `before` running (the hand-overs counted on).
+    fn restart(&mut self) {
+        self.before.restart();
+        self.after.restart();
+        self.side = Side::Before;
+    }
+
     fn support(&self) -> Support {
         self.active().support()
     }
@@ -239,6 +246,10 @@ impl<T: Real, L: Law<T>> Law<T> for OnSupport<L> {
 
     fn rehome(&mut self) -> Option<T> {
         self.law.rehome()
+    }
+
+    fn restart(&mut self) {
+        self.law.restart();
     }
 
     fn support(&self) -> Support {

@@ -165,7 +165,10 @@ pub struct Watch<T: Real, const P: usize> {
     /// Control period \[s\].
     pub h: T,
     /// Time since the start \[s\] by which each phase must have been left (the last entry is
-    /// not used: the last phase has no deadline).
+    /// not used: the last phase has no deadline), each pushed back by the time lost in
+    /// hand-backs: a phase re-entered from a later one (the climb handing back to the arc's
+    /// predecessor, the transfer's unloading after the idler landed again) adds the time since
+    /// it was last left.
     pub deadlines: [T; P],
     /// Largest |α̂ − α*| and |θ̂ − θ*| \[rad\].
     pub max_error: T,
@@ -193,6 +196,10 @@ pub struct Sequence<T: Real, L, const P: usize> {
     steps: u32,
     progress: Progress,
     entered: [Option<T>; P],
+    /// When each phase was last left \[s\].
+    left: [Option<T>; P],
+    /// Time lost in hand-backs \[s\] ([`Watch::deadlines`]).
+    lost: T,
 }
 
 impl<T: Real, L: Law<T> + Phased, const P: usize> Sequence<T, L, P> {
@@ -209,7 +216,7 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Sequence<T, L, P> {
         let phase = law.phase();
         let mut entered = [None; P];
         entered[usize::from(phase)] = Some(T::zero());
-        Ok(Self { law, watch, steps: 0, progress: Progress::Running { phase }, entered })
+        Ok(Self { law, watch, steps: 0, progress: Progress::Running { phase }, entered, left: [None; P], lost: T::zero() })
     }
 
     /// Where the maneuver is.
@@ -251,6 +258,14 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
         if self.entered[usize::from(now)].is_none() {
             self.entered[usize::from(now)] = Some(t_step);
         }
+        if now != phase {
+            if now < phase {
+                if let Some(left) = self.left[usize::from(now)] {
+                    self.lost += t_step - left;
+                }
+            }
+            self.left[usize::from(phase)] = Some(t_step);
+        }
         self.steps = self.steps.saturating_add(1);
         let t = T::lit(f64::from(self.steps)) * self.watch.h;
         if self.law.gave_up() {
@@ -259,7 +274,7 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
         // A phase is done once a later one was entered; the one running now must not be
         // overdue (the last has no deadline).
         let last = P - 1;
-        if usize::from(now) < last && t > self.watch.deadlines[usize::from(now)] {
+        if usize::from(now) < last && t > self.watch.deadlines[usize::from(now)] + self.lost {
             return self.stop(Abort::Timeout { phase: now, t: t.to_f64() });
         }
         self.progress = Progress::Running { phase: now };

@@ -22,7 +22,7 @@
 //!    `lift_off` on its assembly (the idler has lifted, the run climbs the edge): the entry
 //!    condition of the balance, from the sensors alone. Timeout: `timeout` past `unload_time`.
 //! 3. [`Phase::Balance`]: the edge controller (first stepped here, so its integral state starts
-//!    at zero) with the reference `after` gives from the time since the hand-over (the edge
+//!    at zero; restarted, [`Law::restart`], when handed the robot again after a landing) with the reference `after` gives from the time since the hand-over (the edge
 //!    perch, or the climb's path from it). The state estimator takes the pose the two contacts
 //!    held there ([`Law::anchor`]). With [`TransferSettings::reland`], an idler that lands on
 //!    the floor again early in this phase sends the law back to the unloading ([`Reland`]).
@@ -132,11 +132,13 @@ pub struct TransferSettings<T: Real> {
 /// modelled-sensor failures). The law reads the idler's clearance c above the floor from its
 /// estimate, c ≈ ∂c/∂φ (φ̂ − φ_S) + ∂c/∂α (α̂ − α_S) about the table's two-contact pose
 /// (φ_S, α_S), where c = 0 (the encoders give φ − α to a count and the filter's α̂ is good to
-/// a few 0.1 mrad on the edge: c to ~0.1 mm), and when c < `below` within `window` s of the
+/// a few 0.1 mrad on the edge: c to a few 0.1 mm; within 0.3 mm of the true one through a
+/// flown landing), and when c < `below` within `window` s of the
 /// hand-over it goes back to [`Phase::Unload`] `settle` s before the ramp's end (θ held at θ₁
 /// by the chassis encoder, u₁ ramping on to the end and on until the belt's travel from there
 /// says the idler lifted again), at most
-/// `retries` times; the next landing gives up ([`Abort::Relanded`]).
+/// `retries` times; the next landing gives up ([`Abort::Relanded`]). A NaN `below` or `window`
+/// watches nothing; a negative `settle` counts as 0, one longer than the ramp restarts it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reland<T: Real> {
     /// ∂c/∂φ at the two-contact pose \[m/rad\].
@@ -345,6 +347,10 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
             if lifted {
                 self.phase = Phase::Balance;
                 self.tau = T::zero();
+                if self.relands > 0 {
+                    // Handed the robot again: the balance law as at the first hand-over.
+                    self.balance.restart();
+                }
                 // The pose the two contacts held (the belt's travel since read by its encoder).
                 let t = &self.table;
                 self.anchor = Some(State::new(t.alpha + belt, t.alpha, theta, estimate[3] - estimate[4], T::zero(), estimate[5]));
@@ -363,8 +369,10 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
                 // travel counted from here for the next lift-off.
                 self.relands += 1;
                 self.phase = Phase::Unload;
-                self.tau = (st.unload_time - g.settle).max(T::zero());
+                self.tau = (st.unload_time - g.settle.max(T::zero())).max(T::zero());
                 self.settling = true;
+                // A hand-over revoked on its own step leaves no anchor.
+                self.anchor = None;
             }
         }
         if self.phase == Phase::Balance {

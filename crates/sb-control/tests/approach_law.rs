@@ -218,6 +218,7 @@ fn a_stop_under_a_weak_push_is_not_a_touch() {
         for _ in 0..50 {
             law.step(&at(held, 0.0), &loop_reference());
         }
-        assert_eq!(law.phase() == ApproachPhase::Handed, touch, "push {push}, min_push {min_push}: {:?}", law.phase());
+        let expected = if touch { ApproachPhase::Handed } else { ApproachPhase::Driving };
+        assert_eq!(law.phase(), expected, "push {push}, min_push {min_push}");
     }
 }

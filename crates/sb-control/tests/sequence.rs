@@ -114,3 +114,29 @@ fn bad_watches_are_refused() {
     let two = Watch { h: 0.01, deadlines: [1.0, 1.0], max_error: 0.2 };
     assert_eq!(Sequence::new(chain::<f64>(), two).err(), Some(InvalidWatch));
 }
+
+/// A hand-back pushes the deadlines back by the time lost: on the edge law 0.1 s, on the arc law
+/// 0.3 s, back on the edge law: its 0.5 s deadline is now 0.8 s (it was left at 0.1 s and
+/// re-entered at 0.4 s): still running at 0.7 s, overdue just after 0.8 s.
+#[test]
+fn a_hand_back_pushes_the_deadlines_back_by_the_time_lost() {
+    let mut s = Sequence::new(chain::<f64>(), watch()).unwrap();
+    let mut stopped_at = None;
+    for k in 0..120 {
+        let phi = if (10..40).contains(&k) { -0.1 } else { 0.3 };
+        let (x, r) = at::<f64>(phi, 0.0);
+        s.step(&x, &r);
+        if k == 20 {
+            assert_eq!(s.progress(), Progress::Running { phase: 1 });
+        }
+        if k == 70 {
+            assert_eq!(s.progress(), Progress::Running { phase: 0 }, "0.71 s: within the pushed-back deadline");
+        }
+        if stopped_at.is_none() && matches!(s.progress(), Progress::Safe(_)) {
+            stopped_at = Some(k);
+        }
+    }
+    let k = stopped_at.expect("overdue at last");
+    assert!(matches!(s.progress(), Progress::Safe(Abort::Timeout { phase: 0, .. })), "{:?}", s.progress());
+    assert!((79..=81).contains(&k), "stopped at step {k}");
+}

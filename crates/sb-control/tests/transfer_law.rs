@@ -292,12 +292,16 @@ fn a_landing_after_the_hand_over_goes_back_to_the_unloading() {
     // Past the window a landing is not watched.
     let mut law = Transfer::new(t, TransferSettings { lift_off: 0.02, reland: Some(guard), ..settings::<f64>() }, Echo(0), loop_reference);
     let mut belt = 0.0;
-    while law.phase() != Phase::Balance {
+    for _ in 0..200 {
+        if law.phase() == Phase::Balance {
+            break;
+        }
         if law.phase() == Phase::Unload {
             belt -= 0.001;
         }
         step(&mut law, belt);
     }
+    assert_eq!(law.phase(), Phase::Balance);
     for _ in 0..60 {
         step(&mut law, belt);
     }

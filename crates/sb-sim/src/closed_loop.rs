@@ -328,12 +328,19 @@ fn fly<H: Flown>(
         let rehome = controller.rehome();
         if let Some(obs) = observer.as_deref_mut() {
             let switched = obs.select(controller.support(), &r);
-            // The law's anchor, or, re-homed without one, this estimate in the law's new φ.
-            let anchor = controller.anchor().or_else(|| rehome.map(|d| State::from_fn(|i, _| if i == 0 { x_hat[0] - d } else { x_hat[i] })));
-            if let Some(x) = anchor {
-                // Relative to the reference the filter was corrected with, or, just switched,
-                // to the one the new filter starts from.
-                obs.anchor(&x, if switched { &r } else { &r_observed });
+            // Relative to the reference the filter was corrected with, or, just switched, to the
+            // one the new filter starts from.
+            let base = if switched { r } else { r_observed };
+            if let Some(x) = controller.anchor() {
+                obs.anchor(&x, &base);
+            } else if let Some(d) = rehome {
+                // Re-homed without an anchor: this estimate and its reference in the new φ.
+                let (mut x, mut base) = (x_hat, base);
+                x[0] -= d;
+                if !switched {
+                    base.x[0] -= d;
+                }
+                obs.anchor(&x, &base);
             }
             obs.predict(&cmd.u);
         }

@@ -68,15 +68,18 @@ pub struct StairsArgs {
     pub robot: RobotArgs,
 }
 
-/// `A-B` (A ≤ B) or `N` (1 to N, N ≥ 1).
+/// The most seeds one `--seeds` flies (each a whole flight in memory while it runs).
+const MAX_SEEDS: u64 = 10_000;
+
+/// `A-B` (A ≤ B) or `N` (1 to N, N ≥ 1), at most [`MAX_SEEDS`] seeds.
 fn seed_range(v: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("expected A-B (A <= B) or N >= 1, got {v:?}");
+    let bad = || format!("expected A-B (A <= B) or N >= 1, at most {MAX_SEEDS} seeds, got {v:?}");
     let number = |s: &str| s.trim().parse::<u64>().map_err(|_| bad());
     let (a, b) = match v.split_once('-') {
         Some((a, b)) => (number(a)?, number(b)?),
         None => (1, number(v)?),
     };
-    if a > b { Err(bad()) } else { Ok((a, b)) }
+    if a > b || b - a >= MAX_SEEDS { Err(bad()) } else { Ok((a, b)) }
 }
 
 /// The completion table of `--seeds`: one row a seed, then the rates.

@@ -109,7 +109,14 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
     let last = flight.steps.last().copied().ok_or_else(|| StairsError::Setting("no step flown".to_string()))?;
     let step = if s.steps > 1 { format!("step {}: ", flight.steps.len()) } else { String::new() };
     let end = match last.progress {
-        sb_control::sequence::Progress::Safe(why) => format!("{step}the sequence stopped ({why:?}), motors off; then: {}", flight.run.end),
+        sb_control::sequence::Progress::Safe(why) => {
+            // A phase's own law gave up: the transfer says why.
+            let own = match (why, last.transfer) {
+                (sb_control::sequence::Abort::Law { .. }, sb_control::transfer::Phase::Safe(reason)) => format!(": the transfer's {reason:?}"),
+                _ => String::new(),
+            };
+            format!("{step}the sequence stopped ({why:?}{own}), motors off; then: {}", flight.run.end)
+        }
         sb_control::sequence::Progress::Running { phase } if !last.on_the_face => format!("{step}in phase {} ({}) at the end: {}", phase, PHASE_NAMES[usize::from(phase)], flight.run.end),
         _ => flight.run.end.to_string(),
     };
@@ -148,7 +155,8 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
 pub struct SeedRow {
     /// The sensor noise's seed.
     pub seed: u64,
-    /// Steps ended on their top faces, in order.
+    /// Steps ended on their top faces (a step is only flown after the last ended there: these
+    /// are the first `completed`).
     pub completed: usize,
     /// Each completed step's time \[s\]: from its start to the next step's (the last one's to
     /// the run's end, its hold on the face included).
@@ -160,10 +168,11 @@ pub struct SeedRow {
 }
 
 /// Flies `s` once for each seed of `seeds` with the modelled sensors, in parallel (rayon), with
-/// no log: the completion table of a staircase over seeds (issue 16).
+/// no log: the completion table of a staircase over seeds (issue 16). Each flight's trace is
+/// kept while it runs (one a thread).
 ///
 /// # Errors
-/// As [`stairs`] (the first seed's error: the settings are every seed's), and
+/// As [`stairs`] (one seed's error: the settings are every seed's), and
 /// [`StairsError::Setting`] for ideal sensors (a seed changes nothing there) or no seeds.
 pub fn stairs_over_seeds(s: &StairsScenario, seeds: std::ops::RangeInclusive<u64>) -> Result<Vec<SeedRow>, StairsError> {
     use rayon::prelude::*;
@@ -186,4 +195,19 @@ pub fn stairs_over_seeds(s: &StairsScenario, seeds: std::ops::RangeInclusive<u64
             Ok(SeedRow { seed, completed: f.completed, step_times, peak_u, end: o.end })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Seeds are the modelled sensors' noise: with ideal sensors, or none of them, no table.
+    #[test]
+    fn a_table_over_seeds_needs_the_modelled_sensors_and_a_seed() {
+        let ideal = StairsScenario { ideal_sensors: true, ..StairsScenario::default() };
+        assert!(matches!(stairs_over_seeds(&ideal, 1..=2), Err(StairsError::Setting(m)) if m.contains("ideal sensors")));
+        #[allow(clippy::reversed_empty_ranges)]
+        let none = 2..=1;
+        assert!(matches!(stairs_over_seeds(&StairsScenario::default(), none), Err(StairsError::Setting(m)) if m.contains("no seeds")));
+    }
 }

@@ -12,6 +12,10 @@
 //! | 4 arc | the arc perches' ([`super::step::ArcMove`]) | φ̂ past the run's end |
 //! | 5 top | the top law | φ̂ past ψ = 10° on the arc |
 //!
+//! The climb hands back to the unloading when the idler lands on the floor again (the re-land
+//! guard, below), and the arc back to the climb on the hysteresis of φ̂; a hand-back pushes the
+//! deadlines back by the time lost ([`sb_control::sequence::Watch::deadlines`]).
+//!
 //! Every entry is decided from the sensors (encoders, the filter); each phase but the last has
 //! a deadline, the tracking error a limit, and a phase's own law may give up (the approach's
 //! timeout, the transfer's); any of them ends in the safe state with its reason.
@@ -37,16 +41,18 @@
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
 //! at the face perch. With the modelled sensors it seldom does: 5 of seeds 1–10 (1, 4, 5, 6, 8),
-//! 5 of 1–20, 12 of 1–50 (`switchblade stairs --param sigma_S=8 --seeds 1-50`; 3 of 10 before
+//! 5 of 1–20, 11 of 1–50 (`switchblade stairs --param sigma_S=8 --seeds 1-50`; 3 of 10 before
 //! φ was re-homed at the touch and the re-land guard below: the chaos of the hand-over
 //! reshuffles which seeds pass at any rounding change). **The re-land guard**
 //! ([`reland_guard`], [`sb_control::transfer::Reland`]): the idler's clearance read from the
 //! estimate (its slopes in φ and α at the two-contact pose, [`idler_clearance`]); under
 //! [`RELAND_BELOW`] within [`RELAND_WINDOW`] of a hand-over the transfer goes back to its
 //! unloading (θ held by the chassis encoder) and lifts again, at most [`RELAND_RETRIES`] times,
-//! the sequence's deadline on the unloading stopping it too. Of seeds 1–50, 7 fall under the law
-//! (39 without the guard), 31 stop in the safe state on both contacts (10 of them tip later with
-//! the motors off), 12 complete (one, seed 4, after a landing and a second lift-off). Before the
+//! the sequence's deadline on the unloading stopping it too. Of seeds 1–50, 5 fall under the law
+//! (39 without the guard), 34 stop in the safe state on both contacts (28 with the transfer's
+//! `Relanded` after three landings, 6 at the unloading's deadline; 6 of the 34 tip later with the
+//! motors off), 11 complete (one, seed 4, after a landing and a second lift-off; 11 of 50 without
+//! the guard too: the landings are the guard's to survive, not to prevent). Before the
 //! guard, 14 of the 17 failures of seeds 1–20 are one mechanism: the balance at w_S(α) has no clearance below
 //! it, and 0.5–1.5 s after the hand-over the belt swings back and the idler lands on the floor
 //! again, where the edge controller, on the edge's model, drives the chassis back (u₂ = −1) and
@@ -184,6 +190,9 @@ impl<L: sb_control::Law<f64>> sb_control::Law<f64> for Boxed<L> {
     }
     fn rehome(&mut self) -> Option<f64> {
         self.0.rehome()
+    }
+    fn restart(&mut self) {
+        self.0.restart();
     }
     fn support(&self) -> sb_control::Support {
         self.0.support()
@@ -366,7 +375,7 @@ pub const RELAND_WINDOW: f64 = 5.0;
 /// How long each return settles on two contacts before the ramp's end \[s\].
 pub const RELAND_SETTLE: f64 = 1.0;
 /// Returns to the unloading before the transfer gives up.
-pub const RELAND_RETRIES: u32 = 5;
+pub const RELAND_RETRIES: u32 = 3;
 
 /// A flown step.
 pub struct StepFlight {

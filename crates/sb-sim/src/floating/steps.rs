@@ -38,7 +38,7 @@
 //! 82.48, 162.00 s; 64.0 s for the first step, 79.5 s for each after; peak |u| 0.731, 0.479).
 //! With the modelled sensors (seeds 1–10) the first step completes in 5 (1, 4, 5, 6, 8) and in
 //! each of those the second step's approach and transfer complete and its lift-offs keep landing
-//! until the sequence's deadline stops it in the safe state: the first step's failure
+//! until the transfer gives up (three landings) in the safe state: the first step's failure
 //! (`staircase`'s module docs).
 
 use sb_control::Law;
