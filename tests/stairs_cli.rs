@@ -72,6 +72,9 @@ fn stairs_one_step_its_exit_codes_and_its_log() {
     assert!(["1", "2"].iter().all(|s| row(s).contains(" 1/1 ") || row(s).contains(" 0/1 ")), "{stdout}");
     assert!(stdout.contains(&format!("completed           {done} of 2 (step 1 {done} of 2)")), "{stdout}");
     assert_eq!(code, if done == 2 { 0 } else { 1 }, "{stdout}{err}");
+    // A log that cannot be written: said, exit 2, before the flight.
+    let (code, _, err) = cli(&["stairs", "--param", "sigma_S=8", "--ideal-sensors", "--out", "/proc/no-such-dir/x.mcap"]);
+    assert!(code == 2 && err.contains("cannot write /proc/no-such-dir/x.mcap"), "{code} {err}");
     assert_eq!(cli(&["stairs", "--seeds", "3-1"]).0, 2);
     assert_eq!(cli(&["stairs", "--seeds", "1-10001"]).0, 2);
     assert_eq!(cli(&["stairs", "--seeds", "2", "--ideal-sensors"]).0, 2);

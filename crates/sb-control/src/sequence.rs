@@ -259,10 +259,9 @@ impl<T: Real, L: Law<T> + Phased, const P: usize> Law<T> for Sequence<T, L, P> {
             self.entered[usize::from(now)] = Some(t_step);
         }
         if now != phase {
-            if now < phase {
-                if let Some(left) = self.left[usize::from(now)] {
-                    self.lost += t_step - left;
-                }
+            // Handed back: the time since `now` was last left is lost.
+            if let Some(left) = self.left[usize::from(now)].filter(|_| now < phase) {
+                self.lost += t_step - left;
             }
             self.left[usize::from(phase)] = Some(t_step);
         }

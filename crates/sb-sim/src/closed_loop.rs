@@ -22,6 +22,14 @@ pub enum Sensing {
     Models(SensorSettings),
 }
 
+impl Sensing {
+    /// Ideal sensors, or the modelled ones with their default settings and the noise's `seed`.
+    #[must_use]
+    pub fn ideal_or_seeded(ideal: bool, seed: u64) -> Self {
+        if ideal { Self::Ideal } else { Self::Models(SensorSettings { seed, ..SensorSettings::default() }) }
+    }
+}
+
 /// When a run is stopped as a fall.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FallLimits {

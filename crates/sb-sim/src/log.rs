@@ -342,6 +342,14 @@ pub struct LogStream {
 }
 
 impl LogStream {
+    /// [`LogStream::create`] when there is a path, with the error said with it; `None` without.
+    ///
+    /// # Errors
+    /// "cannot write PATH: why" when the file cannot be created or written.
+    pub fn create_at(path: Option<&Path>, scene: Option<Scene>) -> Result<Option<Self>, String> {
+        path.map(|path| Self::create(path, scene).map_err(|e| format!("cannot write {}: {e}", path.display()))).transpose()
+    }
+
     /// Creates the file (and its parent directories) and writes the header and the channels;
     /// with a scene, the run is drawn on `/scene` and `/tf` (the run's [`Run::scene`] must be the
     /// same for [`write_run`] to write the same file).

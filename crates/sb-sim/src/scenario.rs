@@ -421,8 +421,8 @@ pub struct Recording<'a> {
     pub retention: Retention,
 }
 
-/// Most memory a kept-in-memory trace may take \[bytes\] (1 GiB, about 2.6 million control
-/// instants, 7 simulated hours): longer runs must stream to a log with [`Retention::Latest`].
+/// Most memory a kept-in-memory trace may take \[bytes\] (1 GiB, about 2.9 million control
+/// instants, 8 simulated hours): longer runs must stream to a log with [`Retention::Latest`].
 pub const MAX_TRACE_BYTES: usize = 1 << 30;
 
 /// The control instants of a `duration` s run and the bytes a trace keeping them all holds
@@ -433,7 +433,9 @@ pub fn kept_size(duration: f64) -> (f64, f64) {
     (instants, instants * bytes_per_instant() as f64)
 }
 
-/// Bytes one control instant takes in a kept trace (all its columns, modelled sensors).
+/// Bytes one control instant takes in a kept trace (all its columns, modelled sensors; the
+/// floating base's sprocket axis counted for every run: the edge model's traces err 16 B an
+/// instant on the safe side).
 #[must_use]
 pub fn bytes_per_instant() -> usize {
     use std::mem::size_of;
@@ -441,7 +443,7 @@ pub fn bytes_per_instant() -> usize {
         + size_of::<[f64; 4]>() * 2
         + size_of::<sb_model::Mode>()
         + size_of::<[f64; 6]>() * 2
-        + size_of::<[f64; 2]>() * 5
+        + size_of::<[f64; 2]>() * 6
         + size_of::<bool>() * 2
         + size_of::<crate::sensors::SensorReadings>()
         + size_of::<[bool; 2]>()
@@ -604,12 +606,7 @@ pub fn simulate_recorded(s: &Scenario, progress: &mut dyn FnMut(f64), recording:
         scene: Some(crate::scene::Scene::new(*plant.params(), s.rise)),
         ..LoopSettings::default()
     };
-    let mut stream = match recording.log {
-        Some(path) => Some(
-            crate::log::LogStream::create(path, loop_settings.scene).map_err(|e| format!("cannot write {}: {e}", path.display()))?,
-        ),
-        None => None,
-    };
+    let mut stream = crate::log::LogStream::create_at(recording.log, loop_settings.scene)?;
     let sink = stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink);
     let run = if s.floating_base {
         let mut floating = crate::floating::FloatingPlant::new(*plant.params());

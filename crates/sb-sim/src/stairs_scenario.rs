@@ -98,12 +98,9 @@ pub fn stairs(s: &StairsScenario, log: Option<&Path>) -> Result<StairsOutcome, S
     if !planned.feasible() {
         return Err(StairsError::NoClimb(format!("worst torque margin {:.3} ({}) at w* = {:.4} m, alpha* = {:.1} deg", planned.worst_margin, planned.binding.name(), planned.worst_at.0, planned.worst_at.1.to_degrees())));
     }
-    let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
+    let sensing = Sensing::ideal_or_seeded(s.ideal_sensors, s.seed);
     let scene = crate::scene::Scene::new(p, Some(stair.rise)).with_stairs(stair.run, s.steps);
-    let mut stream = match log {
-        Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| StairsError::Setting(format!("cannot write {}: {e}", path.display())))?),
-        None => None,
-    };
+    let mut stream = crate::log::LogStream::create_at(log, Some(scene)).map_err(StairsError::Setting)?;
     let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
     let flight = fly_stairs(&p, &p, &stair, s.steps as usize, s.approach, s.times, sensing, record).map_err(StairsError::Setting)?;
     let last = flight.steps.last().copied().ok_or_else(|| StairsError::Setting("no step flown".to_string()))?;

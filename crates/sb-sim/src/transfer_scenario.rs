@@ -173,12 +173,9 @@ pub fn transfer(s: &TransferScenario, log: Option<&Path>) -> Result<TransferOutc
     let stair = Stair::new(&p, s.rise, s.run).map_err(|e| e.to_string())?;
     let pose = TransferPose::new(&p, &stair, s.alpha)?;
     let plant = transfer_plant(p, &stair, s.mu_edge);
-    let sensing = if s.ideal_sensors { Sensing::Ideal } else { Sensing::Models(crate::sensors::SensorSettings { seed: s.seed, ..Default::default() }) };
+    let sensing = Sensing::ideal_or_seeded(s.ideal_sensors, s.seed);
     let scene = crate::scene::Scene::new(p, Some(stair.rise));
-    let mut stream = match log {
-        Some(path) => Some(crate::log::LogStream::create(path, Some(scene)).map_err(|e| format!("cannot write {}: {e}", path.display()))?),
-        None => None,
-    };
+    let mut stream = crate::log::LogStream::create_at(log, Some(scene))?;
     let record = Recording { retention: Retention::All, sink: stream.as_mut().map(|l| l as &mut dyn crate::trace::StepSink), scene: Some(scene), progress: None };
     let mut after = AfterHandover { lift: s.lift, ..AfterHandover::LIFTED };
     if let Some(move_time) = s.climb {

@@ -82,3 +82,21 @@ fn a_run_too_long_to_keep_in_memory_is_refused_before_it_starts() {
     let instants = MAX_TRACE_BYTES / bytes_per_instant();
     assert!(instants > 1_000_000, "the bound allows only {instants} instants");
 }
+
+/// The bound's bytes an instant count every column a trace keeps, the floating base's sprocket
+/// axis too: a kept floating-base trace's columns, summed, are within it.
+#[test]
+fn the_trace_size_counts_every_column() {
+    use std::mem::size_of_val;
+    let mut s = Scenario::preset(Kind::Balance);
+    s.duration = 0.05;
+    s.floating_base = true;
+    let o = simulate(&s).unwrap();
+    let tr = &o.run.trace;
+    let n = tr.t.len();
+    assert!(n > 1 && tr.sprocket.len() == n && tr.sensors.len() == n, "{n} {} {}", tr.sprocket.len(), tr.sensors.len());
+    let kept = size_of_val(&tr.t[0]) + size_of_val(&tr.energy[0]) + size_of_val(&tr.q[0]) + size_of_val(&tr.qd[0]) + size_of_val(&tr.mode[0]) + size_of_val(&tr.x_hat[0]) + size_of_val(&tr.x_ref[0])
+        + size_of_val(&tr.u_ref[0]) + size_of_val(&tr.u[0]) + size_of_val(&tr.u_feedback[0]) + size_of_val(&tr.u_friction[0]) + size_of_val(&tr.friction_hat[0]) + size_of_val(&tr.sprocket[0])
+        + size_of_val(&tr.fault[0]) + size_of_val(&tr.watchdog[0]) + size_of_val(&tr.sensors[0]) + size_of_val(&tr.stuck[0]);
+    assert!(kept <= bytes_per_instant(), "{kept} B an instant kept, {} counted", bytes_per_instant());
+}
