@@ -124,6 +124,12 @@ pub struct TransferSettings<T: Real> {
     /// Watch for the idler landing on the floor again after the hand-over, and go back to the
     /// unloading when it does ([`Reland`]; `None`: never).
     pub reland: Option<Reland<T>>,
+    /// The balance phase's command eases in from the unloading's last over this long after each
+    /// hand-over \[s\]: its k-th step (k = 1, 2, …) applies k h / `blend` of the edge
+    /// controller's command and the rest of the unloading's (0 or NaN: at once). The edge
+    /// controller's first commands on the just-anchored estimate swing the belt (u₁ 1.0 then
+    /// −0.36 at seed 2's hand-over) where the unloading's was lifting it.
+    pub blend: T,
 }
 
 /// The idler landing on the floor again early in the balance phase: the edge controller's
@@ -221,6 +227,9 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     relands: u32,
     /// Back in the unloading after a landing, until the ramp's end: no lift-off counts yet.
     settling: bool,
+    /// The last command of the swing or the unloading (where [`TransferSettings::blend`] eases
+    /// from).
+    unload_u: Input<T>,
 }
 
 /// Quintic smoothstep s(σ) = 10σ³ − 15σ⁴ + 6σ⁵ and its derivative in σ, σ clamped to [0, 1].
@@ -239,7 +248,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None, relands: 0, settling: false };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None, relands: 0, settling: false, unload_u: Input::zeros() };
         law.last = law.reference();
         law
     }
@@ -379,7 +388,13 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
             let r = (self.after)(self.tau, reference);
             self.last = r;
             self.tau += st.h;
-            return self.balance.step(estimate, &r);
+            let mut c = self.balance.step(estimate, &r);
+            if st.blend > T::zero() && self.tau < st.blend {
+                // Eased in from the unloading's last command (both within ±1: so is the mix).
+                let lambda = self.tau / st.blend;
+                c.u = self.unload_u * (T::one() - lambda) + c.u * lambda;
+            }
+            return c;
         }
         let r = self.reference();
         self.last = r;
@@ -397,6 +412,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         let u = Input::new(u1, u2);
         let faults = Faults { saturated: [s1, s2], ..Faults::default() };
         self.tau += st.h;
+        self.unload_u = u;
         Command { u, u_feedback: feedback, u_friction: Input::zeros(), faults }
     }
 

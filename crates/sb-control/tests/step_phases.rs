@@ -24,7 +24,7 @@ fn table<T: Real>(alpha: f64) -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false, reland: None }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false, reland: None, blend: l(0.0) }
 }
 
 /// φ* = −0.5 τ, φ̇* = −0.5 rad/s on a floor perch at α 2.86, θ 0.8.

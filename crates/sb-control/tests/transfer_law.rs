@@ -30,7 +30,7 @@ fn table<T: Real>() -> TransferTable<T, 3> {
 
 fn settings<T: Real>() -> TransferSettings<T> {
     let l = T::lit;
-    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false, reland: None }
+    TransferSettings { h: l(0.01), swing_time: l(1.0), unload_time: l(0.5), kp: l(2.0), kd: l(0.5), kv: l(0.4), kc: l(0.07), tolerance: l(0.05), max_error: l(0.3), timeout: l(0.5), lift_off: l(0.0), overshoot: l(0.1), rehome: false, reland: None, blend: l(0.0) }
 }
 
 #[test]
@@ -307,4 +307,37 @@ fn a_landing_after_the_hand_over_goes_back_to_the_unloading() {
     }
     step(&mut law, 0.0);
     assert_eq!((law.phase(), law.relands()), (Phase::Balance, 0));
+}
+
+/// `TransferSettings::blend`: after the hand-over the command eases from the unloading's last
+/// to the balance law's, k h / blend of the latter at the k-th balance step; after `blend` s
+/// it is the balance law's alone.
+#[test]
+fn the_balance_command_eases_in_from_the_unloading() {
+    let t = table::<f64>();
+    let blend = 0.05;
+    let mut law = Transfer::new(t, TransferSettings { blend, ..settings::<f64>() }, Echo(0), loop_reference);
+    let balance_u = Input::new(0.42, -0.04);
+    let loop_ref = Reference { x: State::zeros(), u: balance_u };
+    let (mut last_unload, mut seen) = (None, Vec::new());
+    for _ in 0..200 {
+        let mut x = law.tracking(&loop_ref).x;
+        if law.phase() == Phase::Balance {
+            x[2] = -0.5;
+        }
+        let before = law.phase();
+        let c = law.step(&x, &loop_ref);
+        match (before, law.phase()) {
+            (_, Phase::Unload) => last_unload = Some(c.u),
+            (_, Phase::Balance) => seen.push(c.u),
+            _ => {}
+        }
+    }
+    let from = last_unload.expect("unloaded");
+    assert!((from - balance_u).norm() > 0.1, "the two commands differ: {from} {balance_u}");
+    for (k, u) in seen.iter().enumerate().take(8) {
+        let lambda = (((k + 1) as f64) * 0.01 / blend).min(1.0);
+        let expected = from * (1.0 - lambda) + balance_u * lambda;
+        assert!((u - expected).norm() < 1e-12, "balance step {}: {u} against {expected}", k + 1);
+    }
 }

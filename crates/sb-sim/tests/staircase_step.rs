@@ -57,8 +57,9 @@ fn one_step_with_ideal_sensors() {
 }
 
 /// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
-/// completes: **5 of 10** (seeds 1, 4, 5, 6, 8; of seeds 1–20: 5), seed 4 after one landing and
-/// a second lift-off; only seed 2 falls under the law (6 of 10 before the re-land guard: the
+/// completes: **7 of 10** (seeds 1, 4, 5, 6, 7, 8, 9; of seeds 1–20: 11), 5 of 10 without the
+/// climb's command eased in at the hand-over (`staircase::HANDOVER_BLEND`); none falls under the
+/// law (6 of 10 before the re-land guard: the
 /// idler landing on the floor again 0.5–1.5 s after the hand-over, where the edge controller,
 /// whose model is the edge's, threw the chassis back). With the guard those landings return to
 /// the unloading and, when the lift-offs keep landing, end in the sequence's safe state (module
@@ -83,7 +84,7 @@ fn one_step_with_the_modelled_sensors() {
         }
     }
     println!("{} of 10 complete: {done:?}; fell under the law {fell:?}; the idler landed again in {relanded:?}", done.len());
-    assert!(done.len() >= 3, "{} of 10", done.len());
+    assert!(done.len() >= 6, "{} of 10", done.len());
     // Without the re-land guard 6 of these 10 fell under the law (the edge controller throwing
     // the chassis back on two contacts); with it the landings end in the unloading's law and,
     // after its retries, the sequence's safe state.

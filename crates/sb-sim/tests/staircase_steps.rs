@@ -68,3 +68,25 @@ fn the_period_shift_is_invisible_and_the_next_approach_reaches_the_next_edge() {
     assert!((dx + stair.run).abs() < 2e-3 && (dy - stair.rise).abs() < 1e-3, "the second touch one period on: ({dx:.4}, {dy:.4}) m");
     assert!(second.on_the_face && two.completed == 2, "{second:?}");
 }
+
+/// Three steps with the robot's own sensors (issue 16): seed 4 climbs all three, each step from
+/// where the last left it, φ re-homed at each touch, the climb's command eased in at each
+/// hand-over (`staircase::HANDOVER_BLEND`): 64.0 s for the first step and 79.5 s for each after,
+/// |u| ≤ 1 throughout, every phase of every step entered in order. One seed of ten: seeds 1–10
+/// complete step 1 in 7, step 2 in 2, step 3 in 1 (`switchblade stairs --param sigma_S=8
+/// --steps 3 --seeds 1-10`), the step-2 failures tipping about 1 s after its hand-over.
+#[test]
+fn seed_4_climbs_three_steps_with_the_modelled_sensors() {
+    let p = robot();
+    let sensing = Sensing::Models(sb_sim::sensors::SensorSettings { seed: 4, ..Default::default() });
+    let f = fly_stairs(&p, &p, &Stair::residential(), 3, 0.02, StepTimes::default(), sensing, Recording::memory()).unwrap();
+    let starts: Vec<f64> = f.steps.iter().map(|s| s.start).collect();
+    println!("{}; completed {}; starts {starts:?}; peak u {:?}", f.run.end, f.completed, f.run.trace.peak_u());
+    assert!(f.run.end.completed() && f.completed == 3, "{} {:?}", f.run.end, f.steps);
+    assert!((starts[1] - 64.0).abs() < 0.1 && (starts[2] - starts[1] - 79.5).abs() < 0.1, "{starts:?}");
+    for s in &f.steps {
+        let entered: Vec<f64> = s.entered.iter().map(|e| e.expect("every phase entered")).collect();
+        assert!(s.on_the_face && entered.windows(2).all(|w| w[0] < w[1]), "{s:?}");
+    }
+    assert!(f.run.trace.peak_u().iter().all(|u| *u <= 1.0));
+}

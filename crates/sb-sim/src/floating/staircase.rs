@@ -40,19 +40,22 @@
 //!
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
-//! at the face perch. With the modelled sensors it seldom does: 5 of seeds 1–10 (1, 4, 5, 6, 8),
-//! 5 of 1–20, 11 of 1–50 (`switchblade stairs --param sigma_S=8 --seeds 1-50`; 3 of 10 before
-//! φ was re-homed at the touch and the re-land guard below: the chaos of the hand-over
-//! reshuffles which seeds pass at any rounding change). **The re-land guard**
+//! at the face perch. With the modelled sensors: 7 of seeds 1–10, 11 of 1–20, 40 of 1–100
+//! (`switchblade stairs --param sigma_S=8 --seeds 1-100`; 3 of 10 before φ was re-homed at the
+//! touch, the re-land guard and the eased hand-over below; the chaos of the hand-over reshuffles
+//! which seeds pass at any rounding change). **The eased hand-over** ([`HANDOVER_BLEND`],
+//! `TransferSettings::blend`): the climb's command eases in from the unloading's over 0.2 s;
+//! without it 22 of 1–100. **The re-land guard**
 //! ([`reland_guard`], [`sb_control::transfer::Reland`]): the idler's clearance read from the
 //! estimate (its slopes in φ and α at the two-contact pose, [`idler_clearance`]); under
 //! [`RELAND_BELOW`] within [`RELAND_WINDOW`] of a hand-over the transfer goes back to its
 //! unloading (θ held by the chassis encoder) and lifts again, at most [`RELAND_RETRIES`] times,
-//! the sequence's deadline on the unloading stopping it too. Of seeds 1–50, 5 fall under the law
-//! (39 without the guard), 34 stop in the safe state on both contacts (28 with the transfer's
-//! `Relanded` after three landings, 6 at the unloading's deadline; 6 of the 34 tip later with the
-//! motors off), 11 complete (one, seed 4, after a landing and a second lift-off; 11 of 50 without
-//! the guard too: the landings are the guard's to survive, not to prevent). Before the
+//! the sequence's deadline on the unloading stopping it too. Of seeds 1–100 (with the eased
+//! hand-over), 13 fall under the law, 45 stop in the safe state on both contacts (13 of those
+//! tip later with the motors off), 40 complete, one ends in the top law off the face perch and
+//! one leaves the model's domain (α past 180°) in it. Before the eased hand-over, of seeds 1–50, 5
+//! fell under the law (39 without the guard either), 34 stopped in the safe state, 11 completed
+//! (11 without the guard too: the landings are the guard's to survive, not to prevent). Before the
 //! guard, 14 of the 17 failures of seeds 1–20 are one mechanism: the balance at w_S(α) has no clearance below
 //! it, and 0.5–1.5 s after the hand-over the belt swings back and the idler lands on the floor
 //! again, where the edge controller, on the edge's model, drives the chassis back (u₂ = −1) and
@@ -291,7 +294,7 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     let arc = ArcMove { plant, psi0: end.alpha - core::f64::consts::FRAC_PI_2, alpha0: end.alpha, phi0: end.phi };
     let balance: Balance = HandOver::new(edge, arc.law()?, end.phi, HYSTERESIS, Direction::Decreasing).map_err(|e| e.to_string())?;
     // Re-homed at each touch: the steps after the first start with the belt rolled on.
-    let settings = sb_control::transfer::TransferSettings { rehome: true, reland: Some(reland_guard(&p, stair, &pose)), ..transfer_settings(&p, times.swing, times.unload, 10.0) };
+    let settings = sb_control::transfer::TransferSettings { rehome: true, reland: Some(reland_guard(&p, stair, &pose)), blend: HANDOVER_BLEND, ..transfer_settings(&p, times.swing, times.unload, 10.0) };
     let arc_start = times.climb + times.at_the_end;
     let arc_time = times.arc;
     let after = move || -> After {
@@ -368,6 +371,11 @@ pub fn reland_guard(p: &Params<f64>, stair: &Stair<f64>, pose: &TransferPose) ->
     sb_control::transfer::Reland { per_phi, per_alpha, below: RELAND_BELOW, window: RELAND_WINDOW, retries: RELAND_RETRIES, settle: RELAND_SETTLE }
 }
 
+/// How long the climb's command eases in from the unloading's at each hand-over \[s\]
+/// (`TransferSettings::blend`). Seeds 1–100, one step, modelled sensors: 40 complete (23 of
+/// 1–50, 17 of 51–100) against 22 at once (11, 11); 0.15 s 37, 0.25 s 37, 0.3 s 39, 0.6 s 27,
+/// 1 s 10.
+pub const HANDOVER_BLEND: f64 = 0.2;
 /// The clearance under which the idler counts as landed again \[m\].
 pub const RELAND_BELOW: f64 = 0.0002;
 /// How long after each hand-over the transfer watches for a landing \[s\].

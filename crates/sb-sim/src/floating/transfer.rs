@@ -198,6 +198,7 @@ pub fn transfer_settings(p: &Params<f64>, swing_time: f64, unload_time: f64, ome
         overshoot: 0.1,
         rehome: false,
         reland: None,
+        blend: 0.0,
     }
 }
 
