@@ -57,8 +57,8 @@ fn one_step_with_ideal_sensors() {
 }
 
 /// With the robot's own sensors (seeds 1–10, the default sensor settings) the step seldom
-/// completes: **7 of 10** (seeds 1, 4, 5, 6, 7, 8, 9; of seeds 1–20: 11), 5 of 10 without the
-/// climb's command eased in at the hand-over (`staircase::HANDOVER_BLEND`); none falls under the
+/// completes in **8 of 10** (seeds 1, 3–9; 51 of seeds 1–100), 5 of 10 without the climb's
+/// command eased in at the hand-over (`staircase::HANDOVER_BLEND`); none falls under the
 /// law (6 of 10 before the re-land guard: the
 /// idler landing on the floor again 0.5–1.5 s after the hand-over, where the edge controller,
 /// whose model is the edge's, threw the chassis back). With the guard those landings return to

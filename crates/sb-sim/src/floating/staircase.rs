@@ -40,20 +40,22 @@
 //!
 //! **Measured** (`crates/sb-sim/tests/staircase_step.rs`, σ_S = 8, 2 cm short of the touch):
 //! with ideal sensors the step completes, each phase entered once and in order, the run ending
-//! at the face perch. With the modelled sensors: 7 of seeds 1–10, 11 of 1–20, 40 of 1–100
+//! at the face perch. With the modelled sensors: 8 of seeds 1–10, 51 of 1–100
 //! (`switchblade stairs --param sigma_S=8 --seeds 1-100`; 3 of 10 before φ was re-homed at the
-//! touch, the re-land guard and the eased hand-over below; the chaos of the hand-over reshuffles
-//! which seeds pass at any rounding change). **The eased hand-over** ([`HANDOVER_BLEND`],
-//! `TransferSettings::blend`): the climb's command eases in from the unloading's over 0.2 s;
-//! without it 22 of 1–100. **The re-land guard**
+//! touch, the re-land guard and the eased hand-over and start below; the chaos of the hand-over
+//! reshuffles which seeds pass at any rounding change). **The eased hand-over**
+//! ([`HANDOVER_BLEND`], `TransferSettings::blend`): the climb's command eases in from the
+//! unloading's over 0.2 s (without it 22 of 1–100, with it 40). **The eased start**
+//! ([`START_EASE`]): a touch at another α than the plan's (the family member nearest α̂) starts
+//! the climb's reference at its own two-contact pose and eases it onto the plan over 5 s (40 →
+//! 51 of 100; three steps 1 → 18 of 100). **The re-land guard**
 //! ([`reland_guard`], [`sb_control::transfer::Reland`]): the idler's clearance read from the
 //! estimate (its slopes in φ and α at the two-contact pose, [`idler_clearance`]); under
 //! [`RELAND_BELOW`] within [`RELAND_WINDOW`] of a hand-over the transfer goes back to its
 //! unloading (θ held by the chassis encoder) and lifts again, at most [`RELAND_RETRIES`] times,
-//! the sequence's deadline on the unloading stopping it too. Of seeds 1–100 (with the eased
-//! hand-over), 13 fall under the law, 45 stop in the safe state on both contacts (13 of those
-//! tip later with the motors off), 40 complete, one ends in the top law off the face perch and
-//! one leaves the model's domain (α past 180°) in it. Before the eased hand-over, of seeds 1–50, 5
+//! the sequence's deadline on the unloading stopping it too. Of seeds 1–100 with the eased
+//! hand-over (before the eased start), 13 fell under the law, 45 stopped in the safe state on
+//! both contacts (13 of those tipped later with the motors off), 40 completed. Before the eased hand-over, of seeds 1–50, 5
 //! fell under the law (39 without the guard either), 34 stopped in the safe state, 11 completed
 //! (11 without the guard too: the landings are the guard's to survive, not to prevent). Before the
 //! guard, 14 of the 17 failures of seeds 1–20 are one mechanism: the balance at w_S(α) has no clearance below
@@ -297,16 +299,24 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
     let settings = sb_control::transfer::TransferSettings { rehome: true, reland: Some(reland_guard(&p, stair, &pose)), blend: HANDOVER_BLEND, ..transfer_settings(&p, times.swing, times.unload, 10.0) };
     let arc_start = times.climb + times.at_the_end;
     let arc_time = times.arc;
-    let after = move || -> After {
+    let path_start = (pose.w, pose.alpha);
+    let after = move |from: &TransferPose| -> After {
         let mut last: Option<Reference<f64>> = None;
+        // The member's two-contact pose less the plan's start: eased out over START_EASE.
+        let (dw, da) = (from.w - path_start.0, from.alpha - path_start.1);
+        let ease = START_EASE;
         Box::new(move |tau: f64, r: &Reference<f64>| {
             let next = if tau < arc_start { path.reference(&p, tau.min(times.climb), times.climb).map_err(|e| e.to_string()) } else { arc.reference(tau, arc_start, arc_time) };
+            let next = match next {
+                Ok(on_path) if (dw != 0.0 || da != 0.0) && tau < ease.min(arc_start) && ease > 0.0 => from_the_touch(&p, &on_path, dw, da, tau, ease),
+                other => other,
+            };
             let next = next.unwrap_or(last.unwrap_or(*r));
             last = Some(next);
             next
         })
     };
-    let family = transfer_family(&p, &pose, |at, _| Ok(Transfer::new(transfer_table::<TABLE_POINTS>(&plant, at)?, settings, Boxed(Box::new(balance)), after())))?;
+    let family = transfer_family(&p, &pose, |at, _| Ok(Transfer::new(transfer_table::<TABLE_POINTS>(&plant, at)?, settings, Boxed(Box::new(balance)), after(at))))?;
     let rest = ApproachStart { back, ..ApproachStart::DEFAULT };
     if !(back.is_finite() && back > 0.0) {
         return Err(format!("the approach needs a positive distance, got {back} m"));
@@ -345,6 +355,32 @@ pub fn maneuver_from(model: &Params<f64>, stair: &Stair<f64>, start: Start, time
         None
     };
     Ok(StepManeuver { plan: planned, pose, arc, law, filters, z0, zd0, duration: climbed + times.arc + times.on_the_face })
+}
+
+/// How long a climb started from a two-contact pose off the plan's start (a touch at another α
+/// than the plan's, a family member of [`super::transfer::transfer_family`]) eases its
+/// reference from that pose onto the plan \[s\]. The later steps arrive off the plan's start
+/// (seed 1's second touch at 161.4°: the climb's reference jumped 0.6° in α at its hand-over).
+/// Seeds 1–100, modelled sensors, three steps: 18 complete all three (1 starting on the plan:
+/// step 1 41 of 100, step 2 3), one step 51 (40); eased over 2 s 11 and 40, 3 s 12 and 53, 4 s
+/// 15 and 46, 6 s 13 and 51, 8 s 7 and 53.
+pub const START_EASE: f64 = 5.0;
+
+/// The climb's reference `on_path` moved by (Δw, Δα), the member's two-contact pose less the
+/// plan's start, eased out over `ease` s (smoothstep): the equilibrium at (w* + k Δw, α* + k Δα),
+/// k = 1 − s(τ / ease), with the path's rates and the offset's own in φ̇* and α̇*.
+fn from_the_touch(p: &Params<f64>, on_path: &Reference<f64>, dw: f64, da: f64, tau: f64, ease: f64) -> Result<Reference<f64>, String> {
+    let (e, e_dot) = sb_control::trajectory::time_law(tau, ease);
+    let k = 1.0 - e;
+    let w = sb_model::reduced::tread_position(p, on_path.x[0], on_path.x[1]) + dw * k;
+    let eq = sb_model::equilibrium::equilibrium_at_w(p, w, on_path.x[1] + da * k).map_err(|e| e.to_string())?;
+    let (w_dot, alpha_dot) = (-dw * e_dot, -da * e_dot);
+    let mut x = eq.state();
+    // ẇ = (r + ρ) α̇ − r φ̇ on the edge (eq 7).
+    x[3] = on_path.x[3] + ((p.r() + p.rho()) * alpha_dot - w_dot) / p.r();
+    x[4] = on_path.x[4] + alpha_dot;
+    x[5] = on_path.x[5];
+    Ok(Reference { x, u: eq.u })
 }
 
 /// The idler's clearance over the lower floor on the edge model at sprocket angle φ and tread

@@ -36,9 +36,9 @@
 //! the run at the two-contact pose, a run on and a rise up, and the second step completes.
 //! `switchblade stairs --param sigma_S=8 --ideal-sensors --steps 3`: 3 of 3 (touches 2.55,
 //! 82.48, 162.00 s; 64.0 s for the first step, 79.5 s for each after; peak |u| 0.731, 0.479).
-//! With the modelled sensors (seeds 1–10) the first step completes in 7, the second in 2, the
-//! third in 1: seed 4 climbs all three (64.0, 79.5, 79.5 s); five of the step-2 failures tip
-//! about 1 s after its hand-over to the climb (`staircase`'s module docs for the first step's).
+//! With the modelled sensors the three steps complete in 18 of seeds 1–100 (step 1 in 51, step 2
+//! in 27; seeds 1–10: 8, 3, 1, seed 3 all three), the later steps' touches coming at other α
+//! than the plan's (`staircase::START_EASE`; `staircase`'s module docs for the first step's).
 
 use sb_control::Law;
 use sb_control::sequence::Progress;
