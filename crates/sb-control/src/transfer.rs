@@ -219,8 +219,6 @@ pub struct Transfer<T: Real, const N: usize, L, A> {
     belt0: T,
     /// The phase it gave up in (meaningful once [`Phase::Safe`]).
     given_up_in: Phase,
-    /// Whether the first step has been taken (the touch: where φ is re-homed).
-    started: bool,
     /// The re-homing for the loop, set at the first step until [`Law::rehome`] takes it.
     rehome: Option<T>,
     /// Returns to the unloading so far ([`Reland`]).
@@ -248,7 +246,7 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
     /// Starts in [`Phase::Swing`].
     #[must_use]
     pub fn new(table: TransferTable<T, N>, settings: TransferSettings<T>, balance: L, after: A) -> Self {
-        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, started: false, rehome: None, relands: 0, settling: false, unload_u: Input::zeros() };
+        let mut law = Self { table, settings, balance, after, phase: Phase::Swing, tau: T::zero(), last: Reference { x: State::zeros(), u: Input::zeros() }, anchor: None, belt0: T::zero(), given_up_in: Phase::Swing, rehome: None, relands: 0, settling: false, unload_u: Input::zeros() };
         law.last = law.reference();
         law
     }
@@ -319,15 +317,13 @@ impl<T: Real, const N: usize, L: Law<T>, A: FnMut(T, &Reference<T>) -> Reference
         }
         let st = self.settings;
         let mut estimate = *estimate;
-        if !self.started {
-            self.started = true;
-            if st.rehome {
-                // At the touch the two contacts hold the belt at the table's φ − α: the law's
-                // φ from here on is the encoder's less the difference (this step's estimate too).
-                let d = (estimate[0] - estimate[1]) - (self.table.phi - self.table.alpha);
-                estimate[0] -= d;
-                self.rehome = Some(d);
-            }
+        // The first step (the touch) is the only one in the swing at τ = 0. There the two
+        // contacts hold the belt at the table's φ − α: the law's φ from here on is the encoder's
+        // less the difference (this step's estimate too).
+        if st.rehome && self.phase == Phase::Swing && self.tau == T::zero() {
+            let d = (estimate[0] - estimate[1]) - (self.table.phi - self.table.alpha);
+            estimate[0] -= d;
+            self.rehome = Some(d);
         }
         let estimate = &estimate;
         let theta1 = self.table.theta[N - 1];

@@ -297,11 +297,7 @@ fn fly<H: Flown>(
         // Sense and estimate.
         let x_true = reduced_state(&q, &qd);
         let (mut x_hat, readings, safe, extra) = match sensors.as_mut() {
-            None => {
-                let mut x = x_true;
-                x[0] -= phi_offset;
-                (x, None, false, None)
-            }
+            None => (x_true, None, false, None),
             Some(chain) => {
                 let motion = hybrid.chassis_motion(&u_prev);
                 // The paper's chain runs only when its x̂ is the estimate.
@@ -310,10 +306,9 @@ fn fly<H: Flown>(
                     (m, readings, None)
                 } else {
                     let sensed = chain.measure(t, &q, &qd, motion);
-                    let mut x = sensed.x;
-                    x[0] -= phi_offset;
-                    (sensed.measurement, sensed.readings, Some(x))
+                    (sensed.measurement, sensed.readings, Some(sensed.x))
                 };
+                // The Kalman filter's estimate is in the law's φ from its measurement on.
                 m.tread_angle -= phi_offset;
                 let driven = |i: usize| (u_prev[i] - u_star_prev[i]).abs() >= settings.driven_threshold[i];
                 let silent = watchdogs[0].update(readings.tread_shaft.edges, driven(0))
@@ -330,6 +325,11 @@ fn fly<H: Flown>(
                 (x, Some(readings), estimator_safe || silent, Some(extra))
             }
         };
+        // In the law's φ: the ideal sensor's and the paper's chain's estimates (the filter's is
+        // already, from its measurement).
+        if observer.is_none() {
+            x_hat[0] -= phi_offset;
+        }
         // Decide.
         let cmd: Command<f64> = if safe { Command::safe() } else { controller.step(&x_hat, &r) };
         let mut r = controller.tracking(&r);

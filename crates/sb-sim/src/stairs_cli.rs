@@ -82,21 +82,25 @@ fn seed_range(v: &str) -> Result<(u64, u64), String> {
     if a > b || b - a >= MAX_SEEDS { Err(bad()) } else { Ok((a, b)) }
 }
 
+/// Says why no flight was made; exit 1 for the planner's refusal, 2 for a bad setting.
+fn refused(e: &StairsError) -> ExitCode {
+    eprintln!("switchblade: {e}");
+    ExitCode::from(if matches!(e, StairsError::NoClimb(_)) { 1 } else { 2 })
+}
+
+/// The report's first line: the stair and the start.
+fn scenario_line(s: &StairsScenario) -> String {
+    format!("scenario            stairs ({} step{}, rise {:.3} m, run {:.3} m, {:.3} m short of the touch)", s.steps, if s.steps == 1 { "" } else { "s" }, s.rise, s.run, s.approach)
+}
+
 /// The completion table of `--seeds`: one row a seed, then the rates.
 fn table(s: &StairsScenario, (first, last): (u64, u64)) -> ExitCode {
     let rows = match crate::stairs_scenario::stairs_over_seeds(s, first..=last) {
         Ok(rows) => rows,
-        Err(e @ StairsError::NoClimb(_)) => {
-            eprintln!("switchblade: {e}");
-            return ExitCode::from(1);
-        }
-        Err(e) => {
-            eprintln!("switchblade: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return refused(&e),
     };
     let n = rows.len();
-    println!("scenario            stairs ({} step{}, rise {:.3} m, run {:.3} m, {:.3} m short of the touch), modelled sensors, seeds {first}-{last}", s.steps, if s.steps == 1 { "" } else { "s" }, s.rise, s.run, s.approach);
+    println!("{}, modelled sensors, seeds {first}-{last}", scenario_line(s));
     println!("{:<6}{:<7}{:<24}{:<16}end", "seed", "steps", "step times (s)", "peak |u1| |u2|");
     for r in &rows {
         let times: Vec<String> = r.step_times.iter().map(|t| format!("{t:.1}")).collect();
@@ -136,18 +140,11 @@ pub fn run(a: &StairsArgs) -> ExitCode {
     }
     let o = match stairs(&s, a.out.as_deref()) {
         Ok(o) => o,
-        Err(e @ StairsError::NoClimb(_)) => {
-            eprintln!("switchblade: {e}");
-            return ExitCode::from(1);
-        }
-        Err(e) => {
-            eprintln!("switchblade: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return refused(&e),
     };
     let f = &o.flight;
     let (w, al) = (f.plan.path.w(), f.plan.path.alpha());
-    println!("scenario            stairs ({} step{}, rise {:.3} m, run {:.3} m, {:.3} m short of the touch)", s.steps, if s.steps == 1 { "" } else { "s" }, s.rise, s.run, s.approach);
+    println!("{}", scenario_line(&s));
     println!("plan                w* {:.4} -> {:.4} m, alpha* {:.1} -> {:.1} deg, worst margin {:.3}", w[0], w[w.len() - 1], al[0].to_degrees(), al[al.len() - 1].to_degrees(), f.plan.worst_margin);
     println!("end                 {}", o.end);
     println!("steps completed     {} of {}", f.completed, s.steps);

@@ -384,14 +384,11 @@ fn from_the_touch(p: &Params<f64>, on_path: &Reference<f64>, dw: f64, da: f64, t
 }
 
 /// The idler's clearance over the lower floor on the edge model at sprocket angle φ and tread
-/// angle α \[m\]: its axis's height less r over the floor (the sprocket's place by eq 7 and the
-/// pose, then 2 L_T along the run); 0 at the transfer's two-contact pose.
+/// angle α \[m\]: [`Stair::far_end_clearance`] at the contact's place w by eq (7); 0 at the
+/// transfer's two-contact pose.
 #[must_use]
 pub fn idler_clearance(p: &Params<f64>, stair: &Stair<f64>, phi: f64, alpha: f64) -> f64 {
-    let w = sb_model::reduced::tread_position(p, phi, alpha);
-    let sprocket = sb_model::pose(p, &sb_model::Coords::new(w, phi, alpha, 0.0)).sprocket;
-    let (_, d) = sb_model::kinematics::tread_frame(alpha);
-    sprocket.y + d.y * p.tread_length() - (p.rho() - stair.rise + p.r())
+    stair.far_end_clearance(p, sb_model::reduced::tread_position(p, phi, alpha), alpha)
 }
 
 /// The transfer's watch for the idler landing again ([`sb_control::transfer::Reland`]): the
